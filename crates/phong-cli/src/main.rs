@@ -1,0 +1,64 @@
+//! `phong`: render scenes and meshes with the Phong reflection model from the command line.
+//! Glue only: parse arguments, load, call the library, write files, print progress and stats.
+
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+mod output;
+mod render_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// The Phong reflection model on a z-buffer rasterizer: exact reference renders on the CPU.
+#[derive(Parser)]
+#[command(name = "phong", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene file (or the built-in default scene, or one mesh) to PNG.
+    Render(render_cmd::RenderArgs),
+    /// Print a scene as TOML.
+    Scene(SceneArgs),
+}
+
+#[derive(clap::Args)]
+struct SceneArgs {
+    /// Print the built-in default scene (rendering it gives the same bytes as `phong render`).
+    #[arg(long)]
+    default: bool,
+    /// Print it as JSON instead of TOML.
+    #[arg(long)]
+    json: bool,
+}
+
+fn scene_cmd(args: &SceneArgs) -> Result<(), String> {
+    if !args.default {
+        return Err("nothing to print: use `phong scene --default`".into());
+    }
+    let scene = phong::scene::Scene::default_scene();
+    if args.json {
+        println!("{}", scene.to_json_string());
+    } else {
+        print!("{}", scene.to_toml_string());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Render(args) => render_cmd::run(args),
+        Command::Scene(args) => scene_cmd(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

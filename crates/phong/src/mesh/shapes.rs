@@ -1,0 +1,171 @@
+//! Built-in shapes (SPEC §5), before any object transform, wound counter-clockwise seen from
+//! outside, with analytic normals:
+//! `sphere` radius 1 at the origin; `plane` the square [−1, 1]² in y = 0 facing +y;
+//! `cube` [−1, 1]³ with a normal per face; `torus` around the y axis, radii 1 and 0.25.
+
+use super::Mesh;
+use glam::Vec3;
+use std::f32::consts::{PI, TAU};
+
+/// A UV sphere of radius 1: `segments` around the y axis (≥ 3) and `segments / 2` bands (≥ 2).
+pub fn sphere(segments: u32) -> Mesh {
+    let seg = segments.max(3);
+    let rings = (seg / 2).max(2);
+    let mut mesh = Mesh::default();
+    for r in 0..=rings {
+        let theta = PI * r as f32 / rings as f32;
+        for s in 0..=seg {
+            let phi = TAU * s as f32 / seg as f32;
+            let n = Vec3::new(
+                theta.sin() * phi.sin(),
+                theta.cos(),
+                theta.sin() * phi.cos(),
+            );
+            mesh.positions.push(n);
+            mesh.normals.push(n);
+        }
+    }
+    let row = seg + 1;
+    for r in 0..rings {
+        for s in 0..seg {
+            let a = r * row + s;
+            let (b, c, d) = (a + row, a + row + 1, a + 1);
+            if r != 0 {
+                mesh.indices.push([a, b, d]);
+            }
+            if r != rings - 1 {
+                mesh.indices.push([d, b, c]);
+            }
+        }
+    }
+    mesh
+}
+
+/// The square [−1, 1]² in the xz-plane facing +y, split into `divisions`² quads (≥ 1).
+pub fn plane(divisions: u32) -> Mesh {
+    let div = divisions.max(1);
+    let mut mesh = Mesh::default();
+    for j in 0..=div {
+        for i in 0..=div {
+            let x = -1.0 + 2.0 * i as f32 / div as f32;
+            let z = -1.0 + 2.0 * j as f32 / div as f32;
+            mesh.positions.push(Vec3::new(x, 0.0, z));
+            mesh.normals.push(Vec3::Y);
+        }
+    }
+    let row = div + 1;
+    for j in 0..div {
+        for i in 0..div {
+            let a = j * row + i;
+            // a (x, z), a+1 (x+, z), a+row (x, z+): (a+row, a+1, a) would face −y.
+            mesh.indices.push([a, a + row, a + 1]);
+            mesh.indices.push([a + 1, a + row, a + row + 1]);
+        }
+    }
+    mesh
+}
+
+/// The cube [−1, 1]³: 6 faces of 2 triangles, 4 vertices each so every face has its own normal.
+pub fn cube() -> Mesh {
+    let mut mesh = Mesh::default();
+    for axis in 0..3 {
+        for sign in [1.0f32, -1.0] {
+            let mut n = Vec3::ZERO;
+            n[axis] = sign;
+            // u × v = n, so (c + u·a + v·b) is counter-clockwise seen from outside.
+            let u = tangent_for(axis, sign);
+            let v = n.cross(u);
+            let base = mesh.positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                mesh.positions.push(n + u * a + v * b);
+                mesh.normals.push(n);
+            }
+            mesh.indices.push([base, base + 1, base + 2]);
+            mesh.indices.push([base, base + 2, base + 3]);
+        }
+    }
+    mesh
+}
+
+/// A unit vector perpendicular to the face normal `sign · e_axis`.
+fn tangent_for(axis: usize, sign: f32) -> Vec3 {
+    let mut t = Vec3::ZERO;
+    t[(axis + 1) % 3] = sign;
+    t
+}
+
+/// A torus around the y axis, major radius 1 and minor radius 0.25: `segments` around the axis
+/// (≥ 3) and `segments / 2` around the tube (≥ 3).
+pub fn torus(segments: u32) -> Mesh {
+    let (major, minor) = (1.0f32, 0.25f32);
+    let seg = segments.max(3);
+    let tube = (seg / 2).max(3);
+    let mut mesh = Mesh::default();
+    for i in 0..=seg {
+        let phi = TAU * i as f32 / seg as f32;
+        let radial = Vec3::new(phi.sin(), 0.0, phi.cos());
+        for j in 0..=tube {
+            let psi = TAU * j as f32 / tube as f32;
+            let n = radial * psi.cos() + Vec3::Y * psi.sin();
+            mesh.positions.push(radial * major + n * minor);
+            mesh.normals.push(n);
+        }
+    }
+    let row = tube + 1;
+    for i in 0..seg {
+        for j in 0..tube {
+            let a = i * row + j;
+            let (b, c, d) = (a + row, a + row + 1, a + 1);
+            mesh.indices.push([a, b, c]);
+            mesh.indices.push([a, c, d]);
+        }
+    }
+    mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::normals::face_normal_weighted;
+
+    /// Every face normal agrees with the stored vertex normals (outward winding).
+    fn assert_outward(mesh: &Mesh) {
+        for tri in &mesh.indices {
+            let p = tri.map(|i| mesh.positions[i as usize]);
+            let f = face_normal_weighted(p);
+            if f.length() < 1e-9 {
+                continue;
+            }
+            let n: Vec3 = tri.iter().map(|&i| mesh.normals[i as usize]).sum();
+            assert!(f.dot(n) > 0.0, "inward face {tri:?}");
+        }
+    }
+
+    #[test]
+    fn shapes_are_wound_outward() {
+        for mesh in [sphere(16), plane(3), cube(), torus(12)] {
+            assert!(!mesh.indices.is_empty());
+            assert_outward(&mesh);
+        }
+    }
+
+    #[test]
+    fn sphere_has_unit_radius_and_no_degenerate_faces() {
+        let m = sphere(24);
+        assert!(m.positions.iter().all(|p| (p.length() - 1.0).abs() < 1e-6));
+        for tri in &m.indices {
+            let p = tri.map(|i| m.positions[i as usize]);
+            assert!(face_normal_weighted(p).length() > 1e-6);
+        }
+        assert_eq!(m.indices.len(), 24 * 12 * 2 - 2 * 24);
+    }
+
+    #[test]
+    fn cube_spans_minus_one_to_one() {
+        let m = cube();
+        assert_eq!(m.indices.len(), 12);
+        for p in &m.positions {
+            assert!(p.abs().max_element() == 1.0 && p.abs().min_element() == 1.0);
+        }
+    }
+}

@@ -1,0 +1,52 @@
+//! Binning: every screen triangle is appended, in submission order, to the list of each
+//! [`TILE`]×[`TILE`] tile that its pixel bounding box overlaps. Rasterising a tile's list in
+//! order reproduces exactly what a serial rasteriser would do in that tile.
+
+use super::TILE;
+use super::setup::{ScreenTri, Viewport};
+
+/// The image cut into tiles, each with the indices of the triangles that may cover it.
+#[derive(Clone, Debug, Default)]
+pub struct Bins {
+    /// Tiles per row.
+    pub tiles_x: usize,
+    /// Tile rows.
+    pub tiles_y: usize,
+    /// Triangle indices per tile, row-major, each list in submission order.
+    pub lists: Vec<Vec<u32>>,
+}
+
+impl Bins {
+    /// The pixel rectangle `[x0, y0, x1, y1)` of tile `index`, clipped to the viewport.
+    pub fn tile_rect(&self, index: usize, vp: Viewport) -> [usize; 4] {
+        let (tx, ty) = (index % self.tiles_x, index / self.tiles_x);
+        let x0 = tx * TILE;
+        let y0 = ty * TILE;
+        [
+            x0,
+            y0,
+            (x0 + TILE).min(vp.width as usize),
+            (y0 + TILE).min(vp.height as usize),
+        ]
+    }
+}
+
+/// Bins `tris` into the tiles of `vp`.
+pub fn bin_triangles(tris: &[ScreenTri], vp: Viewport) -> Bins {
+    let tiles_x = (vp.width as usize).div_ceil(TILE);
+    let tiles_y = (vp.height as usize).div_ceil(TILE);
+    let mut lists = vec![Vec::new(); tiles_x * tiles_y];
+    for (i, t) in tris.iter().enumerate() {
+        let [x0, y0, x1, y1] = t.bbox.map(|c| c as usize / TILE);
+        for ty in y0..=y1 {
+            for tx in x0..=x1 {
+                lists[ty * tiles_x + tx].push(i as u32);
+            }
+        }
+    }
+    Bins {
+        tiles_x,
+        tiles_y,
+        lists,
+    }
+}

@@ -1,0 +1,98 @@
+//! Per-tile rasterisation into a visibility buffer.
+//!
+//! For every triangle of a tile's list, in order, every pixel centre inside the triangle's
+//! bounding box (clipped to the tile) is tested with the three edge functions, stepped
+//! incrementally in exact 64-bit integers (Pineda 1988). A centre is covered when every
+//! `E_i > 0`, or `E_i = 0` on an edge that owns it (top-left rule). Depth is window z
+//! interpolated linearly in screen space; a fragment is kept when its depth is strictly less
+//! than the stored one (`GL_LESS`), and then the pixel records the triangle's index.
+
+use super::SUBPIXEL_ONE;
+use super::setup::{ScreenTri, is_top_left};
+
+/// The triangle index stored where no triangle was drawn.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+/// A tile's depth and visibility buffers, `width × height` row-major.
+#[derive(Clone, Debug)]
+pub struct TileBuffers {
+    /// Window depth per pixel, initialised to 1.0 (the far value).
+    pub depth: Vec<f32>,
+    /// Index of the nearest triangle per pixel, or [`NO_TRIANGLE`].
+    pub ids: Vec<u32>,
+    /// Fragments that passed the depth test (overdraw included).
+    pub fragments: u64,
+}
+
+impl TileBuffers {
+    /// Cleared buffers for `len` pixels.
+    pub fn new(len: usize) -> Self {
+        TileBuffers {
+            depth: vec![1.0; len],
+            ids: vec![NO_TRIANGLE; len],
+            fragments: 0,
+        }
+    }
+}
+
+/// Rasterises the triangles `list` (indices into `tris`) into the tile `rect = [x0, y0, x1, y1)`.
+pub fn raster_tile(rect: [usize; 4], tris: &[ScreenTri], list: &[u32], buf: &mut TileBuffers) {
+    for &index in list {
+        raster_triangle(rect, &tris[index as usize], index, buf);
+    }
+}
+
+/// Rasterises one triangle into the tile's buffers.
+///
+/// Invariant of the inner loop: `e[k]` is the edge function of edge k at the current pixel
+/// centre, plus `bias[k]` (−1 on edges that do not own their pixels), so "covered" is
+/// `e[k] ≥ 0` for all k.
+fn raster_triangle(rect: [usize; 4], t: &ScreenTri, index: u32, buf: &mut TileBuffers) {
+    let [x0, y0, x1, y1] = [
+        t.bbox[0].max(rect[0] as i32),
+        t.bbox[1].max(rect[1] as i32),
+        t.bbox[2].min(rect[2] as i32 - 1),
+        t.bbox[3].min(rect[3] as i32 - 1),
+    ];
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let [a, b, c] = t.v;
+    let edges = [(b, c), (c, a), (a, b)];
+    let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
+    // Stepping one pixel right changes E_pq by −(q.y − p.y)·256, one pixel down by (q.x − p.x)·256.
+    let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
+    let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+    let start = t.edges_at(ScreenTri::pixel_centre(x0, y0));
+    let mut row = [0, 1, 2].map(|k| start[k] + bias[k]);
+    let inv_area = 1.0 / t.area as f64;
+    let dz = [
+        ((t.z[1] - t.z[0]) as f64 * inv_area) as f32,
+        ((t.z[2] - t.z[0]) as f64 * inv_area) as f32,
+    ];
+    let stride = rect[2] - rect[0];
+    for y in y0..=y1 {
+        let mut e = row;
+        let line = (y as usize - rect[1]) * stride;
+        for x in x0..=x1 {
+            if e[0] >= 0 && e[1] >= 0 && e[2] >= 0 {
+                // Unbiased E_20 and E_01 weight vertices 1 and 2.
+                let e1 = (e[1] - bias[1]) as f32;
+                let e2 = (e[2] - bias[2]) as f32;
+                let z = t.z[0] + e1 * dz[0] + e2 * dz[1];
+                let i = line + (x as usize - rect[0]);
+                if z < buf.depth[i] {
+                    buf.depth[i] = z;
+                    buf.ids[i] = index;
+                    buf.fragments += 1;
+                }
+            }
+            for k in 0..3 {
+                e[k] += step_x[k];
+            }
+        }
+        for k in 0..3 {
+            row[k] += step_y[k];
+        }
+    }
+}

@@ -1,0 +1,220 @@
+//! Triangle setup: perspective divide, viewport transform to fixed point, facing and orientation.
+//!
+//! Window coordinates follow SPEC §3: pixel (x, y) has its centre at (x + 0.5, y + 0.5) and row 0
+//! is the top of the image, so `x_win = (x_ndc + 1)/2 · width`, `y_win = (1 − y_ndc)/2 · height`.
+//! Positions are rounded to 1/256 pixel; from then on coverage is computed exactly in integers.
+//!
+//! The edge function of the directed edge a → b at p is
+//! `E_ab(p) = (b.x − a.x)(p.y − a.y) − (b.y − a.y)(p.x − a.x)`. Setup orders the vertices so that
+//! `E` is positive inside; `E_12`, `E_20`, `E_01` then are twice the areas opposite vertices 0, 1,
+//! 2 (the unnormalised screen barycentrics) and sum to `area`. With y pointing down, a triangle
+//! whose vertices were counter-clockwise in OpenGL's y-up window space has negative `E_01(v2)`:
+//! that is how front faces are recognised (OpenGL's default `glFrontFace(GL_CCW)`).
+
+use super::clip::ClipVertex;
+use super::{SUBPIXEL_BITS, SUBPIXEL_ONE};
+use glam::{IVec2, Vec3, Vec4};
+
+/// The image size in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Viewport {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+/// A triangle ready for rasterisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScreenTri {
+    /// Index of the scene triangle this (possibly clipped) triangle came from.
+    pub source: u32,
+    /// Fixed-point window positions, ordered so that edge functions are positive inside.
+    pub v: [IVec2; 3],
+    /// Window-space depth (`0.5·z_ndc + 0.5`) at each vertex.
+    pub z: [f32; 3],
+    /// `1 / w_clip` at each vertex (for perspective-correct interpolation).
+    pub inv_w: [f32; 3],
+    /// Barycentric coordinates of each vertex in the source triangle.
+    pub bary: [Vec3; 3],
+    /// `E_01(v2)`: twice the fixed-point area, > 0.
+    pub area: i64,
+    /// The triangle faces away from the camera (its lighting uses −n).
+    pub back_facing: bool,
+    /// Inclusive pixel bounds `[x0, y0, x1, y1]`, inside the viewport.
+    pub bbox: [i32; 4],
+}
+
+/// The directed edge function `E_ab(p)` in fixed point (see the module docs).
+#[inline]
+pub fn edge(a: IVec2, b: IVec2, p: IVec2) -> i64 {
+    (b.x - a.x) as i64 * (p.y - a.y) as i64 - (b.y - a.y) as i64 * (p.x - a.x) as i64
+}
+
+/// Whether the directed edge a → b of a positively oriented triangle is a top or left edge,
+/// and so owns the pixel centres that lie exactly on it (SPEC §3's top-left rule).
+#[inline]
+pub fn is_top_left(a: IVec2, b: IVec2) -> bool {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    dy < 0 || (dy == 0 && dx > 0)
+}
+
+/// Projects a clip-space vertex to fixed-point window x, y and window depth.
+fn to_window(p: Vec4, vp: Viewport) -> (IVec2, f32, f32) {
+    let inv_w = 1.0 / p.w;
+    let ndc = p.truncate() * inv_w;
+    let x = (ndc.x + 1.0) * 0.5 * vp.width as f32;
+    let y = (1.0 - ndc.y) * 0.5 * vp.height as f32;
+    let scale = (1u32 << SUBPIXEL_BITS) as f32;
+    let fixed = IVec2::new((x * scale).round() as i32, (y * scale).round() as i32);
+    (fixed, 0.5 * ndc.z + 0.5, inv_w)
+}
+
+/// The pixels whose centres can lie inside the fixed-point bounds, clamped to the viewport;
+/// `None` when there are none.
+fn pixel_bounds(v: &[IVec2; 3], vp: Viewport) -> Option<[i32; 4]> {
+    let half = (SUBPIXEL_ONE / 2) as i32;
+    let one = SUBPIXEL_ONE as i32;
+    let lo = v[0].min(v[1]).min(v[2]);
+    let hi = v[0].max(v[1]).max(v[2]);
+    // Centre of pixel i is i·256 + 128; the smallest i with centre ≥ lo is ceil((lo − 128)/256).
+    let x0 = (lo.x - half + one - 1).div_euclid(one).max(0);
+    let y0 = (lo.y - half + one - 1).div_euclid(one).max(0);
+    let x1 = (hi.x - half).div_euclid(one).min(vp.width as i32 - 1);
+    let y1 = (hi.y - half).div_euclid(one).min(vp.height as i32 - 1);
+    (x0 <= x1 && y0 <= y1).then_some([x0, y0, x1, y1])
+}
+
+/// Sets up one (clipped) triangle; `None` when it has zero area in fixed point or covers no
+/// pixel centre's bounding box.
+pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Option<ScreenTri> {
+    let w = verts.map(|c| to_window(c.pos_clip, vp));
+    let mut v = [w[0].0, w[1].0, w[2].0];
+    let mut z = [w[0].1, w[1].1, w[2].1];
+    let mut inv_w = [w[0].2, w[1].2, w[2].2];
+    let mut bary = verts.map(|c| c.bary);
+    let signed = edge(v[0], v[1], v[2]);
+    if signed == 0 {
+        return None;
+    }
+    let back_facing = signed > 0;
+    if signed < 0 {
+        v.swap(1, 2);
+        z.swap(1, 2);
+        inv_w.swap(1, 2);
+        bary.swap(1, 2);
+    }
+    let bbox = pixel_bounds(&v, vp)?;
+    Some(ScreenTri {
+        source,
+        v,
+        z,
+        inv_w,
+        bary,
+        area: signed.abs(),
+        back_facing,
+        bbox,
+    })
+}
+
+impl ScreenTri {
+    /// The fixed-point centre of pixel (x, y).
+    #[inline]
+    pub fn pixel_centre(x: i32, y: i32) -> IVec2 {
+        let half = (SUBPIXEL_ONE / 2) as i32;
+        IVec2::new((x << SUBPIXEL_BITS) + half, (y << SUBPIXEL_BITS) + half)
+    }
+
+    /// The three edge functions at `p`: `[E_12, E_20, E_01]`, the unnormalised weights of
+    /// vertices 0, 1, 2.
+    #[inline]
+    pub fn edges_at(&self, p: IVec2) -> [i64; 3] {
+        let [a, b, c] = self.v;
+        [edge(b, c, p), edge(c, a, p), edge(a, b, p)]
+    }
+
+    /// Perspective-correct barycentric coordinates in the *source* triangle from the edge
+    /// values at a pixel (OpenGL spec eq. 14.9: weights `λ_i / w_i`, renormalised).
+    pub fn source_bary(&self, e: [i64; 3]) -> Vec3 {
+        let area = self.area as f64;
+        let l = e.map(|x| x as f64 / area);
+        let pw = [
+            l[0] * self.inv_w[0] as f64,
+            l[1] * self.inv_w[1] as f64,
+            l[2] * self.inv_w[2] as f64,
+        ];
+        let sum = pw[0] + pw[1] + pw[2];
+        let s = [
+            (pw[0] / sum) as f32,
+            (pw[1] / sum) as f32,
+            (pw[2] / sum) as f32,
+        ];
+        self.bary[0] * s[0] + self.bary[1] * s[1] + self.bary[2] * s[2]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn unclipped(p: [Vec4; 3]) -> [ClipVertex; 3] {
+        [0, 1, 2].map(|i| ClipVertex {
+            pos_clip: p[i],
+            bary: Vec3::AXES[i],
+        })
+    }
+
+    const VP: Viewport = Viewport {
+        width: 8,
+        height: 8,
+    };
+
+    #[test]
+    fn counter_clockwise_in_ndc_is_front_facing() {
+        let ccw = [
+            Vec4::new(-0.5, -0.5, 0.0, 1.0),
+            Vec4::new(0.5, -0.5, 0.0, 1.0),
+            Vec4::new(0.0, 0.5, 0.0, 1.0),
+        ];
+        let t = setup_triangle(0, unclipped(ccw), VP).unwrap();
+        assert!(!t.back_facing);
+        let cw = [ccw[0], ccw[2], ccw[1]];
+        let t = setup_triangle(0, unclipped(cw), VP).unwrap();
+        assert!(t.back_facing);
+        assert!(t.area > 0);
+    }
+
+    #[test]
+    fn edge_functions_sum_to_area() {
+        let tri = [
+            Vec4::new(-0.9, -0.7, 0.0, 1.0),
+            Vec4::new(0.8, -0.2, 0.0, 1.0),
+            Vec4::new(0.1, 0.9, 0.0, 1.0),
+        ];
+        let t = setup_triangle(0, unclipped(tri), VP).unwrap();
+        for (x, y) in [(0, 0), (3, 4), (7, 7)] {
+            let e = t.edges_at(ScreenTri::pixel_centre(x, y));
+            assert_eq!(e.iter().sum::<i64>(), t.area);
+        }
+    }
+
+    #[test]
+    fn top_left_classification() {
+        let a = IVec2::new(0, 0);
+        assert!(is_top_left(a, IVec2::new(10, 0))); // top: horizontal, going right
+        assert!(!is_top_left(IVec2::new(10, 0), a)); // bottom
+        assert!(is_top_left(IVec2::new(0, 10), a)); // left: going up
+        assert!(!is_top_left(a, IVec2::new(0, 10))); // right
+    }
+
+    #[test]
+    fn zero_area_triangle_is_dropped() {
+        let line = [
+            Vec4::new(-0.5, -0.5, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, 0.0, 1.0),
+            Vec4::new(0.5, 0.5, 0.0, 1.0),
+        ];
+        assert!(setup_triangle(0, unclipped(line), VP).is_none());
+    }
+}

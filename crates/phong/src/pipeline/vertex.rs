@@ -1,0 +1,14 @@
+//! The vertex stage: every world-space position to homogeneous clip space.
+
+use glam::{Mat4, Vec3, Vec4};
+use rayon::prelude::*;
+
+/// `pos_clip = clip_from_world · (p_world, 1)` for every vertex, in parallel (each result
+/// depends on its own input only, so the order of work does not matter).
+pub fn transform_to_clip(p_world: &[Vec3], clip_from_world: Mat4) -> Vec<Vec4> {
+    p_world
+        .par_iter()
+        .with_min_len(4096)
+        .map(|p| clip_from_world * p.extend(1.0))
+        .collect()
+}

@@ -1,0 +1,402 @@
+//! `render(&World, &RenderOptions) -> (Frame, RenderStats)`: one frame, start to end.
+//!
+//! Stages (each timed in [`StageTimes`]): vertex transform; clipping and triangle setup (in
+//! parallel chunks, concatenated in submission order); binning into tiles; per-tile
+//! rasterisation into a visibility buffer (tiles in parallel); shading of every visible pixel
+//! exactly once (tiles in parallel); resolve (tiles copied into the frame). Gouraud vertex
+//! colours and flat triangle colours are computed before rasterisation.
+
+use crate::pipeline::bin::{Bins, bin_triangles};
+use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
+use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
+use crate::pipeline::setup::{ScreenTri, setup_triangle};
+use crate::pipeline::vertex::transform_to_clip;
+use crate::shading::{Material, ShadePoint, Shading, Terms, shade};
+use crate::target::{Aov, Frame};
+use crate::world::World;
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
+use std::fmt;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// Triangles per parallel work item in the setup stage.
+const SETUP_CHUNK: usize = 2048;
+
+/// How to render (everything about *what* to render is in the [`World`]).
+#[derive(Clone, Copy, Default)]
+pub struct RenderOptions<'a> {
+    /// Worker threads; `None` uses rayon's global pool. The output does not depend on it.
+    pub threads: Option<usize>,
+    /// Per-term colour images to keep besides the final one (`Depth` is always kept).
+    pub layers: &'a [Aov],
+    /// Called with (work done, work total) as tiles finish.
+    pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
+}
+
+/// Wall time of each stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// World → clip transform (and Gouraud vertex lighting).
+    pub vertex: Duration,
+    /// Clipping and triangle setup (and flat triangle lighting).
+    pub setup: Duration,
+    /// Binning into tiles.
+    pub binning: Duration,
+    /// Coverage and depth test per tile.
+    pub raster: Duration,
+    /// Shading of the visible pixels.
+    pub shading: Duration,
+    /// Copying tiles into the frame.
+    pub resolve: Duration,
+}
+
+/// What a frame cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    /// Triangles submitted.
+    pub triangles_in: usize,
+    /// Zero-area triangles skipped when the world was built.
+    pub triangles_degenerate: usize,
+    /// Triangles that had to be cut by a clip plane.
+    pub triangles_clipped: usize,
+    /// Triangles after clipping that reached the rasteriser.
+    pub triangles_after_clip: usize,
+    /// Fragments that passed the depth test (overdraw included).
+    pub fragments_rasterized: u64,
+    /// Pixels shaded (each visible pixel once).
+    pub fragments_shaded: u64,
+    /// Wall time per stage.
+    pub times: StageTimes,
+}
+
+/// Why a frame could not be rendered.
+#[derive(Debug)]
+pub enum RenderError {
+    /// The thread pool could not be created.
+    Threads(String),
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RenderError::Threads(msg) => write!(f, "cannot start the worker threads: {msg}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// Renders one frame of `world`.
+pub fn render(world: &World, options: &RenderOptions) -> Result<(Frame, RenderStats), RenderError> {
+    match options.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| RenderError::Threads(e.to_string()))
+            .map(|pool| pool.install(|| render_frame(world, options))),
+        None => Ok(render_frame(world, options)),
+    }
+}
+
+/// One shaded pixel: the model's terms and the extra images' values.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sample {
+    terms: Terms,
+    unlit: Vec3,
+    normal: Vec3,
+}
+
+/// Per-vertex (Gouraud) or per-triangle (flat) lighting computed ahead of rasterisation.
+enum Prelit {
+    None,
+    /// Front and back lighting per vertex.
+    Vertices(Vec<[Sample; 2]>),
+    /// One sample per screen triangle.
+    Triangles(Vec<Sample>),
+}
+
+fn timed<T>(slot: &mut Duration, f: impl FnOnce() -> T) -> T {
+    let start = Instant::now();
+    let out = f();
+    *slot = start.elapsed();
+    out
+}
+
+fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) {
+    let mut stats = RenderStats {
+        triangles_in: world.triangles.len() + world.degenerate_triangles,
+        triangles_degenerate: world.degenerate_triangles,
+        ..RenderStats::default()
+    };
+    let mut times = StageTimes::default();
+    let pos_clip = timed(&mut times.vertex, || {
+        transform_to_clip(&world.positions, world.clip_from_world())
+    });
+    let mut prelit = Prelit::None;
+    if world.shading == Shading::Gouraud {
+        let start = Instant::now();
+        prelit = Prelit::Vertices(light_vertices(world));
+        times.vertex += start.elapsed();
+    }
+    let (tris, clipped) = timed(&mut times.setup, || setup_all(world, &pos_clip));
+    if world.shading == Shading::Flat {
+        let start = Instant::now();
+        prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
+        times.setup += start.elapsed();
+    }
+    stats.triangles_clipped = clipped;
+    stats.triangles_after_clip = tris.len();
+    let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
+    let total_work = bins.lists.len() * 2;
+    let done = AtomicUsize::new(0);
+    let tick = || {
+        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(progress) = options.progress {
+            progress(d, total_work);
+        }
+    };
+    let vis = timed(&mut times.raster, || raster_all(world, &tris, &bins, &tick));
+    stats.fragments_rasterized = vis.iter().map(|b| b.fragments).sum();
+    let ctx = ShadeCtx {
+        world,
+        tris: &tris,
+        prelit: &prelit,
+        layers: options.layers,
+    };
+    let tiles = timed(&mut times.shading, || shade_all(&ctx, &bins, &vis, &tick));
+    stats.fragments_shaded = tiles.iter().map(|t| t.shaded).sum();
+    let frame = timed(&mut times.resolve, || {
+        resolve(world, &bins, vis, tiles, options.layers)
+    });
+    stats.times = times;
+    (frame, stats)
+}
+
+/// Clips and sets up every triangle; returns the screen triangles in submission order and how
+/// many source triangles needed cutting.
+fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
+    let vp = world.viewport;
+    let chunks: Vec<(Vec<ScreenTri>, usize)> = world
+        .triangles
+        .par_chunks(SETUP_CHUNK)
+        .enumerate()
+        .map(|(chunk, tris)| {
+            let mut out = Vec::with_capacity(tris.len());
+            let mut clipped = 0;
+            for (k, tri) in tris.iter().enumerate() {
+                let source = (chunk * SETUP_CHUNK + k) as u32;
+                let p = tri.map(|i| pos_clip[i as usize]);
+                match clip_triangle(p) {
+                    Clipped::Outside => {}
+                    Clipped::Inside => {
+                        let verts = [0, 1, 2].map(|i| ClipVertex {
+                            pos_clip: p[i],
+                            bary: Vec3::AXES[i],
+                        });
+                        out.extend(setup_triangle(source, verts, vp));
+                    }
+                    Clipped::Polygon(poly) => {
+                        clipped += 1;
+                        for i in 1..poly.len() - 1 {
+                            let verts = [poly[0], poly[i], poly[i + 1]];
+                            out.extend(setup_triangle(source, verts, vp));
+                        }
+                    }
+                }
+            }
+            (out, clipped)
+        })
+        .collect();
+    let clipped = chunks.iter().map(|c| c.1).sum();
+    (chunks.into_iter().flat_map(|c| c.0).collect(), clipped)
+}
+
+/// Rasterises every tile (in parallel) into its visibility buffer.
+fn raster_all(
+    world: &World,
+    tris: &[ScreenTri],
+    bins: &Bins,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<TileBuffers> {
+    (0..bins.lists.len())
+        .into_par_iter()
+        .map(|i| {
+            let rect = bins.tile_rect(i, world.viewport);
+            let mut buf = TileBuffers::new((rect[2] - rect[0]) * (rect[3] - rect[1]));
+            raster_tile(rect, tris, &bins.lists[i], &mut buf);
+            tick();
+            buf
+        })
+        .collect()
+}
+
+/// The shared inputs of the shading pass.
+struct ShadeCtx<'a> {
+    world: &'a World,
+    tris: &'a [ScreenTri],
+    prelit: &'a Prelit,
+    layers: &'a [Aov],
+}
+
+/// A shaded tile: the final colour and the requested layers, tile-local row-major.
+struct ShadedTile {
+    color: Vec<Vec3>,
+    layers: Vec<Vec<Vec3>>,
+    shaded: u64,
+}
+
+fn shade_all(
+    ctx: &ShadeCtx,
+    bins: &Bins,
+    vis: &[TileBuffers],
+    tick: &(dyn Fn() + Sync),
+) -> Vec<ShadedTile> {
+    (0..bins.lists.len())
+        .into_par_iter()
+        .map(|i| {
+            let tile = shade_tile(ctx, bins.tile_rect(i, ctx.world.viewport), &vis[i]);
+            tick();
+            tile
+        })
+        .collect()
+}
+
+fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile {
+    let bg = ctx.world.background;
+    let len = vis.ids.len();
+    let mut tile = ShadedTile {
+        color: vec![bg; len],
+        layers: vec![vec![bg; len]; ctx.layers.len()],
+        shaded: 0,
+    };
+    let stride = rect[2] - rect[0];
+    for (i, &id) in vis.ids.iter().enumerate() {
+        if id == NO_TRIANGLE {
+            continue;
+        }
+        let (x, y) = (rect[0] + i % stride, rect[1] + i / stride);
+        let s = shade_pixel(ctx, id, x as i32, y as i32);
+        tile.color[i] = s.terms.total();
+        for (layer, aov) in tile.layers.iter_mut().zip(ctx.layers) {
+            layer[i] = match aov {
+                Aov::Ambient => s.terms.ambient,
+                Aov::Diffuse => s.terms.diffuse,
+                Aov::Specular => s.terms.specular,
+                Aov::Unlit => s.unlit,
+                Aov::Normal => s.normal * 0.5 + 0.5,
+                Aov::Final | Aov::Depth => s.terms.total(),
+            };
+        }
+        tile.shaded += 1;
+    }
+    tile
+}
+
+/// Shades the centre of pixel (x, y) covered by screen triangle `id`.
+fn shade_pixel(ctx: &ShadeCtx, id: u32, x: i32, y: i32) -> Sample {
+    let t = &ctx.tris[id as usize];
+    if let Prelit::Triangles(samples) = ctx.prelit {
+        return samples[id as usize];
+    }
+    let w = ctx.world;
+    let e = t.edges_at(ScreenTri::pixel_centre(x, y));
+    let b = t.source_bary(e);
+    let vi = w.triangles[t.source as usize].map(|i| i as usize);
+    let sign = if t.back_facing { -1.0 } else { 1.0 };
+    let normal = (w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z)
+        .normalize_or_zero()
+        * sign;
+    if let Prelit::Vertices(lit) = ctx.prelit {
+        let side = t.back_facing as usize;
+        let terms = Terms::weighted(
+            [
+                &lit[vi[0]][side].terms,
+                &lit[vi[1]][side].terms,
+                &lit[vi[2]][side].terms,
+            ],
+            b.to_array(),
+        );
+        let unlit =
+            lit[vi[0]][0].unlit * b.x + lit[vi[1]][0].unlit * b.y + lit[vi[2]][0].unlit * b.z;
+        return Sample {
+            terms,
+            unlit,
+            normal,
+        };
+    }
+    let p_world = w.positions[vi[0]] * b.x + w.positions[vi[1]] * b.y + w.positions[vi[2]] * b.z;
+    let material = &w.materials[w.triangle_material[t.source as usize] as usize];
+    evaluate(w, material, p_world, normal)
+}
+
+/// The reflection model at one point with the world's lights.
+fn evaluate(w: &World, material: &Material, p_world: Vec3, normal: Vec3) -> Sample {
+    let at = ShadePoint {
+        p_world,
+        normal,
+        eye: w.camera.position,
+    };
+    Sample {
+        terms: shade(&at, material, w.ambient, &w.lights, w.specular),
+        unlit: material.color,
+        normal,
+    }
+}
+
+/// Gouraud: each vertex lit with its normal (front) and the negated normal (back).
+fn light_vertices(w: &World) -> Vec<[Sample; 2]> {
+    (0..w.positions.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|i| {
+            let m = &w.materials[w.vertex_material[i] as usize];
+            let (p, n) = (w.positions[i], w.normals[i]);
+            [evaluate(w, m, p, n), evaluate(w, m, p, -n)]
+        })
+        .collect()
+}
+
+/// Flat: the source triangle lit once at its centroid with its face normal (−n if back-facing).
+fn flat_sample(w: &World, t: &ScreenTri) -> Sample {
+    let vi = w.triangles[t.source as usize];
+    let p = vi.map(|i| w.positions[i as usize]);
+    let centroid = (p[0] + p[1] + p[2]) / 3.0;
+    let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    let normal = if t.back_facing { -face } else { face };
+    let material = &w.materials[w.triangle_material[t.source as usize] as usize];
+    evaluate(w, material, centroid, normal)
+}
+
+/// Copies the tiles into one frame.
+fn resolve(
+    world: &World,
+    bins: &Bins,
+    vis: Vec<TileBuffers>,
+    tiles: Vec<ShadedTile>,
+    layers: &[Aov],
+) -> Frame {
+    let (width, height) = (world.viewport.width, world.viewport.height);
+    let len = width as usize * height as usize;
+    let mut frame = Frame {
+        width,
+        height,
+        color: vec![Vec3::ZERO; len],
+        depth: vec![1.0; len],
+        layers: layers.iter().map(|&a| (a, vec![Vec3::ZERO; len])).collect(),
+    };
+    for (i, (v, t)) in vis.into_iter().zip(tiles).enumerate() {
+        let [x0, y0, x1, y1] = bins.tile_rect(i, world.viewport);
+        let stride = x1 - x0;
+        for y in y0..y1 {
+            let src = (y - y0) * stride..(y - y0 + 1) * stride;
+            let dst = y * width as usize + x0..y * width as usize + x1;
+            frame.color[dst.clone()].copy_from_slice(&t.color[src.clone()]);
+            frame.depth[dst.clone()].copy_from_slice(&v.depth[src.clone()]);
+            for (layer, tl) in frame.layers.iter_mut().zip(&t.layers) {
+                layer.1[dst.clone()].copy_from_slice(&tl[src.clone()]);
+            }
+        }
+    }
+    frame
+}

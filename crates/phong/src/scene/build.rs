@@ -1,0 +1,178 @@
+//! From a checked [`Scene`] to a [`World`]: meshes loaded (each file once), primitives built,
+//! transforms applied, lights and materials resolved with their defaults.
+
+use super::SceneError;
+use super::format::*;
+use crate::mesh::{Mesh, load_mesh, shapes};
+use crate::pipeline::setup::Viewport;
+use crate::shading::{Attenuation, Light, LightKind, Material};
+use crate::world::{Camera, World};
+use glam::{EulerRot, Mat4, Quat, Vec3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+fn v3(t: Triple) -> Vec3 {
+    Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32)
+}
+
+/// Meshes already loaded, by the path they were loaded from: a file used twice is read once.
+pub type MeshCache = HashMap<PathBuf, Mesh>;
+
+impl Scene {
+    /// Builds the world; relative mesh paths are resolved against `base_dir` (the scene file's
+    /// folder). The scene is assumed valid (as [`Scene::load`] and friends return it).
+    pub fn to_world(&self, base_dir: &Path) -> Result<World, SceneError> {
+        self.to_world_cached(base_dir, &mut MeshCache::new())
+    }
+
+    /// [`Scene::to_world`] reusing (and filling) `cache`.
+    pub fn to_world_cached(
+        &self,
+        base_dir: &Path,
+        cache: &mut MeshCache,
+    ) -> Result<World, SceneError> {
+        let viewport = Viewport {
+            width: self.render.width,
+            height: self.render.height,
+        };
+        let mut world = World::new(viewport, self.camera.to_camera());
+        world.shading = self.render.shading;
+        world.specular = self.render.specular;
+        world.background = v3(self.render.background);
+        world.encoding = self.render.encoding;
+        world.ambient = v3(self.ambient.color) * self.ambient.intensity as f32;
+        world.lights = self.lights.iter().map(LightDef::to_light).collect();
+        for object in &self.objects {
+            let mesh = match (&object.mesh, object.primitive) {
+                (Some(file), _) => {
+                    let path = base_dir.join(file);
+                    if !cache.contains_key(&path) {
+                        let loaded = load_mesh(&path).map_err(|e| SceneError {
+                            file: e.path.clone(),
+                            line: e.line,
+                            column: None,
+                            message: e.message.clone(),
+                        })?;
+                        cache.insert(path.clone(), loaded.mesh);
+                    }
+                    &cache[&path]
+                }
+                (None, Some(shape)) => &primitive_mesh(shape, object.resolution),
+                (None, None) => unreachable!("validated: an object has a mesh or a primitive"),
+            };
+            world.add_mesh(
+                mesh,
+                object.world_from_object(),
+                object.material.to_material(),
+            );
+        }
+        Ok(world)
+    }
+}
+
+/// The built-in shape with its resolution (default 64 segments; plane: 1 division).
+pub fn primitive_mesh(shape: Primitive, resolution: Option<u32>) -> Mesh {
+    match shape {
+        Primitive::Sphere => shapes::sphere(resolution.unwrap_or(64)),
+        Primitive::Torus => shapes::torus(resolution.unwrap_or(64)),
+        Primitive::Plane => shapes::plane(resolution.unwrap_or(1)),
+        Primitive::Cube => shapes::cube(),
+    }
+}
+
+impl CameraSettings {
+    fn to_camera(&self) -> Camera {
+        Camera {
+            position: v3(self.position),
+            target: v3(self.target),
+            up: v3(self.up),
+            fov_y: self.fov_y as f32,
+            near: self.near as f32,
+            far: self.far as f32,
+        }
+    }
+}
+
+impl LightDef {
+    /// The light with its defaults applied.
+    pub fn to_light(&self) -> Light {
+        let position = v3(self.position.unwrap_or([2.0, 4.0, 3.0]));
+        let direction = v3(self.direction.unwrap_or([0.0, -1.0, 0.0])).normalize();
+        let attenuation = self.attenuation.as_ref().map_or(
+            Attenuation::Window { radius: 20.0 },
+            AttenuationDef::to_attenuation,
+        );
+        let (inner, outer) = self.cone_angles();
+        let kind = match self.kind {
+            LightType::Point => LightKind::Point {
+                position,
+                attenuation,
+            },
+            LightType::Directional => LightKind::Directional { direction },
+            LightType::Spot => LightKind::Spot {
+                position,
+                direction,
+                cos_inner: (inner as f32).to_radians().cos(),
+                cos_outer: (outer as f32).to_radians().cos(),
+                attenuation,
+            },
+        };
+        Light {
+            kind,
+            radiance: v3(self.color) * self.intensity as f32,
+        }
+    }
+}
+
+impl AttenuationDef {
+    fn to_attenuation(&self) -> Attenuation {
+        let (kc, kl, kq) = self.coefficients();
+        match self.model {
+            AttenuationModel::Window => Attenuation::Window {
+                radius: self.radius.unwrap_or(20.0) as f32,
+            },
+            AttenuationModel::InverseSquare => Attenuation::InverseSquare,
+            AttenuationModel::Quadratic => Attenuation::Quadratic {
+                constant: kc as f32,
+                linear: kl as f32,
+                quadratic: kq as f32,
+            },
+            AttenuationModel::None => Attenuation::None,
+        }
+    }
+}
+
+impl ObjectDef {
+    /// `translate · rotate_z · rotate_y · rotate_x · scale`.
+    pub fn world_from_object(&self) -> Mat4 {
+        let scale = match self.scale {
+            Scale::Uniform(s) => Vec3::splat(s as f32),
+            Scale::PerAxis(s) => v3(s),
+        };
+        let r = v3(self.rotate);
+        let rotation = Quat::from_euler(
+            EulerRot::ZYX,
+            r.z.to_radians(),
+            r.y.to_radians(),
+            r.x.to_radians(),
+        );
+        Mat4::from_scale_rotation_translation(scale, rotation, v3(self.translate))
+    }
+}
+
+impl MaterialDef {
+    /// The material with its defaults applied (`ambient_color` = `color`, `specular_color` =
+    /// white).
+    pub fn to_material(&self) -> Material {
+        let color = v3(self.color);
+        Material {
+            color,
+            ambient_color: self.ambient_color.map_or(color, v3),
+            specular_color: self.specular_color.map_or(Vec3::ONE, v3),
+            ka: self.ka as f32,
+            kd: self.kd as f32,
+            ks: self.ks as f32,
+            shininess: self.shininess as f32,
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! Scene files (SPEC §5): TOML or JSON with the same keys, strictly checked, and the conversion
+//! to a renderable [`World`].
+//!
+//! Every error names the file, the line and column (TOML), the key, and what was expected:
+//! `scene.toml:14:1: lights[1].attenuation.radius must be > 0, got -2`.
+
+mod build;
+mod default;
+mod format;
+mod framing;
+mod locate;
+mod validate;
+
+pub use build::{MeshCache, primitive_mesh};
+pub use format::*;
+pub use framing::mesh_scene;
+pub use validate::{Invalid, MAX_IMAGE_SIDE};
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A scene that could not be read, parsed, checked or built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneError {
+    /// The file the error is in (the scene, or a mesh it names).
+    pub file: PathBuf,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// 1-based column, where known.
+    pub column: Option<usize>,
+    /// What is wrong, naming the key.
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(col) = self.column {
+                write!(f, ":{col}")?;
+            }
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+impl SceneError {
+    fn in_file(file: &Path, message: impl Into<String>) -> Self {
+        SceneError {
+            file: file.to_path_buf(),
+            line: None,
+            column: None,
+            message: message.into(),
+        }
+    }
+}
+
+impl Scene {
+    /// Reads and checks a TOML (or, by extension, `.json`) scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| SceneError::in_file(path, format!("cannot read the scene: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let (line, column) = locate::line_col(&e.as_bytes()[..e.utf8_error().valid_up_to()]);
+            SceneError {
+                line: Some(line),
+                column: Some(column),
+                ..SceneError::in_file(path, "the scene is not valid UTF-8 text")
+            }
+        })?;
+        let is_json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if is_json {
+            Scene::from_json_str(&text, path)
+        } else {
+            Scene::from_toml_str(&text, path)
+        }
+    }
+
+    /// Parses and checks TOML text; `file` is used in messages.
+    pub fn from_toml_str(text: &str, file: &Path) -> Result<Scene, SceneError> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| locate::line_col(&text.as_bytes()[..s.start]))
+                .unzip();
+            SceneError {
+                line,
+                column,
+                ..SceneError::in_file(file, e.message().trim_end().to_string())
+            }
+        })?;
+        scene.validate().map_err(|bad| {
+            let (line, column) = locate::find_key(text, &bad.key).unzip();
+            SceneError {
+                line,
+                column,
+                ..SceneError::in_file(file, bad.to_string())
+            }
+        })?;
+        Ok(scene)
+    }
+
+    /// Parses and checks the JSON form; `file` is used in messages.
+    pub fn from_json_str(text: &str, file: &Path) -> Result<Scene, SceneError> {
+        let scene: Scene = serde_json::from_str(text).map_err(|e| SceneError {
+            line: Some(e.line()),
+            column: Some(e.column()),
+            ..SceneError::in_file(file, e.to_string())
+        })?;
+        scene
+            .validate()
+            .map_err(|bad| SceneError::in_file(file, bad.to_string()))?;
+        Ok(scene)
+    }
+
+    /// The scene as TOML text (the keys of SPEC §5).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a Scene always serialises to TOML")
+    }
+
+    /// The scene as JSON text (the same keys).
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a Scene always serialises to JSON")
+    }
+}

@@ -1,0 +1,335 @@
+//! Range and consistency checks of a parsed scene. Each failure names the key path
+//! (`lights[1].attenuation.radius`) and what was expected.
+
+use super::format::*;
+use std::fmt;
+
+/// The largest image side accepted.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// One rule a scene breaks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invalid {
+    /// The key path, e.g. `objects[0].material.ks`.
+    pub key: String,
+    /// What was expected and what was found, e.g. `must be in [0, 1], got 1.5`.
+    pub problem: String,
+}
+
+impl fmt::Display for Invalid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} {}", self.key, self.problem)
+    }
+}
+
+type Check = Result<(), Invalid>;
+
+fn fail(key: &str, problem: String) -> Check {
+    Err(Invalid {
+        key: key.to_string(),
+        problem,
+    })
+}
+
+fn finite(key: &str, v: f64) -> Check {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        fail(key, format!("must be a finite number, got {v}"))
+    }
+}
+
+fn within(key: &str, v: f64, lo: f64, hi: f64) -> Check {
+    finite(key, v)?;
+    if (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        fail(key, format!("must be in [{lo}, {hi}], got {v}"))
+    }
+}
+
+fn positive(key: &str, v: f64) -> Check {
+    finite(key, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be > 0, got {v}"))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Check {
+    finite(key, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        fail(key, format!("must be >= 0, got {v}"))
+    }
+}
+
+fn vector(key: &str, v: Triple) -> Check {
+    if v.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        fail(key, format!("must have finite components, got {v:?}"))
+    }
+}
+
+fn nonzero_vector(key: &str, v: Triple) -> Check {
+    vector(key, v)?;
+    if v.iter().any(|&c| c != 0.0) {
+        Ok(())
+    } else {
+        fail(key, "must not be the zero vector".to_string())
+    }
+}
+
+fn color(key: &str, v: Triple, max: f64) -> Check {
+    for c in v {
+        if !(c.is_finite() && (0.0..=max).contains(&c)) {
+            let range = if max.is_finite() {
+                format!("[0, {max}]")
+            } else {
+                ">= 0".to_string()
+            };
+            return fail(key, format!("must have components in {range}, got {v:?}"));
+        }
+    }
+    Ok(())
+}
+
+fn absent<T>(key: &str, v: &Option<T>, why: &str) -> Check {
+    match v {
+        Some(_) => fail(key, format!("does not apply {why}")),
+        None => Ok(()),
+    }
+}
+
+impl Scene {
+    /// Checks every value against its range and every key against its context.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        self.render.validate()?;
+        self.camera.validate()?;
+        color("ambient.color", self.ambient.color, f64::INFINITY)?;
+        non_negative("ambient.intensity", self.ambient.intensity)?;
+        for (i, light) in self.lights.iter().enumerate() {
+            light.validate(&format!("lights[{i}]"))?;
+        }
+        for (i, object) in self.objects.iter().enumerate() {
+            object.validate(&format!("objects[{i}]"))?;
+        }
+        Ok(())
+    }
+}
+
+impl RenderSettings {
+    fn validate(&self) -> Check {
+        for (key, v) in [("render.width", self.width), ("render.height", self.height)] {
+            if v == 0 || v > MAX_IMAGE_SIDE {
+                return fail(key, format!("must be in [1, {MAX_IMAGE_SIDE}], got {v}"));
+            }
+        }
+        color("render.background", self.background, 1.0)
+    }
+}
+
+impl CameraSettings {
+    fn validate(&self) -> Check {
+        vector("camera.position", self.position)?;
+        vector("camera.target", self.target)?;
+        nonzero_vector("camera.up", self.up)?;
+        finite("camera.fov_y", self.fov_y)?;
+        if !(self.fov_y > 0.0 && self.fov_y < 180.0) {
+            return fail(
+                "camera.fov_y",
+                format!("must be in (0, 180), got {}", self.fov_y),
+            );
+        }
+        positive("camera.near", self.near)?;
+        finite("camera.far", self.far)?;
+        if self.far <= self.near {
+            return fail(
+                "camera.far",
+                format!("must be > camera.near ({}), got {}", self.near, self.far),
+            );
+        }
+        let view = std::array::from_fn::<f64, 3, _>(|k| self.target[k] - self.position[k]);
+        if view == [0.0; 3] {
+            return fail(
+                "camera.target",
+                "must differ from camera.position".to_string(),
+            );
+        }
+        let cross = [
+            view[1] * self.up[2] - view[2] * self.up[1],
+            view[2] * self.up[0] - view[0] * self.up[2],
+            view[0] * self.up[1] - view[1] * self.up[0],
+        ];
+        if cross == [0.0; 3] {
+            return fail(
+                "camera.up",
+                "must not be parallel to the view direction".to_string(),
+            );
+        }
+        Ok(())
+    }
+}
+
+impl LightDef {
+    fn validate(&self, at: &str) -> Check {
+        let key = |k: &str| format!("{at}.{k}");
+        let kind = match self.kind {
+            LightType::Point => "point",
+            LightType::Directional => "directional",
+            LightType::Spot => "spot",
+        };
+        let why = format!("to a {kind} light");
+        color(&key("color"), self.color, f64::INFINITY)?;
+        non_negative(&key("intensity"), self.intensity)?;
+        if let Some(p) = self.position {
+            vector(&key("position"), p)?;
+        }
+        if let Some(d) = self.direction {
+            nonzero_vector(&key("direction"), d)?;
+        }
+        if self.kind == LightType::Directional {
+            absent(&key("position"), &self.position, &why)?;
+            absent(&key("attenuation"), &self.attenuation, &why)?;
+        }
+        if self.kind == LightType::Point {
+            absent(&key("direction"), &self.direction, &why)?;
+        }
+        if self.kind != LightType::Spot {
+            absent(&key("inner_angle"), &self.inner_angle, &why)?;
+            absent(&key("outer_angle"), &self.outer_angle, &why)?;
+        }
+        let (inner, outer) = self.cone_angles();
+        within(&key("inner_angle"), inner, 0.0, 180.0)?;
+        within(&key("outer_angle"), outer, 0.0, 180.0)?;
+        if self.kind == LightType::Spot && inner >= outer {
+            return fail(
+                &key("inner_angle"),
+                format!("must be < outer_angle ({outer}), got {inner}"),
+            );
+        }
+        match &self.attenuation {
+            Some(a) => a.validate(&key("attenuation")),
+            None => Ok(()),
+        }
+    }
+
+    /// Spot half-angles in degrees, defaults applied.
+    pub fn cone_angles(&self) -> (f64, f64) {
+        (
+            self.inner_angle.unwrap_or(20.0),
+            self.outer_angle.unwrap_or(30.0),
+        )
+    }
+}
+
+impl AttenuationDef {
+    fn validate(&self, at: &str) -> Check {
+        let key = |k: &str| format!("{at}.{k}");
+        let model = match self.model {
+            AttenuationModel::Window => "window",
+            AttenuationModel::InverseSquare => "inverse_square",
+            AttenuationModel::Quadratic => "quadratic",
+            AttenuationModel::None => "none",
+        };
+        let why = format!("to the '{model}' model");
+        if self.model != AttenuationModel::Window {
+            absent(&key("radius"), &self.radius, &why)?;
+        }
+        if self.model != AttenuationModel::Quadratic {
+            absent(&key("constant"), &self.constant, &why)?;
+            absent(&key("linear"), &self.linear, &why)?;
+            absent(&key("quadratic"), &self.quadratic, &why)?;
+        }
+        if let Some(r) = self.radius {
+            positive(&key("radius"), r)?;
+        }
+        let (kc, kl, kq) = self.coefficients();
+        non_negative(&key("constant"), kc)?;
+        non_negative(&key("linear"), kl)?;
+        non_negative(&key("quadratic"), kq)?;
+        if self.model == AttenuationModel::Quadratic && kc + kl + kq == 0.0 {
+            return fail(at, "needs constant, linear or quadratic > 0".to_string());
+        }
+        Ok(())
+    }
+
+    /// `(kc, kl, kq)` with OpenGL's defaults (1, 0, 0).
+    pub fn coefficients(&self) -> (f64, f64, f64) {
+        (
+            self.constant.unwrap_or(1.0),
+            self.linear.unwrap_or(0.0),
+            self.quadratic.unwrap_or(0.0),
+        )
+    }
+}
+
+impl ObjectDef {
+    fn validate(&self, at: &str) -> Check {
+        let key = |k: &str| format!("{at}.{k}");
+        match (&self.mesh, &self.primitive) {
+            (Some(_), Some(_)) => {
+                return fail(at, "sets both mesh and primitive: choose one".into());
+            }
+            (None, None) => return fail(at, "needs a mesh or a primitive".into()),
+            (Some(m), None) if m.is_empty() => {
+                return fail(&key("mesh"), "must not be empty".into());
+            }
+            _ => {}
+        }
+        if let Some(r) = self.resolution {
+            if self.primitive.is_none() || self.primitive == Some(Primitive::Cube) {
+                return fail(
+                    &key("resolution"),
+                    "applies to sphere, torus and plane only".into(),
+                );
+            }
+            let lo = if self.primitive == Some(Primitive::Plane) {
+                1
+            } else {
+                3
+            };
+            if !(lo..=4096).contains(&r) {
+                return fail(
+                    &key("resolution"),
+                    format!("must be in [{lo}, 4096], got {r}"),
+                );
+            }
+        }
+        vector(&key("translate"), self.translate)?;
+        vector(&key("rotate"), self.rotate)?;
+        let scale = match self.scale {
+            Scale::Uniform(s) => [s; 3],
+            Scale::PerAxis(s) => s,
+        };
+        vector(&key("scale"), scale)?;
+        if scale.contains(&0.0) {
+            return fail(
+                &key("scale"),
+                format!("must not be 0 on any axis, got {scale:?}"),
+            );
+        }
+        self.material.validate(&key("material"))
+    }
+}
+
+impl MaterialDef {
+    fn validate(&self, at: &str) -> Check {
+        let key = |k: &str| format!("{at}.{k}");
+        color(&key("color"), self.color, 1.0)?;
+        within(&key("ka"), self.ka, 0.0, 1.0)?;
+        within(&key("kd"), self.kd, 0.0, 1.0)?;
+        within(&key("ks"), self.ks, 0.0, 1.0)?;
+        non_negative(&key("shininess"), self.shininess)?;
+        if let Some(c) = self.ambient_color {
+            color(&key("ambient_color"), c, 1.0)?;
+        }
+        if let Some(c) = self.specular_color {
+            color(&key("specular_color"), c, 1.0)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,391 @@
+//! THE reflection model of SPEC §1, in one place.
+//!
+//! The WebGL viewer ports this file term for term (`viewer/phong.frag`); the two change in the
+//! same commit.
+//!
+//! For each colour channel, with every vector unit length and pointing away from the surface:
+//!
+//! ```text
+//! I = Ia·ka·Ca + Σ_i Ip_i·f_att_i·( kd·Cd·max(L_i·n, 0) + ks·Cs·spec_i )
+//! spec_i = max(V·R_i, 0)^shininess  if L_i·n > 0, else 0      R_i = 2(L_i·n)n − L_i
+//! ```
+//!
+//! Blinn-Phong replaces `max(V·R, 0)` by `max(n·H, 0)` with `H = normalize(L + V)`. The ambient
+//! term is never attenuated. `0^0` is 1, so shininess 0 never produces NaN.
+
+use glam::Vec3;
+
+/// A surface's reflection coefficients and colours (linear RGB, each channel in [0, 1]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// `Cd`: the diffuse colour (also what the `unlit` image shows).
+    pub color: Vec3,
+    /// `Ca`: the ambient colour (the scene format defaults it to `color`).
+    pub ambient_color: Vec3,
+    /// `Cs`: the specular colour (the scene format defaults it to white).
+    pub specular_color: Vec3,
+    /// Ambient coefficient in [0, 1].
+    pub ka: f32,
+    /// Diffuse coefficient in [0, 1].
+    pub kd: f32,
+    /// Specular coefficient in [0, 1].
+    pub ks: f32,
+    /// Specular exponent ≥ 0.
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    /// The scene format's default material (SPEC §5).
+    fn default() -> Self {
+        let color = Vec3::new(0.8, 0.4, 0.0);
+        Material {
+            color,
+            ambient_color: color,
+            specular_color: Vec3::ONE,
+            ka: 1.0,
+            kd: 1.0,
+            ks: 0.5,
+            shininess: 32.0,
+        }
+    }
+}
+
+/// How a light's energy falls off with the distance `d` to the shaded point (SPEC §1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Attenuation {
+    /// `max(1 − (d/r)², 0)`: the lecture's sphere of influence of radius `r > 0`.
+    Window {
+        /// The radius of the sphere of influence.
+        radius: f32,
+    },
+    /// `1 / d²`, the physical law.
+    InverseSquare,
+    /// OpenGL's `1 / (kc + kl·d + kq·d²)`.
+    Quadratic {
+        /// `kc`.
+        constant: f32,
+        /// `kl`.
+        linear: f32,
+        /// `kq`.
+        quadratic: f32,
+    },
+    /// No fall-off.
+    None,
+}
+
+impl Attenuation {
+    /// `f_att(d)`.
+    pub fn factor(self, d: f32) -> f32 {
+        match self {
+            Attenuation::Window { radius } => {
+                let x = d / radius;
+                (1.0 - x * x).max(0.0)
+            }
+            Attenuation::InverseSquare => 1.0 / (d * d),
+            Attenuation::Quadratic {
+                constant,
+                linear,
+                quadratic,
+            } => 1.0 / (constant + linear * d + quadratic * d * d),
+            Attenuation::None => 1.0,
+        }
+    }
+}
+
+/// The geometry of a light source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Emits in every direction from `position`.
+    Point {
+        /// World-space position.
+        position: Vec3,
+        /// Fall-off with distance.
+        attenuation: Attenuation,
+    },
+    /// Parallel rays travelling along `direction` (unit length); never attenuated.
+    Directional {
+        /// The way the light travels (unit length).
+        direction: Vec3,
+    },
+    /// A point light restricted to a cone around `direction`.
+    Spot {
+        /// World-space position.
+        position: Vec3,
+        /// The cone's axis, the way the light travels (unit length).
+        direction: Vec3,
+        /// `cos(inner half-angle)`: full intensity inside.
+        cos_inner: f32,
+        /// `cos(outer half-angle)`: nothing outside.
+        cos_outer: f32,
+        /// Fall-off with distance.
+        attenuation: Attenuation,
+    },
+}
+
+/// A light source: its geometry and `Ip`, its colour × intensity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Position, direction, cone and attenuation.
+    pub kind: LightKind,
+    /// `Ip`: colour × intensity (linear RGB).
+    pub radiance: Vec3,
+}
+
+/// Which specular lobe to evaluate.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpecularModel {
+    /// The lecture's `max(V·R, 0)^n` (the default).
+    #[default]
+    Phong,
+    /// `max(n·H, 0)^n` with the half vector `H`.
+    Blinn,
+}
+
+/// The three terms of the model at one point, each an RGB colour before clamping.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Terms {
+    /// `Ia·ka·Ca`.
+    pub ambient: Vec3,
+    /// `Σ Ip·f_att·kd·Cd·max(L·n, 0)`.
+    pub diffuse: Vec3,
+    /// `Σ Ip·f_att·ks·Cs·spec`.
+    pub specular: Vec3,
+}
+
+impl Terms {
+    /// The final colour `I`: the sum of the three terms.
+    pub fn total(&self) -> Vec3 {
+        self.ambient + self.diffuse + self.specular
+    }
+
+    /// `a·(1 − t) + b·t` term by term (for interpolating Gouraud colours).
+    pub fn weighted(t: [&Terms; 3], w: [f32; 3]) -> Terms {
+        Terms {
+            ambient: t[0].ambient * w[0] + t[1].ambient * w[1] + t[2].ambient * w[2],
+            diffuse: t[0].diffuse * w[0] + t[1].diffuse * w[1] + t[2].diffuse * w[2],
+            specular: t[0].specular * w[0] + t[1].specular * w[1] + t[2].specular * w[2],
+        }
+    }
+}
+
+/// A point to shade: its world position, unit normal, and the eye's position.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadePoint {
+    /// World-space position of the surface point.
+    pub p_world: Vec3,
+    /// Unit shading normal (already flipped for a back face).
+    pub normal: Vec3,
+    /// World-space eye position (a local viewer).
+    pub eye: Vec3,
+}
+
+/// `R = 2(L·n)n − L`: the light direction mirrored about the normal.
+pub fn reflect_about(to_light: Vec3, normal: Vec3) -> Vec3 {
+    2.0 * to_light.dot(normal) * normal - to_light
+}
+
+/// A spot light's cone factor: 1 inside the inner cone, 0 outside the outer one,
+/// `smoothstep(cos_outer, cos_inner, cos_t)` between.
+pub fn spot_factor(cos_t: f32, cos_inner: f32, cos_outer: f32) -> f32 {
+    if cos_t >= cos_inner {
+        return 1.0;
+    }
+    if cos_t <= cos_outer {
+        return 0.0;
+    }
+    let t = ((cos_t - cos_outer) / (cos_inner - cos_outer)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// `x^n` with `0^0 = 1` and no NaN for `x = 0`.
+fn pow_spec(x: f32, n: f32) -> f32 {
+    if n == 0.0 { 1.0 } else { x.powf(n) }
+}
+
+/// The unit vector to the light and the light's `f_att` × cone factor at `p`.
+fn incident(kind: &LightKind, p: Vec3) -> (Vec3, f32) {
+    match *kind {
+        LightKind::Directional { direction } => (-direction, 1.0),
+        LightKind::Point {
+            position,
+            attenuation,
+        } => {
+            let offset = position - p;
+            let d = offset.length();
+            (offset / d, attenuation.factor(d))
+        }
+        LightKind::Spot {
+            position,
+            direction,
+            cos_inner,
+            cos_outer,
+            attenuation,
+        } => {
+            let offset = position - p;
+            let d = offset.length();
+            let to_light = offset / d;
+            let cone = spot_factor((-to_light).dot(direction), cos_inner, cos_outer);
+            (to_light, attenuation.factor(d) * cone)
+        }
+    }
+}
+
+/// Evaluates the reflection model at one point: ambient once, then diffuse and specular summed
+/// over `lights`. `ambient` is `Ia` (colour × intensity).
+pub fn shade(
+    at: &ShadePoint,
+    material: &Material,
+    ambient: Vec3,
+    lights: &[Light],
+    specular: SpecularModel,
+) -> Terms {
+    let n = at.normal;
+    let to_eye = (at.eye - at.p_world).normalize_or_zero();
+    let mut terms = Terms {
+        ambient: ambient * material.ka * material.ambient_color,
+        ..Terms::default()
+    };
+    for light in lights {
+        let (to_light, f_att) = incident(&light.kind, at.p_world);
+        if !(f_att > 0.0) {
+            continue;
+        }
+        let n_dot_l = n.dot(to_light);
+        if n_dot_l <= 0.0 {
+            continue;
+        }
+        let lobe = match specular {
+            SpecularModel::Phong => reflect_about(to_light, n).dot(to_eye),
+            SpecularModel::Blinn => n.dot((to_light + to_eye).normalize_or_zero()),
+        };
+        let spec = pow_spec(lobe.max(0.0), material.shininess);
+        let energy = light.radiance * f_att;
+        terms.diffuse += energy * (material.kd * n_dot_l) * material.color;
+        terms.specular += energy * (material.ks * spec) * material.specular_color;
+    }
+    terms
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn white_point(position: Vec3, attenuation: Attenuation) -> Light {
+        Light {
+            kind: LightKind::Point {
+                position,
+                attenuation,
+            },
+            radiance: Vec3::ONE,
+        }
+    }
+
+    #[test]
+    fn reflect_matches_lecture_formula_and_glam() {
+        let l = Vec3::new(0.3, 0.8, -0.2).normalize();
+        let n = Vec3::new(-0.1, 1.0, 0.4).normalize();
+        let r = reflect_about(l, n);
+        let lecture = 2.0 * l.dot(n) * n - l;
+        assert!((r - lecture).length() < 1e-6);
+        // glam reflects an incident vector, so Phong's R is (−L).reflect(n).
+        assert!((r - (-l).reflect(n)).length() < 1e-6);
+    }
+
+    #[test]
+    fn window_attenuation_is_one_at_light_and_zero_at_radius() {
+        let w = Attenuation::Window { radius: 4.0 };
+        assert_eq!(w.factor(0.0), 1.0);
+        assert!((w.factor(2.0) - 0.75).abs() < 1e-7);
+        assert_eq!(w.factor(4.0), 0.0);
+        assert_eq!(w.factor(9.0), 0.0);
+    }
+
+    #[test]
+    fn quadratic_attenuation_is_opengl_formula() {
+        let q = Attenuation::Quadratic {
+            constant: 1.0,
+            linear: 0.5,
+            quadratic: 0.25,
+        };
+        assert!((q.factor(2.0) - 1.0 / 3.0).abs() < 1e-7);
+        assert!((Attenuation::InverseSquare.factor(2.0) - 0.25).abs() < 1e-7);
+    }
+
+    #[test]
+    fn specular_is_zero_when_light_is_behind_surface() {
+        let m = Material::default();
+        let at = ShadePoint {
+            p_world: Vec3::ZERO,
+            normal: Vec3::Y,
+            eye: Vec3::new(0.0, -1.0, 1.0),
+        };
+        // The eye sees the mirror direction of a light below the surface; still no highlight.
+        let light = white_point(Vec3::new(0.0, -1.0, -1.0), Attenuation::None);
+        let t = shade(&at, &m, Vec3::ZERO, &[light], SpecularModel::Phong);
+        assert_eq!(t.specular, Vec3::ZERO);
+        assert_eq!(t.diffuse, Vec3::ZERO);
+    }
+
+    #[test]
+    fn specular_peaks_in_mirror_direction() {
+        let m = Material {
+            ks: 1.0,
+            shininess: 50.0,
+            ..Material::default()
+        };
+        let at = ShadePoint {
+            p_world: Vec3::ZERO,
+            normal: Vec3::Y,
+            eye: Vec3::new(-1.0, 1.0, 0.0),
+        };
+        let light = white_point(Vec3::new(1.0, 1.0, 0.0), Attenuation::None);
+        let t = shade(&at, &m, Vec3::ZERO, &[light], SpecularModel::Phong);
+        assert!((t.specular - Vec3::ONE).length() < 1e-5);
+    }
+
+    #[test]
+    fn shininess_zero_gives_one_without_nan() {
+        let m = Material {
+            ks: 1.0,
+            shininess: 0.0,
+            ..Material::default()
+        };
+        // L = (1,1,0)/√2 gives R = (−1,1,0)/√2; an eye along (1,1,0) makes V·R exactly 0.
+        let at = ShadePoint {
+            p_world: Vec3::ZERO,
+            normal: Vec3::Y,
+            eye: Vec3::new(1.0, 1.0, 0.0),
+        };
+        let light = white_point(Vec3::new(1.0, 1.0, 0.0), Attenuation::None);
+        let t = shade(&at, &m, Vec3::ZERO, &[light], SpecularModel::Phong);
+        assert!(t.specular.is_finite());
+        assert!((t.specular - Vec3::ONE).length() < 1e-6);
+    }
+
+    #[test]
+    fn spot_cone_is_smooth_between_angles() {
+        let (ci, co) = (20f32.to_radians().cos(), 30f32.to_radians().cos());
+        assert_eq!(spot_factor(1.0, ci, co), 1.0);
+        assert_eq!(spot_factor(35f32.to_radians().cos(), ci, co), 0.0);
+        let mid = spot_factor((ci + co) / 2.0, ci, co);
+        assert!((mid - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ambient_is_not_attenuated() {
+        let m = Material::default();
+        let at = ShadePoint {
+            p_world: Vec3::ZERO,
+            normal: Vec3::Y,
+            eye: Vec3::Y,
+        };
+        let far = white_point(
+            Vec3::new(0.0, 100.0, 0.0),
+            Attenuation::Window { radius: 1.0 },
+        );
+        let t = shade(&at, &m, Vec3::splat(0.2), &[far], SpecularModel::Phong);
+        assert_eq!(t.diffuse, Vec3::ZERO);
+        assert!((t.ambient - 0.2 * m.color).length() < 1e-7);
+    }
+}

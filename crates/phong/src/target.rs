@@ -1,0 +1,213 @@
+//! Render targets: the final image and the per-term images (SPEC §4), their output encodings
+//! and PNG bytes.
+
+use glam::Vec3;
+use std::fmt;
+use std::str::FromStr;
+
+/// One image the renderer can produce.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Aov {
+    /// The lit image: ambient + diffuse + specular.
+    Final,
+    /// `Ia·ka·Ca` alone.
+    Ambient,
+    /// The diffuse sum alone.
+    Diffuse,
+    /// The specular sum alone.
+    Specular,
+    /// `Cd` only ("pixel colours only").
+    Unlit,
+    /// The shading normal as `0.5·n + 0.5`.
+    Normal,
+    /// The depth buffer as 16-bit grey, far = white.
+    Depth,
+}
+
+impl Aov {
+    /// Every per-term image, in the order `--aov all` writes them.
+    pub const TERMS: [Aov; 6] = [
+        Aov::Ambient,
+        Aov::Diffuse,
+        Aov::Specular,
+        Aov::Unlit,
+        Aov::Normal,
+        Aov::Depth,
+    ];
+
+    /// The name used on the command line and in file names (`out.diffuse.png`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Final => "final",
+            Aov::Ambient => "ambient",
+            Aov::Diffuse => "diffuse",
+            Aov::Specular => "specular",
+            Aov::Unlit => "unlit",
+            Aov::Normal => "normal",
+            Aov::Depth => "depth",
+        }
+    }
+}
+
+impl fmt::Display for Aov {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Aov {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        [Aov::Final]
+            .into_iter()
+            .chain(Aov::TERMS)
+            .find(|a| a.name() == s)
+            .ok_or_else(|| {
+                format!("unknown image '{s}': expected ambient, diffuse, specular, unlit, normal, depth or all")
+            })
+    }
+}
+
+/// How linear values become 8-bit codes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encoding {
+    /// `round(255·clamp(I))`: the value as computed (the default).
+    #[default]
+    Linear,
+    /// The sRGB transfer function first.
+    Srgb,
+}
+
+/// The sRGB opto-electronic transfer function (IEC 61966-2-1) of a value in [0, 1].
+pub fn srgb_encode(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// `round(255·v)` of a value clamped to [0, 1] after the encoding's transfer function.
+pub fn quantize(v: f32, encoding: Encoding) -> u8 {
+    let c = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    let e = match encoding {
+        Encoding::Linear => c,
+        Encoding::Srgb => srgb_encode(c),
+    };
+    (e * 255.0).round() as u8
+}
+
+/// A rendered frame: linear colour buffers (unclamped) and the depth buffer, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The final colour; the background where nothing was drawn.
+    pub color: Vec<Vec3>,
+    /// Window-space depth, 1.0 (far) where nothing was drawn.
+    pub depth: Vec<f32>,
+    /// Requested per-term colour images (`Ambient`, `Diffuse`, `Specular`, `Unlit`, `Normal`).
+    pub layers: Vec<(Aov, Vec<Vec3>)>,
+}
+
+/// Why an image could not be produced from a frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ImageError {
+    /// The frame does not hold this image (it was not requested when rendering).
+    Missing(Aov),
+    /// The PNG encoder refused the image.
+    Png(String),
+}
+
+impl fmt::Display for ImageError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ImageError::Missing(aov) => write!(f, "the '{aov}' image was not rendered"),
+            ImageError::Png(msg) => write!(f, "PNG encoding failed: {msg}"),
+        }
+    }
+}
+
+impl std::error::Error for ImageError {}
+
+impl Frame {
+    /// The colour buffer of `aov` (`Final` or a requested colour term).
+    pub fn layer(&self, aov: Aov) -> Option<&[Vec3]> {
+        if aov == Aov::Final {
+            return Some(&self.color);
+        }
+        self.layers
+            .iter()
+            .find(|(a, _)| *a == aov)
+            .map(|(_, buf)| buf.as_slice())
+    }
+
+    /// 8-bit RGB bytes of a colour image, row-major from the top.
+    pub fn rgb8(&self, aov: Aov, encoding: Encoding) -> Result<Vec<u8>, ImageError> {
+        let buf = self.layer(aov).ok_or(ImageError::Missing(aov))?;
+        Ok(buf
+            .iter()
+            .flat_map(|c| c.to_array().map(|v| quantize(v, encoding)))
+            .collect())
+    }
+
+    /// 16-bit depth codes `round(65535·z)`, far = 65535.
+    pub fn depth16(&self) -> Vec<u16> {
+        self.depth
+            .iter()
+            .map(|z| (z.clamp(0.0, 1.0) * 65535.0).round() as u16)
+            .collect()
+    }
+
+    /// PNG file bytes of one image: 8-bit RGB for colour images, 16-bit grey for `Depth`.
+    pub fn png(&self, aov: Aov, encoding: Encoding) -> Result<Vec<u8>, ImageError> {
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, self.width, self.height);
+        let data = if aov == Aov::Depth {
+            enc.set_color(png::ColorType::Grayscale);
+            enc.set_depth(png::BitDepth::Sixteen);
+            self.depth16()
+                .iter()
+                .flat_map(|d| d.to_be_bytes())
+                .collect()
+        } else {
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            self.rgb8(aov, encoding)?
+        };
+        if encoding == Encoding::Srgb && aov != Aov::Depth {
+            enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        }
+        let png_err = |e: png::EncodingError| ImageError::Png(e.to_string());
+        let mut writer = enc.write_header().map_err(png_err)?;
+        writer.write_image_data(&data).map_err(png_err)?;
+        writer.finish().map_err(png_err)?;
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantize_rounds_and_clamps() {
+        assert_eq!(quantize(0.5, Encoding::Linear), 128);
+        assert_eq!(quantize(0.498, Encoding::Linear), 127);
+        assert_eq!(quantize(-1.0, Encoding::Linear), 0);
+        assert_eq!(quantize(7.0, Encoding::Linear), 255);
+        assert_eq!(quantize(f32::NAN, Encoding::Linear), 0);
+    }
+
+    #[test]
+    fn srgb_matches_reference_points() {
+        assert_eq!(quantize(0.5, Encoding::Srgb), 188);
+        assert_eq!(quantize(0.0, Encoding::Srgb), 0);
+        assert_eq!(quantize(1.0, Encoding::Srgb), 255);
+        assert_eq!(quantize(0.216, Encoding::Srgb), 128);
+        assert_eq!(quantize(0.214, Encoding::Srgb), 127);
+    }
+}
