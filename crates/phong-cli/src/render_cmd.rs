@@ -134,7 +134,7 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) -> Result<(), String> {
     }
     scene.validate().map_err(|bad| {
         let flag = bad.key.strip_prefix("render.").unwrap_or(&bad.key);
-        format!("--{flag}: {}", bad.problem)
+        format!("--{flag} {}", bad.problem)
     })
 }
 

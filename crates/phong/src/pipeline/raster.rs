@@ -37,17 +37,28 @@ impl TileBuffers {
 
 /// Rasterises the triangles `list` (indices into `tris`) into the tile `rect = [x0, y0, x1, y1)`.
 pub fn raster_tile(rect: [usize; 4], tris: &[ScreenTri], list: &[u32], buf: &mut TileBuffers) {
+    let stride = rect[2] - rect[0];
     for &index in list {
-        raster_triangle(rect, &tris[index as usize], index, buf);
+        let t = &tris[index as usize];
+        for_each_fragment(t, rect, |x, y, z| {
+            let i = (y as usize - rect[1]) * stride + (x as usize - rect[0]);
+            if z < buf.depth[i] {
+                buf.depth[i] = z;
+                buf.ids[i] = index;
+                buf.fragments += 1;
+            }
+        });
     }
 }
 
-/// Rasterises one triangle into the tile's buffers.
+/// Calls `emit(x, y, z)` for every pixel of `rect = [x0, y0, x1, y1)` whose centre the
+/// triangle covers, with the window depth `z` there, row by row.
 ///
 /// Invariant of the inner loop: `e[k]` is the edge function of edge k at the current pixel
 /// centre, plus `bias[k]` (−1 on edges that do not own their pixels), so "covered" is
 /// `e[k] ≥ 0` for all k.
-fn raster_triangle(rect: [usize; 4], t: &ScreenTri, index: u32, buf: &mut TileBuffers) {
+#[inline]
+pub fn for_each_fragment(t: &ScreenTri, rect: [usize; 4], mut emit: impl FnMut(i32, i32, f32)) {
     let [x0, y0, x1, y1] = [
         t.bbox[0].max(rect[0] as i32),
         t.bbox[1].max(rect[1] as i32),
@@ -70,22 +81,14 @@ fn raster_triangle(rect: [usize; 4], t: &ScreenTri, index: u32, buf: &mut TileBu
         ((t.z[1] - t.z[0]) as f64 * inv_area) as f32,
         ((t.z[2] - t.z[0]) as f64 * inv_area) as f32,
     ];
-    let stride = rect[2] - rect[0];
     for y in y0..=y1 {
         let mut e = row;
-        let line = (y as usize - rect[1]) * stride;
         for x in x0..=x1 {
             if e[0] >= 0 && e[1] >= 0 && e[2] >= 0 {
                 // Unbiased E_20 and E_01 weight vertices 1 and 2.
                 let e1 = (e[1] - bias[1]) as f32;
                 let e2 = (e[2] - bias[2]) as f32;
-                let z = t.z[0] + e1 * dz[0] + e2 * dz[1];
-                let i = line + (x as usize - rect[0]);
-                if z < buf.depth[i] {
-                    buf.depth[i] = z;
-                    buf.ids[i] = index;
-                    buf.fragments += 1;
-                }
+                emit(x, y, t.z[0] + e1 * dz[0] + e2 * dz[1]);
             }
             for k in 0..3 {
                 e[k] += step_x[k];

@@ -213,7 +213,7 @@ fn incident(kind: &LightKind, p: Vec3) -> (Vec3, f32) {
         } => {
             let offset = position - p;
             let d = offset.length();
-            (offset / d, attenuation.factor(d))
+            (offset.normalize_or_zero(), attenuation.factor(d))
         }
         LightKind::Spot {
             position,
@@ -224,7 +224,7 @@ fn incident(kind: &LightKind, p: Vec3) -> (Vec3, f32) {
         } => {
             let offset = position - p;
             let d = offset.length();
-            let to_light = offset / d;
+            let to_light = offset.normalize_or_zero();
             let cone = spot_factor((-to_light).dot(direction), cos_inner, cos_outer);
             (to_light, attenuation.factor(d) * cone)
         }
@@ -248,7 +248,8 @@ pub fn shade(
     };
     for light in lights {
         let (to_light, f_att) = incident(&light.kind, at.p_world);
-        if !(f_att > 0.0) {
+        // A light exactly at the point has no direction (and 1/d² is infinite): it adds nothing.
+        if f_att.is_nan() || f_att <= 0.0 || f_att.is_infinite() || to_light == Vec3::ZERO {
             continue;
         }
         let n_dot_l = n.dot(to_light);

@@ -1,0 +1,248 @@
+//! The built `phong` binary end to end: default render, scene round trip, per-term images,
+//! `--mesh`, `--stats`, `--help`, and errors with a non-zero exit and no output file.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn phong(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_phong"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run phong")
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+fn assets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/meshes")
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let info = decoder.read_info().unwrap();
+    (info.info().width, info.info().height)
+}
+
+#[test]
+fn render_without_arguments_writes_default_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = phong(dir.path(), &["render"]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(text(&out).contains("wrote phong.png"), "{}", text(&out));
+    assert_eq!(png_size(&dir.path().join("phong.png")), (960, 540));
+}
+
+#[test]
+fn printed_default_scene_renders_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = phong(dir.path(), &["scene", "--default"]);
+    assert!(toml.status.success());
+    std::fs::write(dir.path().join("default.toml"), &toml.stdout).unwrap();
+    let a = phong(dir.path(), &["render", "-o", "a.png"]);
+    let b = phong(dir.path(), &["render", "default.toml", "-o", "b.png"]);
+    assert!(
+        a.status.success() && b.status.success(),
+        "{}{}",
+        text(&a),
+        text(&b)
+    );
+    let (a, b) = (
+        std::fs::read(dir.path().join("a.png")).unwrap(),
+        std::fs::read(dir.path().join("b.png")).unwrap(),
+    );
+    assert!(a == b, "the printed default scene renders differently");
+}
+
+#[test]
+fn aov_all_writes_every_term_beside_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = phong(
+        dir.path(),
+        &[
+            "render", "-o", "out.png", "--width", "64", "--height", "40", "--aov", "all",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    for term in ["ambient", "diffuse", "specular", "unlit", "normal", "depth"] {
+        let path = dir.path().join(format!("out.{term}.png"));
+        assert_eq!(png_size(&path), (64, 40), "{term}");
+    }
+    let depth = png::Decoder::new(std::fs::File::open(dir.path().join("out.depth.png")).unwrap());
+    let info = depth.read_info().unwrap();
+    assert_eq!(info.info().bit_depth, png::BitDepth::Sixteen);
+    assert_eq!(info.info().color_type, png::ColorType::Grayscale);
+}
+
+#[test]
+fn same_bytes_for_one_and_two_threads_from_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    for (threads, name) in [("1", "t1.png"), ("2", "t2.png")] {
+        let out = phong(
+            dir.path(),
+            &[
+                "render",
+                "--threads",
+                threads,
+                "-o",
+                name,
+                "--shading",
+                "gouraud",
+            ],
+        );
+        assert!(out.status.success(), "{}", text(&out));
+    }
+    assert!(
+        std::fs::read(dir.path().join("t1.png")).unwrap()
+            == std::fs::read(dir.path().join("t2.png")).unwrap()
+    );
+}
+
+#[test]
+fn mesh_flag_frames_a_mesh_and_stats_are_printed() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = assets().join("bunny_lowres.obj");
+    let out = phong(
+        dir.path(),
+        &[
+            "render",
+            "--mesh",
+            mesh.to_str().unwrap(),
+            "-o",
+            "bunny.png",
+            "--width",
+            "160",
+            "--height",
+            "120",
+            "--stats",
+        ],
+    );
+    let log = text(&out);
+    assert!(out.status.success(), "{log}");
+    for key in [
+        "triangles in:          3674",
+        "triangles after clip:",
+        "fragments shaded:",
+        "time (ms): vertex",
+    ] {
+        assert!(log.contains(key), "missing '{key}' in:\n{log}");
+    }
+    // The automatic camera frames the mesh: a good part of the image is covered but not all.
+    let decoder = png::Decoder::new(std::fs::File::open(dir.path().join("bunny.png")).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    reader.next_frame(&mut buf).unwrap();
+    let lit = buf.chunks(3).filter(|p| p.iter().any(|&c| c > 0)).count();
+    let share = lit as f64 / (160.0 * 120.0);
+    assert!((0.05..0.8).contains(&share), "covered share {share}");
+}
+
+#[test]
+fn help_documents_every_flag_and_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = phong(dir.path(), &["render", "--help"]);
+    let help = text(&out);
+    for flag in [
+        "--mesh",
+        "--output",
+        "--width",
+        "--height",
+        "--shading",
+        "--specular",
+        "--aov",
+        "--threads",
+        "--stats",
+        "phong.png",
+    ] {
+        assert!(help.contains(flag), "--help lacks {flag}:\n{help}");
+    }
+}
+
+/// Runs a failing command and checks the message and that no image was written.
+fn assert_fails(args: &[&str], scene: Option<&str>, expect: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    if let Some(toml) = scene {
+        std::fs::write(dir.path().join("scene.toml"), toml).unwrap();
+    }
+    let out = phong(dir.path(), args);
+    let log = text(&out);
+    assert!(!out.status.success(), "{args:?} should fail:\n{log}");
+    assert!(
+        log.contains(expect),
+        "{args:?}: expected '{expect}' in:\n{log}"
+    );
+    assert!(!log.contains("panicked"), "{log}");
+    let pngs = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
+        .count();
+    assert_eq!(pngs, 0, "{args:?} left an image behind");
+}
+
+#[test]
+fn bad_input_fails_with_a_clear_message() {
+    assert_fails(
+        &["render", "--width", "0"],
+        None,
+        "--width must be in [1, 16384], got 0",
+    );
+    assert_fails(
+        &["render", "--height", "20000"],
+        None,
+        "--height must be in [1, 16384], got 20000",
+    );
+    assert_fails(
+        &["render", "missing.toml"],
+        None,
+        "missing.toml: cannot read the scene",
+    );
+    assert_fails(
+        &["render", "--aov", "glossy"],
+        None,
+        "unknown image 'glossy'",
+    );
+    assert_fails(
+        &["render", "--threads", "0"],
+        None,
+        "--threads: must be at least 1",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[camera]\nfov_y = 45.0\nfovy = 30.0\n"),
+        "scene.toml:3:1: unknown field `fovy`",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some(
+            "[[lights]]\ntype = \"point\"\n\n[[lights]]\nattenuation = { model = \"window\", radius = -2.0 }\n",
+        ),
+        "scene.toml:5:35: lights[1].attenuation.radius must be > 0, got -2",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[[objects]]\nprimitive = \"sphere\"\n[objects.material]\nks = 1.5\n"),
+        "scene.toml:4:1: objects[0].material.ks must be in [0, 1], got 1.5",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[camera]\nnear = 5.0\nfar = 1.0\n"),
+        "scene.toml:3:1: camera.far must be > camera.near (5), got 1",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[[objects]]\nmesh = \"nowhere.obj\"\n"),
+        "nowhere.obj",
+    );
+}

@@ -1,0 +1,8 @@
+//! The library's integration tests, in one binary: closed-form lighting, rasterisation rules,
+//! clipping, shading modes, determinism and golden images.
+
+mod analytic;
+mod common;
+mod golden;
+mod raster_rules;
+mod shading_modes;
