@@ -3,8 +3,11 @@
 
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod bench_cmd;
+mod dump_cmd;
 mod output;
 mod render_cmd;
+mod scene_args;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,11 +25,15 @@ enum Command {
     /// Render a scene file (or the built-in default scene, or one mesh) to PNG.
     Render(render_cmd::RenderArgs),
     /// Print a scene as TOML.
-    Scene(SceneArgs),
+    Scene(PrintSceneArgs),
+    /// Time N frames of a scene: median and spread per frame and per stage.
+    Bench(bench_cmd::BenchArgs),
+    /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
+    DumpWorld(dump_cmd::DumpArgs),
 }
 
 #[derive(clap::Args)]
-struct SceneArgs {
+struct PrintSceneArgs {
     /// Print the built-in default scene (rendering it gives the same bytes as `phong render`).
     #[arg(long)]
     default: bool,
@@ -35,7 +42,7 @@ struct SceneArgs {
     json: bool,
 }
 
-fn scene_cmd(args: &SceneArgs) -> Result<(), String> {
+fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
     if !args.default {
         return Err("nothing to print: use `phong scene --default`".into());
     }
@@ -53,6 +60,8 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render_cmd::run(args),
         Command::Scene(args) => scene_cmd(args),
+        Command::Bench(args) => bench_cmd::run(args),
+        Command::DumpWorld(args) => dump_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

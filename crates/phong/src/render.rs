@@ -87,14 +87,20 @@ impl fmt::Display for RenderError {
 
 impl std::error::Error for RenderError {}
 
-/// Renders one frame of `world`.
+/// A rayon pool of `threads` workers (at least 1), to render several frames in without
+/// rebuilding it: `pool.install(|| render(world, &RenderOptions::default()))`.
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| RenderError::Threads(e.to_string()))
+}
+
+/// Renders one frame of `world`; with `options.threads` set, in a pool of that many threads,
+/// else in the current rayon pool.
 pub fn render(world: &World, options: &RenderOptions) -> Result<(Frame, RenderStats), RenderError> {
     match options.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-            .map_err(|e| RenderError::Threads(e.to_string()))
-            .map(|pool| pool.install(|| render_frame(world, options))),
+        Some(n) => thread_pool(n).map(|pool| pool.install(|| render_frame(world, options))),
         None => Ok(render_frame(world, options)),
     }
 }

@@ -1,6 +1,6 @@
 //! The built-in default scene: the lecture's shininess slide brought to life. Three spheres of
 //! shininess 1, 5 and 50 side by side on a plane, lit by two coloured point lights with window
-//! attenuation.
+//! attenuation. The floor fills the whole frame, so every pixel is shaded.
 
 use super::format::*;
 
@@ -22,8 +22,8 @@ impl Scene {
         };
         let floor = ObjectDef {
             primitive: Some(Primitive::Plane),
-            resolution: Some(32),
-            scale: Scale::Uniform(6.0),
+            resolution: Some(64),
+            scale: Scale::Uniform(40.0),
             material: MaterialDef {
                 color: [0.55, 0.55, 0.5],
                 ka: 0.5,
@@ -54,8 +54,8 @@ impl Scene {
                 ..RenderSettings::default()
             },
             camera: CameraSettings {
-                position: [0.0, 3.2, 7.5],
-                target: [0.0, 0.8, 0.0],
+                position: [0.0, 4.2, 7.0],
+                target: [0.0, 0.6, 0.0],
                 fov_y: 40.0,
                 ..CameraSettings::default()
             },

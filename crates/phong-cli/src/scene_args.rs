@@ -1,0 +1,121 @@
+//! The flags that choose what to render, shared by `phong render` and `phong bench`: a scene
+//! file, the default scene or `--mesh`, and the overrides of its `[render]` settings.
+
+use clap::{Args, ValueEnum};
+use phong::scene::{MeshCache, Scene, mesh_scene};
+use phong::{Shading, SpecularModel, World};
+use std::path::{Path, PathBuf};
+
+/// What to render and how.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// Scene file (TOML, or JSON by extension). Default: the built-in default scene.
+    #[arg(value_name = "SCENE.toml", conflicts_with = "mesh")]
+    pub scene: Option<PathBuf>,
+    /// Render one mesh file (OBJ, PLY, STL, glTF) with an automatic camera and light rig instead.
+    #[arg(long, value_name = "FILE")]
+    pub mesh: Option<PathBuf>,
+    /// Image width in pixels [default: the scene's, 800 if unset].
+    #[arg(long, value_name = "W")]
+    pub width: Option<u32>,
+    /// Image height in pixels [default: the scene's, 600 if unset].
+    #[arg(long, value_name = "H")]
+    pub height: Option<u32>,
+    /// Where the model is evaluated [default: the scene's, phong if unset].
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+    /// Specular lobe [default: the scene's, phong if unset].
+    #[arg(long, value_enum)]
+    pub specular: Option<SpecularArg>,
+    /// Worker threads [default: one per core]. The output is the same for any count.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// `--shading`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+/// `--specular`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum SpecularArg {
+    Phong,
+    Blinn,
+}
+
+impl SceneArgs {
+    /// Loads the scene, applies the overrides, checks everything and builds the world.
+    pub fn world(&self) -> Result<World, String> {
+        if self.threads == Some(0) {
+            return Err("--threads: must be at least 1".into());
+        }
+        let (mut scene, dir, mut cache) = self.load_scene()?;
+        self.apply_overrides(&mut scene)?;
+        scene
+            .to_world_cached(&dir, &mut cache)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The scene to render, its folder (for relative mesh paths) and meshes already loaded.
+    fn load_scene(&self) -> Result<(Scene, PathBuf, MeshCache), String> {
+        let mut cache = MeshCache::new();
+        if let Some(path) = &self.mesh {
+            let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
+            let (min, max) = bounds(&loaded.mesh.positions)
+                .ok_or_else(|| format!("{}: the mesh has no vertices", path.display()))?;
+            let scene = mesh_scene(&path.to_string_lossy(), min, max);
+            cache.insert(PathBuf::from(".").join(path), loaded.mesh);
+            return Ok((scene, PathBuf::from("."), cache));
+        }
+        match &self.scene {
+            Some(path) => {
+                let scene = Scene::load(path).map_err(|e| e.to_string())?;
+                let dir = path
+                    .parent()
+                    .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+                Ok((scene, dir, cache))
+            }
+            None => Ok((Scene::default_scene(), PathBuf::from("."), cache)),
+        }
+    }
+
+    /// Applies the command-line overrides and checks the result like a scene file.
+    fn apply_overrides(&self, scene: &mut Scene) -> Result<(), String> {
+        if let Some(w) = self.width {
+            scene.render.width = w;
+        }
+        if let Some(h) = self.height {
+            scene.render.height = h;
+        }
+        if let Some(s) = self.shading {
+            scene.render.shading = match s {
+                ShadingArg::Flat => Shading::Flat,
+                ShadingArg::Gouraud => Shading::Gouraud,
+                ShadingArg::Phong => Shading::Phong,
+            };
+        }
+        if let Some(s) = self.specular {
+            scene.render.specular = match s {
+                SpecularArg::Phong => SpecularModel::Phong,
+                SpecularArg::Blinn => SpecularModel::Blinn,
+            };
+        }
+        scene.validate().map_err(|bad| {
+            let flag = bad.key.strip_prefix("render.").unwrap_or(&bad.key);
+            format!("--{flag} {}", bad.problem)
+        })
+    }
+}
+
+fn bounds(points: &[phong::glam::Vec3]) -> Option<(phong::glam::Vec3, phong::glam::Vec3)> {
+    let first = *points.first()?;
+    Some(
+        points
+            .iter()
+            .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
+    )
+}
