@@ -41,13 +41,16 @@ fn spread(mut ms: Vec<f64>) -> Spread {
     }
 }
 
-const STAGES: [(&str, fn(&StageTimes) -> Duration); 6] = [
+/// Reads one stage's time.
+type StageOf = fn(&StageTimes) -> Duration;
+
+/// The stages reported, by name.
+const STAGES: [(&str, StageOf); 5] = [
     ("vertex", |t| t.vertex),
     ("setup_binning", |t| t.setup + t.binning),
     ("raster", |t| t.raster),
     ("shading", |t| t.shading),
     ("resolve", |t| t.resolve),
-    ("setup", |t| t.setup),
 ];
 
 pub fn run(args: &BenchArgs) -> Result<(), String> {
@@ -80,7 +83,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let last = stats[stats.len() - 1];
     let (w, h) = (world.viewport.width, world.viewport.height);
     if args.json {
-        let stages: Vec<String> = STAGES[..5]
+        let stages: Vec<String> = STAGES
             .iter()
             .map(|(name, f)| format!("\"{name}\": {:.4}", stage(*f).median))
             .collect();
@@ -110,7 +113,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         "{:<14} {:>9.3} {:>9.3} {:>9.3}",
         "frame", total.median, total.min, total.max
     );
-    for (name, f) in &STAGES[..5] {
+    for (name, f) in &STAGES {
         let s = stage(*f);
         println!("{name:<14} {:>9.3} {:>9.3} {:>9.3}", s.median, s.min, s.max);
     }

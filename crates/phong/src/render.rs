@@ -8,9 +8,13 @@
 
 use crate::pipeline::bin::{Bins, bin_triangles};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
+use crate::pipeline::interp::Planes;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::pipeline::vertex::transform_to_clip;
+use crate::shading::batch::{
+    FoldedMaterial, LANES, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
+};
 use crate::shading::{Material, ShadePoint, Shading, Terms, shade};
 use crate::target::{Aov, Frame};
 use crate::world::World;
@@ -116,6 +120,8 @@ struct Sample {
 /// Per-vertex (Gouraud) or per-triangle (flat) lighting computed ahead of rasterisation.
 enum Prelit {
     None,
+    /// Position and normal planes per screen triangle, for per-pixel Phong.
+    Planes(Vec<PhongTri>),
     /// Front and back lighting per vertex.
     Vertices(Vec<[Sample; 2]>),
     /// One sample per screen triangle.
@@ -146,11 +152,22 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
         times.vertex += start.elapsed();
     }
     let (tris, clipped) = timed(&mut times.setup, || setup_all(world, &pos_clip));
-    if world.shading == Shading::Flat {
-        let start = Instant::now();
-        prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
-        times.setup += start.elapsed();
+    let start = Instant::now();
+    match world.shading {
+        Shading::Flat => {
+            prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
+        }
+        Shading::Phong => {
+            prelit = Prelit::Planes(
+                tris.par_iter()
+                    .with_min_len(256)
+                    .map(|t| PhongTri::new(world, t))
+                    .collect(),
+            );
+        }
+        Shading::Gouraud => {}
     }
+    times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
@@ -169,6 +186,12 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
         tris: &tris,
         prelit: &prelit,
         layers: options.layers,
+        folded: world
+            .materials
+            .iter()
+            .map(|m| FoldedMaterial::new(m, world.ambient))
+            .collect(),
+        lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
     };
     let tiles = timed(&mut times.shading, || shade_all(&ctx, &bins, &vis, &tick));
     stats.fragments_shaded = tiles.iter().map(|t| t.shaded).sum();
@@ -243,6 +266,8 @@ struct ShadeCtx<'a> {
     tris: &'a [ScreenTri],
     prelit: &'a Prelit,
     layers: &'a [Aov],
+    folded: Vec<FoldedMaterial>,
+    lighting: LightingCtx,
 }
 
 /// A shaded tile: the final colour and the requested layers, tile-local row-major.
@@ -261,13 +286,26 @@ fn shade_all(
     (0..bins.lists.len())
         .into_par_iter()
         .map(|i| {
-            let tile = shade_tile(ctx, bins.tile_rect(i, ctx.world.viewport), &vis[i]);
+            let rect = bins.tile_rect(i, ctx.world.viewport);
+            let tile = crate::simd::with_best_simd(ShadeTile(ctx, rect, &vis[i]));
             tick();
             tile
         })
         .collect()
 }
 
+/// The shading of one tile, as a [`crate::simd::Kernel`].
+struct ShadeTile<'a>(&'a ShadeCtx<'a>, [usize; 4], &'a TileBuffers);
+
+impl crate::simd::Kernel for ShadeTile<'_> {
+    type Output = ShadedTile;
+    #[inline(always)]
+    fn run(self) -> ShadedTile {
+        shade_tile(self.0, self.1, self.2)
+    }
+}
+
+#[inline(always)]
 fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile {
     let bg = ctx.world.background;
     let len = vis.ids.len();
@@ -276,15 +314,34 @@ fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile
         layers: vec![vec![bg; len]; ctx.layers.len()],
         shaded: 0,
     };
-    let stride = rect[2] - rect[0];
-    for (i, &id) in vis.ids.iter().enumerate() {
+    let mut packet = Packet::default();
+    let pixels =
+        (rect[1]..rect[3]).flat_map(|y| (rect[0]..rect[2]).map(move |x| (x as i32, y as i32)));
+    for (i, (&id, (x, y))) in vis.ids.iter().zip(pixels).enumerate() {
         if id == NO_TRIANGLE {
             continue;
         }
-        let (x, y) = (rect[0] + i % stride, rect[1] + i / stride);
-        let s = shade_pixel(ctx, id, x as i32, y as i32);
-        tile.color[i] = s.terms.total();
-        for (layer, aov) in tile.layers.iter_mut().zip(ctx.layers) {
+        tile.shaded += 1;
+        if let Prelit::Planes(_) = ctx.prelit {
+            packet.push(id, i, x, y);
+            if packet.count == LANES {
+                packet.flush(ctx, &mut tile);
+            }
+        } else {
+            let s = shade_pixel(ctx, id, x, y);
+            tile.store(ctx.layers, i, &s);
+        }
+    }
+    packet.flush(ctx, &mut tile);
+    tile
+}
+
+impl ShadedTile {
+    /// Writes one shaded pixel into the tile's colour and layers.
+    #[inline(always)]
+    fn store(&mut self, layers: &[Aov], i: usize, s: &Sample) {
+        self.color[i] = s.terms.total();
+        for (layer, aov) in self.layers.iter_mut().zip(layers) {
             layer[i] = match aov {
                 Aov::Ambient => s.terms.ambient,
                 Aov::Diffuse => s.terms.diffuse,
@@ -294,9 +351,146 @@ fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile
                 Aov::Final | Aov::Depth => s.terms.total(),
             };
         }
-        tile.shaded += 1;
     }
-    tile
+}
+
+/// Up to [`LANES`] Phong-shaded pixels gathered for one pass of the batch kernel.
+#[derive(Default)]
+struct Packet {
+    count: usize,
+    index: [usize; LANES],
+    material: [u32; LANES],
+    id: [u32; LANES],
+    xy: [[i32; 2]; LANES],
+    p: Lane3,
+    n: Lane3,
+    sign: [f32; LANES],
+    m: MaterialLanes,
+}
+
+/// What per-pixel Phong needs of a screen triangle: planes of world position and normal
+/// (see [`Planes`]), its facing and its material.
+struct PhongTri {
+    planes: Planes<6>,
+    sign: f32,
+    material: u32,
+}
+
+impl PhongTri {
+    fn new(w: &World, t: &ScreenTri) -> Self {
+        let vi = w.triangles[t.source as usize].map(|v| v as usize);
+        let attrs = t.bary.map(|b| {
+            let p = w.positions[vi[0]] * b.x + w.positions[vi[1]] * b.y + w.positions[vi[2]] * b.z;
+            let n = w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z;
+            [p.x, p.y, p.z, n.x, n.y, n.z]
+        });
+        PhongTri {
+            planes: Planes::new(t, attrs),
+            sign: if t.back_facing { -1.0 } else { 1.0 },
+            material: w.triangle_material[t.source as usize],
+        }
+    }
+}
+
+impl Packet {
+    /// Adds pixel `i` of the tile, at (x, y), covered by screen triangle `id`.
+    #[inline(always)]
+    fn push(&mut self, id: u32, i: usize, x: i32, y: i32) {
+        let k = self.count;
+        self.id[k] = id;
+        self.xy[k] = [x, y];
+        self.index[k] = i;
+        self.count += 1;
+    }
+
+    /// Whether every lane is the same triangle on consecutive pixels of one row.
+    #[inline(always)]
+    fn is_span(&self) -> bool {
+        let (id, [x, y]) = (self.id[0], self.xy[0]);
+        (1..self.count).all(|k| self.id[k] == id && self.xy[k] == [x + k as i32, y])
+    }
+
+    /// [`Packet::interpolate`] for a span: the planes are shared, so every lane's arithmetic
+    /// is the same and vectorises.
+    #[inline(always)]
+    fn interpolate_span(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
+        let t = &tris[self.id[0] as usize];
+        let pl = &t.planes;
+        let dy = (self.xy[0][1] - pl.origin[1]) as f32;
+        let x0 = self.xy[0][0] - pl.origin[0];
+        let m = &folded[t.material as usize];
+        for k in 0..LANES {
+            let dx = (x0 + k as i32) as f32;
+            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
+            for c in 0..3 {
+                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
+                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+            }
+            self.sign[k] = t.sign;
+            self.material[k] = t.material;
+            self.m.set(k, m);
+        }
+    }
+
+    /// Evaluates each lane's planes: position, unnormalised normal, facing and material.
+    #[inline(always)]
+    fn interpolate(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
+        if self.is_span() {
+            return self.interpolate_span(tris, folded);
+        }
+        for k in 0..self.count {
+            let t = &tris[self.id[k] as usize];
+            let pl = &t.planes;
+            let dx = (self.xy[k][0] - pl.origin[0]) as f32;
+            let dy = (self.xy[k][1] - pl.origin[1]) as f32;
+            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
+            for c in 0..3 {
+                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
+                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+            }
+            self.sign[k] = t.sign;
+            self.material[k] = t.material;
+            self.m.set(k, &folded[t.material as usize]);
+        }
+    }
+
+    /// Shades the gathered pixels and stores them in `tile`.
+    #[inline(always)]
+    fn flush(&mut self, ctx: &ShadeCtx, tile: &mut ShadedTile) {
+        if self.count == 0 {
+            return;
+        }
+        let Prelit::Planes(tris) = ctx.prelit else {
+            unreachable!("packets are only built for per-pixel Phong")
+        };
+        self.interpolate(tris, &ctx.folded);
+        normalize_lanes(&mut self.n, &self.sign);
+        let lit = light_lanes(&ctx.lighting, &self.p, &self.n, &self.m);
+        for k in 0..self.count {
+            let material = self.material[k] as usize;
+            let s = Sample {
+                terms: lane_terms(&lit, k, ctx.folded[material].ambient),
+                unlit: ctx.world.materials[material].color,
+                normal: glam::Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+            };
+            tile.store(ctx.layers, self.index[k], &s);
+        }
+        self.count = 0;
+    }
+}
+
+/// `n ← sign · n / |n|` per lane (the zero vector stays zero, as `normalize_or_zero`).
+#[inline(always)]
+fn normalize_lanes(n: &mut Lane3, sign: &[f32; LANES]) {
+    for i in 0..LANES {
+        let len = (n[0][i] * n[0][i] + n[1][i] * n[1][i] + n[2][i] * n[2][i]).sqrt();
+        let inv = if len > 0.0 { sign[i] / len } else { 0.0 };
+        for component in n.iter_mut() {
+            component[i] *= inv;
+        }
+    }
 }
 
 /// Shades the centre of pixel (x, y) covered by screen triangle `id`.

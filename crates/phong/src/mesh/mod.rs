@@ -1,54 +1,504 @@
-//! Triangle meshes (placeholder until the loaders land).
-use glam::Vec3;
-use std::path::{Path, PathBuf};
+//! Triangle meshes: loading and saving OBJ, PLY, STL, glTF 2.0 and GLB files.
+//!
+//! Every loader produces the same [`Mesh`]: one shared vertex array, optional per-vertex
+//! normals and a triangle index list. Loaders never panic on bad input; they return a
+//! [`MeshError`] that names the file, the line where the format has lines, and what is wrong.
+//! Counts a file claims are checked against the bytes it actually holds before anything is
+//! allocated for them.
+//!
+//! Writers ([`save_mesh`]) replace the destination atomically: they write a temporary file in
+//! the same folder and rename it over the target.
 
+mod base64;
+mod gltf_io;
+mod info;
 pub mod normals;
+mod obj;
+mod ply;
 pub mod shapes;
+mod stl;
+mod text;
+
+#[cfg(test)]
+mod fuzz_tests;
+#[cfg(test)]
+pub(crate) mod test_support;
+
+use std::fmt;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use glam::Vec3;
+
+pub use info::{MeshInfo, mesh_info};
 
 /// A triangle mesh. `normals` is either empty or has one entry per position.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
+    /// Per-vertex normals, or empty when the file had none.
     pub normals: Vec<Vec3>,
+    /// Triangles as indices into `positions`, counter-clockwise when seen from the front.
     pub indices: Vec<[u32; 3]>,
 }
-pub struct LoadedMesh {
-    pub mesh: Mesh,
+
+/// Material information a file carries (MTL, glTF); every field optional.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MaterialHint {
+    /// Diffuse (base) colour, normalised so that its largest channel is 1 for MTL.
+    pub color: Option<[f32; 3]>,
+    /// Ambient colour, normalised like `color`.
+    pub ambient_color: Option<[f32; 3]>,
+    /// Specular colour, normalised like `color`.
+    pub specular_color: Option<[f32; 3]>,
+    /// Ambient reflection coefficient.
+    pub ka: Option<f32>,
+    /// Diffuse reflection coefficient.
+    pub kd: Option<f32>,
+    /// Specular reflection coefficient.
+    pub ks: Option<f32>,
+    /// Phong shininess exponent.
+    pub shininess: Option<f32>,
+    /// Opacity in `0..=1` (1 = opaque).
+    pub opacity: Option<f32>,
 }
+
+/// A mesh together with the material hint its file carried, if any.
+pub struct LoadedMesh {
+    /// The geometry.
+    pub mesh: Mesh,
+    /// Material of the file (first material used), if it had one.
+    pub material: Option<MaterialHint>,
+}
+
+/// The mesh file formats this module reads and writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ (text), with an optional MTL material library.
+    Obj,
+    /// Stanford PLY (ascii, binary little or big endian).
+    Ply,
+    /// STL (ascii or binary).
+    Stl,
+    /// glTF 2.0 JSON with external or data-URI buffers.
+    Gltf,
+    /// Binary glTF 2.0.
+    Glb,
+}
+
+impl MeshFormat {
+    /// The format named by the path's extension (case-insensitive), if it is a known one.
+    pub fn from_path(p: &Path) -> Option<MeshFormat> {
+        let ext = p.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "obj" => Some(MeshFormat::Obj),
+            "ply" => Some(MeshFormat::Ply),
+            "stl" => Some(MeshFormat::Stl),
+            "gltf" => Some(MeshFormat::Gltf),
+            "glb" => Some(MeshFormat::Glb),
+            _ => None,
+        }
+    }
+}
+
+/// Why a mesh could not be loaded or saved.
+///
+/// Display: `"{path}:{line}: {message}"` when `line` is `Some`, else `"{path}: {message}"`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshError {
+    /// The file concerned (for in-memory loads, the name given by the caller).
     pub path: PathBuf,
+    /// 1-based line number, for text formats where the problem has a line.
     pub line: Option<usize>,
+    /// What is wrong.
     pub message: String,
 }
-pub fn load_mesh(path: &Path) -> Result<LoadedMesh, MeshError> {
-    let err = |m: String| MeshError {
-        path: path.to_path_buf(),
-        line: None,
-        message: m,
-    };
-    let (models, _) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| err(e.to_string()))?;
-    let mut mesh = Mesh::default();
-    for m in models {
-        let base = mesh.positions.len() as u32;
-        mesh.positions.extend(
-            m.mesh
-                .positions
-                .chunks(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2])),
-        );
-        mesh.indices.extend(
-            m.mesh
-                .indices
-                .chunks(3)
-                .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
-        );
+
+impl MeshError {
+    /// An error about `path`, optionally at a line.
+    pub fn new(path: &Path, line: Option<usize>, message: impl Into<String>) -> MeshError {
+        MeshError {
+            path: path.to_path_buf(),
+            line,
+            message: message.into(),
+        }
     }
-    Ok(LoadedMesh { mesh })
 }
-impl std::fmt::Display for MeshError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.path.display(), self.message)
+
+impl fmt::Display for MeshError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}:{}: {}", self.path.display(), line, self.message),
+            None => write!(f, "{}: {}", self.path.display(), self.message),
+        }
+    }
+}
+
+impl std::error::Error for MeshError {}
+
+/// A parse failure inside one format module; turned into a [`MeshError`] by the caller.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Failure {
+    /// 1-based line, where the format has lines.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+    /// Another file the failure is about (an MTL library), instead of the one being loaded.
+    pub path: Option<PathBuf>,
+}
+
+impl Failure {
+    /// A failure without a line.
+    pub fn msg(message: impl Into<String>) -> Failure {
+        Failure {
+            line: None,
+            message: message.into(),
+            path: None,
+        }
+    }
+
+    /// A failure at a 1-based line.
+    pub fn at(line: usize, message: impl Into<String>) -> Failure {
+        Failure {
+            line: Some(line),
+            ..Failure::msg(message)
+        }
+    }
+
+    /// The [`MeshError`] for this failure while reading `path`.
+    pub fn into_error(self, path: &Path) -> MeshError {
+        let path = self.path.as_deref().unwrap_or(path);
+        MeshError::new(path, self.line, self.message)
+    }
+}
+
+/// Result of a format module.
+pub(crate) type Parsed<T> = Result<T, Failure>;
+
+/// Where a loader may find the files a mesh file refers to (MTL, external glTF buffers).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Source<'a> {
+    /// Folder of the file being read, or `None` for in-memory data.
+    pub dir: Option<&'a Path>,
+}
+
+/// Loads a mesh file; the format comes from the extension (case-insensitive).
+///
+/// OBJ files load the MTL library they name from the same folder (a missing one is not an
+/// error); glTF files load their external buffers relative to the file.
+pub fn load_mesh(path: &Path) -> Result<LoadedMesh, MeshError> {
+    let format = format_of(path)?;
+    let bytes = std::fs::read(path).map_err(|e| io_error(path, "cannot read", &e))?;
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    let dir = dir.unwrap_or(Path::new("."));
+    load_from(&bytes, format, Source { dir: Some(dir) }).map_err(|f| f.into_error(path))
+}
+
+/// Loads a mesh from memory (an upload); `name` is used in error messages only.
+///
+/// Nothing outside `bytes` is read: OBJ files get no MTL material and glTF files must
+/// embed their buffers (GLB chunk or data URIs).
+pub fn load_mesh_bytes(
+    bytes: &[u8],
+    format: MeshFormat,
+    name: &Path,
+) -> Result<LoadedMesh, MeshError> {
+    load_from(bytes, format, Source { dir: None }).map_err(|f| f.into_error(name))
+}
+
+/// Saves `mesh` in the format named by the extension, replacing `path` atomically.
+///
+/// OBJ: `v`/`vn`/`f` lines; PLY: binary little endian, `float x y z [nx ny nz]` and
+/// `list uchar int vertex_indices`; STL: binary; glTF: one embedded base64 buffer; GLB.
+pub fn save_mesh(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {
+    let format = format_of(path)?;
+    check_mesh(mesh).map_err(|f| f.into_error(path))?;
+    let bytes = match format {
+        MeshFormat::Obj => obj::encode(mesh),
+        MeshFormat::Ply => ply::encode(mesh),
+        MeshFormat::Stl => stl::encode(mesh),
+        MeshFormat::Gltf => gltf_io::encode_gltf(mesh),
+        MeshFormat::Glb => gltf_io::encode_glb(mesh),
+    }
+    .map_err(|f| f.into_error(path))?;
+    write_atomic(path, &bytes)
+}
+
+/// The format of `path`, or an error naming the unknown extension.
+fn format_of(path: &Path) -> Result<MeshFormat, MeshError> {
+    MeshFormat::from_path(path).ok_or_else(|| {
+        let ext = path.extension().map(|e| e.to_string_lossy().into_owned());
+        let what = match ext {
+            Some(e) => format!("unknown mesh file extension '.{e}'"),
+            None => "file name has no extension".to_string(),
+        };
+        MeshError::new(
+            path,
+            None,
+            format!("{what} (expected .obj, .ply, .stl, .gltf or .glb)"),
+        )
+    })
+}
+
+/// Parses `bytes` in `format` and checks the result.
+fn load_from(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<LoadedMesh> {
+    let loaded = match format {
+        MeshFormat::Obj => obj::load(bytes, source)?,
+        MeshFormat::Ply => plain(ply::load(bytes)?),
+        MeshFormat::Stl => plain(stl::load(bytes)?),
+        MeshFormat::Gltf | MeshFormat::Glb => gltf_io::load(bytes, format, source)?,
+    };
+    check_mesh(&loaded.mesh)?;
+    Ok(loaded)
+}
+
+/// A loaded mesh without material.
+fn plain(mesh: Mesh) -> LoadedMesh {
+    LoadedMesh {
+        mesh,
+        material: None,
+    }
+}
+
+/// Checks the invariants every loaded or saved mesh must meet.
+///
+/// At least one triangle, all indices in range, finite positions and normals, and
+/// either no normals or one per position. Zero-area triangles are allowed.
+pub(crate) fn check_mesh(mesh: &Mesh) -> Parsed<()> {
+    if mesh.indices.is_empty() {
+        return Err(Failure::msg("mesh has no triangles"));
+    }
+    check_finite(&mesh.positions, "coordinate")?;
+    let n = mesh.positions.len();
+    if !mesh.normals.is_empty() && mesh.normals.len() != n {
+        let message = format!("{} normals for {n} vertices", mesh.normals.len());
+        return Err(Failure::msg(message));
+    }
+    check_finite(&mesh.normals, "normal")?;
+    check_indices(&mesh.indices, n)
+}
+
+/// Fails naming the first vertex whose `what` (coordinate, normal) is not finite.
+fn check_finite(values: &[Vec3], what: &str) -> Parsed<()> {
+    // Non-short-circuiting first pass (fast); the culprit is looked up only on failure.
+    if values.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
+    let i = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    let v = values[i];
+    Err(Failure::msg(format!(
+        "vertex {i} has a non-finite {what} ({}, {}, {})",
+        v.x, v.y, v.z
+    )))
+}
+
+/// Fails naming the first triangle with an index of `n` or more.
+fn check_indices(indices: &[[u32; 3]], n: usize) -> Parsed<()> {
+    let Ok(limit) = u32::try_from(n) else {
+        return Ok(()); // every u32 index is in range
+    };
+    let flat = indices.as_flattened();
+    if flat.iter().fold(true, |ok, &i| ok & (i < limit)) {
+        return Ok(());
+    }
+    let at = flat.iter().position(|&i| i >= limit).unwrap_or(0);
+    Err(Failure::msg(format!(
+        "triangle {} references vertex {}, but there are only {n} vertices",
+        at / 3,
+        flat[at]
+    )))
+}
+
+/// An I/O error as a [`MeshError`], with a plain message for a missing file.
+fn io_error(path: &Path, doing: &str, e: &std::io::Error) -> MeshError {
+    let message = match e.kind() {
+        std::io::ErrorKind::NotFound => "file does not exist".to_string(),
+        _ => format!("{doing}: {e}"),
+    };
+    MeshError::new(path, None, message)
+}
+
+/// Writes `bytes` to a temporary file beside `path`, syncs it, and renames it over `path`.
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let Some(file_name) = path.file_name() else {
+        return Err(MeshError::new(path, None, "path has no file name"));
+    };
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    let dir = dir.unwrap_or(Path::new("."));
+    let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp_name = format!(
+        ".{}.{}-{unique}.tmp",
+        file_name.to_string_lossy(),
+        std::process::id()
+    );
+    let tmp = dir.join(tmp_name);
+    let result = std::fs::File::create_new(&tmp)
+        .and_then(|mut file| {
+            file.write_all(bytes)?;
+            file.sync_all()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = result {
+        // Best effort: the temporary file may not exist if creating it failed.
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_error(path, "cannot write", &e));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::{cube, shared_meshes_dir};
+    use super::*;
+
+    #[test]
+    fn display_with_and_without_line() {
+        let e = MeshError::new(Path::new("a.obj"), Some(3), "bad");
+        assert_eq!(e.to_string(), "a.obj:3: bad");
+        let e = MeshError::new(Path::new("a.obj"), None, "bad");
+        assert_eq!(e.to_string(), "a.obj: bad");
+    }
+
+    #[test]
+    fn format_from_extension_is_case_insensitive() {
+        assert_eq!(
+            MeshFormat::from_path(Path::new("x/A.OBJ")),
+            Some(MeshFormat::Obj)
+        );
+        assert_eq!(
+            MeshFormat::from_path(Path::new("b.Ply")),
+            Some(MeshFormat::Ply)
+        );
+        assert_eq!(
+            MeshFormat::from_path(Path::new("c.stl")),
+            Some(MeshFormat::Stl)
+        );
+        assert_eq!(
+            MeshFormat::from_path(Path::new("d.glTF")),
+            Some(MeshFormat::Gltf)
+        );
+        assert_eq!(
+            MeshFormat::from_path(Path::new("e.GLB")),
+            Some(MeshFormat::Glb)
+        );
+        assert_eq!(MeshFormat::from_path(Path::new("f.off")), None);
+        assert_eq!(MeshFormat::from_path(Path::new("noext")), None);
+    }
+
+    #[test]
+    fn missing_file_is_reported() {
+        let path = Path::new("/definitely/not/here/bunny.ply");
+        let err = load_mesh(path).err().expect("must fail");
+        assert_eq!(err.path, path);
+        assert!(err.message.contains("does not exist"), "{err}");
+    }
+
+    #[test]
+    fn unknown_extension_is_reported() {
+        let err = load_mesh(Path::new("mesh.off")).err().expect("must fail");
+        assert!(
+            err.message.contains("unknown mesh file extension '.off'"),
+            "{err}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let err = save_mesh(&dir.path().join("mesh.xyz"), &cube()).unwrap_err();
+        assert!(err.message.contains("'.xyz'"), "{err}");
+    }
+
+    #[test]
+    fn save_is_atomic_and_leaves_no_temporary_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("cube.ply");
+        std::fs::write(&path, b"old contents").unwrap();
+        save_mesh(&path, &cube()).unwrap();
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "temporary file left behind");
+        assert_eq!(load_mesh(&path).unwrap().mesh.indices.len(), 12);
+    }
+
+    #[test]
+    fn save_refuses_an_invalid_mesh() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.obj");
+        let mut mesh = cube();
+        mesh.indices.push([0, 1, 99]);
+        let err = save_mesh(&path, &mesh).unwrap_err();
+        assert!(err.message.contains("references vertex 99"), "{err}");
+        assert!(!path.exists());
+        let err = save_mesh(&path, &Mesh::default()).unwrap_err();
+        assert!(err.message.contains("no triangles"), "{err}");
+    }
+
+    #[test]
+    fn save_into_missing_folder_fails_cleanly() {
+        let err = save_mesh(Path::new("/no/such/folder/x.stl"), &cube()).unwrap_err();
+        assert!(err.message.contains("cannot write") || err.message.contains("does not exist"));
+    }
+
+    #[test]
+    fn every_format_loads_the_shared_meshes() {
+        let Some(dir) = shared_meshes_dir() else {
+            eprintln!("skipped: shared meshes folder not found");
+            return;
+        };
+        let cases = [
+            ("bunny", 37_706, 75_408),
+            ("bunny_lowres", 1_839, 3_674),
+            ("teapot", 792, 992),
+        ];
+        for (name, vertices, triangles) in cases {
+            for ext in ["ply", "obj"] {
+                let path = dir.join(format!("{name}.{ext}"));
+                let mesh = load_mesh(&path).unwrap().mesh;
+                assert_eq!(mesh.positions.len(), vertices, "{}", path.display());
+                assert_eq!(mesh.indices.len(), triangles, "{}", path.display());
+                assert!(mesh.normals.is_empty());
+            }
+        }
+    }
+
+    #[test]
+    fn bunny_converts_to_every_format_with_equal_counts_and_bounds() {
+        let Some(dir) = shared_meshes_dir() else {
+            eprintln!("skipped: shared meshes folder not found");
+            return;
+        };
+        let bunny = load_mesh(&dir.join("bunny.ply")).unwrap().mesh;
+        let reference = mesh_info(&bunny);
+        let out = tempfile::tempdir().unwrap();
+        for ext in ["obj", "ply", "stl", "gltf", "glb"] {
+            let path = out.path().join(format!("bunny.{ext}"));
+            save_mesh(&path, &bunny).unwrap();
+            let back = load_mesh(&path).unwrap().mesh;
+            let info = mesh_info(&back);
+            assert_eq!(info.vertices, reference.vertices, "{ext}");
+            assert_eq!(info.triangles, reference.triangles, "{ext}");
+            assert_eq!(info.bounds_min, reference.bounds_min, "{ext}");
+            assert_eq!(info.bounds_max, reference.bounds_max, "{ext}");
+            assert_eq!(info.closed, reference.closed, "{ext}");
+        }
+        let ascii = out.path().join("bunny_ascii.stl");
+        std::fs::write(&ascii, stl::encode_ascii(&bunny)).unwrap();
+        let back = mesh_info(&load_mesh(&ascii).unwrap().mesh);
+        assert_eq!(back.vertices, reference.vertices);
+        assert_eq!(back.triangles, reference.triangles);
+        assert_eq!(back.bounds_min, reference.bounds_min);
+        assert_eq!(back.bounds_max, reference.bounds_max);
+    }
+
+    #[test]
+    fn bunny_obj_and_ply_describe_the_same_surface() {
+        let Some(dir) = shared_meshes_dir() else {
+            eprintln!("skipped: shared meshes folder not found");
+            return;
+        };
+        let ply = mesh_info(&load_mesh(&dir.join("bunny.ply")).unwrap().mesh);
+        let obj = mesh_info(&load_mesh(&dir.join("bunny.obj")).unwrap().mesh);
+        assert!((ply.bounds_min - obj.bounds_min).abs().max_element() < 1e-5);
+        assert!((ply.bounds_max - obj.bounds_max).abs().max_element() < 1e-5);
+        assert_eq!(ply.closed, obj.closed);
     }
 }

@@ -16,6 +16,7 @@
 
 pub mod bin;
 pub mod clip;
+pub mod interp;
 pub mod raster;
 pub mod setup;
 pub mod vertex;

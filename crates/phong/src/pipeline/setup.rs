@@ -46,7 +46,7 @@ pub struct ScreenTri {
 }
 
 /// The directed edge function `E_ab(p)` in fixed point (see the module docs).
-#[inline]
+#[inline(always)]
 pub fn edge(a: IVec2, b: IVec2, p: IVec2) -> i64 {
     (b.x - a.x) as i64 * (p.y - a.y) as i64 - (b.y - a.y) as i64 * (p.x - a.x) as i64
 }
@@ -119,7 +119,7 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
 
 impl ScreenTri {
     /// The fixed-point centre of pixel (x, y).
-    #[inline]
+    #[inline(always)]
     pub fn pixel_centre(x: i32, y: i32) -> IVec2 {
         let half = (SUBPIXEL_ONE / 2) as i32;
         IVec2::new((x << SUBPIXEL_BITS) + half, (y << SUBPIXEL_BITS) + half)
@@ -127,29 +127,26 @@ impl ScreenTri {
 
     /// The three edge functions at `p`: `[E_12, E_20, E_01]`, the unnormalised weights of
     /// vertices 0, 1, 2.
-    #[inline]
+    #[inline(always)]
     pub fn edges_at(&self, p: IVec2) -> [i64; 3] {
         let [a, b, c] = self.v;
         [edge(b, c, p), edge(c, a, p), edge(a, b, p)]
     }
 
     /// Perspective-correct barycentric coordinates in the *source* triangle from the edge
-    /// values at a pixel (OpenGL spec eq. 14.9: weights `λ_i / w_i`, renormalised).
+    /// values at a pixel (OpenGL spec eq. 14.9: weights `λ_i / w_i`, renormalised; the
+    /// screen-space barycentrics are `λ_i = E_i / area`, and the area cancels).
+    #[inline(always)]
     pub fn source_bary(&self, e: [i64; 3]) -> Vec3 {
-        let area = self.area as f64;
-        let l = e.map(|x| x as f64 / area);
         let pw = [
-            l[0] * self.inv_w[0] as f64,
-            l[1] * self.inv_w[1] as f64,
-            l[2] * self.inv_w[2] as f64,
+            e[0] as f32 * self.inv_w[0],
+            e[1] as f32 * self.inv_w[1],
+            e[2] as f32 * self.inv_w[2],
         ];
-        let sum = pw[0] + pw[1] + pw[2];
-        let s = [
-            (pw[0] / sum) as f32,
-            (pw[1] / sum) as f32,
-            (pw[2] / sum) as f32,
-        ];
-        self.bary[0] * s[0] + self.bary[1] * s[1] + self.bary[2] * s[2]
+        let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
+        self.bary[0] * (pw[0] * inv_sum)
+            + self.bary[1] * (pw[1] * inv_sum)
+            + self.bary[2] * (pw[2] * inv_sum)
     }
 }
 

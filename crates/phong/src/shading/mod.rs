@@ -1,6 +1,7 @@
 //! Where light meets surface: the Phong reflection model ([`phong`]) and the
 //! light sources it sums over.
 
+pub mod batch;
 pub mod phong;
 
 pub use phong::{

@@ -1,0 +1,52 @@
+//! Load-time benchmark of the 1.2 M-triangle `bunny_1m.ply` (skipped when it is absent).
+
+use std::hint::black_box;
+use std::path::PathBuf;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use phong::mesh::{MeshFormat, load_mesh, load_mesh_bytes};
+
+/// `$PHONG_MESHES`, else the first `shared/meshes` above this crate.
+fn shared_meshes_dir() -> Option<PathBuf> {
+    if let Some(dir) = std::env::var_os("PHONG_MESHES").map(PathBuf::from) {
+        if dir.is_dir() {
+            return Some(dir);
+        }
+    }
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .ancestors()
+        .map(|a| a.join("shared").join("meshes"))
+        .find(|d| d.is_dir())
+}
+
+/// Loads `bunny_1m.ply` from disk and from memory, and times reading its bytes alone.
+fn load_bunny_1m(c: &mut Criterion) {
+    let Some(path) = shared_meshes_dir()
+        .map(|d| d.join("bunny_1m.ply"))
+        .filter(|p| p.is_file())
+    else {
+        eprintln!("skipped: bunny_1m.ply not found (set PHONG_MESHES)");
+        return;
+    };
+    c.bench_function("load bunny_1m.ply", |b| {
+        b.iter(|| black_box(load_mesh(&path).expect("bunny_1m.ply loads")))
+    });
+    let bytes = std::fs::read(&path).expect("bunny_1m.ply reads");
+    c.bench_function("parse bunny_1m.ply from memory", |b| {
+        b.iter(|| {
+            let loaded = load_mesh_bytes(&bytes, MeshFormat::Ply, &path);
+            black_box(loaded.expect("bunny_1m.ply parses"))
+        })
+    });
+    c.bench_function("read bunny_1m.ply bytes", |b| {
+        b.iter(|| black_box(std::fs::read(&path).expect("bunny_1m.ply reads")))
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = load_bunny_1m
+}
+criterion_main!(benches);

@@ -1,0 +1,312 @@
+//! glTF 2.0 reading (`.gltf` with external or data-URI buffers, `.glb`) and writing.
+//!
+//! The `gltf` crate parses and validates the JSON document; the binary data (GLB container,
+//! buffers, accessors) is read by [`data`] with bounds checks of its own.
+//!
+//! Read: every primitive of mode `TRIANGLES` of every mesh instance in the default scene
+//! (else the first scene; else all root nodes; else, without nodes, every mesh), with node
+//! transforms applied: positions by the world matrix, normals by its inverse transpose, and
+//! the winding flipped where the matrix mirrors. Normals are kept only if every primitive
+//! has them. The base colour factor of the first primitive with a material becomes
+//! [`MaterialHint::color`] (its alpha the opacity).
+
+mod data;
+mod write;
+
+use std::borrow::Cow;
+
+use glam::{Mat3, Mat4, Vec3};
+
+use super::text::check_utf8;
+use super::{Failure, LoadedMesh, MaterialHint, Mesh, MeshFormat, Parsed, Source};
+pub(crate) use write::{encode_glb, encode_gltf};
+
+/// Deepest node nesting accepted (deeper means a cycle, most likely).
+const MAX_DEPTH: usize = 64;
+/// Most node instances accepted in one scene.
+const MAX_INSTANCES: usize = 100_000;
+/// Most triangles accepted after instancing.
+const MAX_TRIANGLES: usize = 50_000_000;
+/// Most vertices accepted after instancing.
+const MAX_VERTICES: usize = 50_000_000;
+
+/// Parses a glTF or GLB file.
+pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<LoadedMesh> {
+    let glb = bytes.starts_with(b"glTF");
+    if format == MeshFormat::Glb && !glb {
+        return Err(Failure::msg(
+            "not a GLB file: it does not start with 'glTF'",
+        ));
+    }
+    let (json, blob) = if glb {
+        data::split_glb(bytes)?
+    } else {
+        (bytes, None)
+    };
+    let doc = parse_document(json, !glb)?;
+    let buffers = data::load_buffers(&doc, blob, source)?;
+    let mut out = Collector {
+        mesh: Mesh::default(),
+        normals_complete: true,
+        material: None,
+    };
+    if doc.nodes().len() == 0 {
+        for mesh in doc.meshes() {
+            out.add_mesh(&mesh, Mat4::IDENTITY, &buffers)?;
+        }
+    }
+    for (node, world) in instances(&doc)? {
+        if let Some(mesh) = node.mesh() {
+            out.add_mesh(&mesh, world, &buffers)?;
+        }
+    }
+    Ok(LoadedMesh {
+        mesh: out.mesh,
+        material: out.material,
+    })
+}
+
+/// Parses and validates the JSON document; `text_file` gives errors a line.
+fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
+    let text = check_utf8(json).map_err(|f| match text_file {
+        true => f,
+        false => Failure::msg("the GLB JSON chunk is not valid UTF-8"),
+    })?;
+    let root: gltf::json::Root = gltf::json::deserialize::from_str(text).map_err(|e| {
+        let message = format!("invalid glTF JSON: {e}");
+        match text_file && e.line() > 0 {
+            true => Failure::at(e.line(), message),
+            false => Failure::msg(message),
+        }
+    })?;
+    check_position_accessors(&root)?;
+    gltf::Document::from_json(root).map_err(|e| {
+        let mut message = e.to_string();
+        if message.len() > 300 {
+            let cut = (0..=300)
+                .rev()
+                .find(|&i| message.is_char_boundary(i))
+                .unwrap_or(0);
+            message.truncate(cut);
+            message += "...";
+        }
+        Failure::msg(message)
+    })
+}
+
+/// Checks the `POSITION` accessor indices, which `gltf` validation indexes unchecked.
+fn check_position_accessors(root: &gltf::json::Root) -> Parsed<()> {
+    let key = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let Some(index) = prim.attributes.get(&key) else {
+                continue;
+            };
+            if index.value() >= root.accessors.len() {
+                return Err(Failure::msg(format!(
+                    "mesh {m} primitive {p}: POSITION refers to accessor {}, but there are only {}",
+                    index.value(),
+                    root.accessors.len()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every node instance of the scene with its world matrix (see the module docs).
+fn instances(doc: &gltf::Document) -> Parsed<Vec<(gltf::Node<'_>, Mat4)>> {
+    let roots: Vec<gltf::Node<'_>> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(scene) => scene.nodes().collect(),
+        None => {
+            let mut is_child = vec![false; doc.nodes().len()];
+            doc.nodes()
+                .flat_map(|n| n.children())
+                .for_each(|c| is_child[c.index()] = true);
+            doc.nodes().filter(|n| !is_child[n.index()]).collect()
+        }
+    };
+    let mut stack: Vec<_> = roots
+        .into_iter()
+        .rev()
+        .map(|n| (n, Mat4::IDENTITY, 0))
+        .collect();
+    let mut out = Vec::new();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > MAX_DEPTH {
+            let message = format!("node hierarchy is deeper than {MAX_DEPTH} levels (cyclic?)");
+            return Err(Failure::msg(message));
+        }
+        if out.len() >= MAX_INSTANCES {
+            return Err(Failure::msg(format!(
+                "more than {MAX_INSTANCES} node instances"
+            )));
+        }
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        stack.extend(node.children().map(|c| (c, world, depth + 1)));
+        out.push((node, world));
+    }
+    Ok(out)
+}
+
+/// One primitive's data in its own space.
+struct Part {
+    /// Positions.
+    positions: Vec<Vec3>,
+    /// Normals, one per position, if the primitive has them.
+    normals: Option<Vec<Vec3>>,
+    /// Triangle list indices (a multiple of 3, all in range).
+    indices: Vec<u32>,
+}
+
+/// Reads and checks one primitive.
+fn read_primitive(prim: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Parsed<Part> {
+    let position = prim
+        .get(&gltf::Semantic::Positions)
+        .ok_or_else(|| Failure::msg("no POSITION attribute"))?;
+    let positions = data::read_vec3(&position, buffers, "POSITION")?;
+    let normals = match prim.get(&gltf::Semantic::Normals) {
+        Some(acc) => Some(data::read_vec3(&acc, buffers, "NORMAL")?),
+        None => None,
+    };
+    let n = positions.len();
+    if let Some(len) = normals.as_ref().map(Vec::len).filter(|&len| len != n) {
+        return Err(Failure::msg(format!("{len} normals for {n} positions")));
+    }
+    let indices = match prim.indices() {
+        Some(acc) => data::read_indices(&acc, buffers)?,
+        None => (0..u32::try_from(n).unwrap_or(u32::MAX)).collect(),
+    };
+    if indices.len() % 3 != 0 {
+        let message = format!("{} indices do not make whole triangles", indices.len());
+        return Err(Failure::msg(message));
+    }
+    if let Some(bad) = indices.iter().find(|&&i| i as usize >= n) {
+        return Err(Failure::msg(format!(
+            "index {bad} is out of range: the primitive has {n} vertices"
+        )));
+    }
+    Ok(Part {
+        positions,
+        normals,
+        indices,
+    })
+}
+
+/// Accumulates the transformed primitives into one mesh.
+struct Collector {
+    /// The merged mesh so far.
+    mesh: Mesh,
+    /// Whether every primitive so far had normals.
+    normals_complete: bool,
+    /// Material of the first primitive that has one.
+    material: Option<MaterialHint>,
+}
+
+impl Collector {
+    /// Adds the triangle primitives of one mesh instance.
+    fn add_mesh(
+        &mut self,
+        mesh: &gltf::Mesh<'_>,
+        world: Mat4,
+        buffers: &[Cow<'_, [u8]>],
+    ) -> Parsed<()> {
+        for prim in mesh.primitives() {
+            if prim.mode() != gltf::mesh::Mode::Triangles {
+                continue;
+            }
+            let part = read_primitive(&prim, buffers).map_err(|mut f| {
+                f.message = format!(
+                    "mesh {} primitive {}: {}",
+                    mesh.index(),
+                    prim.index(),
+                    f.message
+                );
+                f
+            })?;
+            let material = prim.material();
+            if self.material.is_none() && material.index().is_some() {
+                let [r, g, b, a] = material.pbr_metallic_roughness().base_color_factor();
+                self.material = Some(MaterialHint {
+                    color: Some([r, g, b]),
+                    opacity: Some(a),
+                    ..MaterialHint::default()
+                });
+            }
+            self.append(part, world)?;
+        }
+        Ok(())
+    }
+
+    /// Appends `part` transformed by `world`.
+    fn append(&mut self, part: Part, world: Mat4) -> Parsed<()> {
+        let base = u32::try_from(self.mesh.positions.len() + part.positions.len())
+            .map(|end| end - part.positions.len() as u32)
+            .map_err(|_| Failure::msg("too many vertices for 32-bit indices"))?;
+        let triangles = self.mesh.indices.len() + part.indices.len() / 3;
+        let vertices = self.mesh.positions.len() + part.positions.len();
+        if triangles > MAX_TRIANGLES || vertices > MAX_VERTICES {
+            let message = format!(
+                "more than {MAX_TRIANGLES} triangles or {MAX_VERTICES} vertices after instancing"
+            );
+            return Err(Failure::msg(message));
+        }
+        if world == Mat4::IDENTITY {
+            // The common case, kept bit-exact.
+            return self.extend(part, Mat3::IDENTITY, false, base, |p| p);
+        }
+        let linear = Mat3::from_mat4(world);
+        let det = linear.determinant();
+        let normal_matrix = match det != 0.0 && det.is_finite() {
+            true => linear.inverse().transpose(),
+            false => Mat3::ZERO,
+        };
+        let flip = det < 0.0;
+        self.extend(part, normal_matrix, flip, base, |p| {
+            world.transform_point3(p)
+        })
+    }
+
+    /// Appends `part` with positions mapped by `position`, normals by `normal_matrix`
+    /// (identity: unchanged), offsetting indices by `base` and flipping the winding if asked.
+    fn extend(
+        &mut self,
+        part: Part,
+        normal_matrix: Mat3,
+        flip: bool,
+        base: u32,
+        position: impl Fn(Vec3) -> Vec3,
+    ) -> Parsed<()> {
+        self.mesh
+            .positions
+            .extend(part.positions.into_iter().map(position));
+        match part.normals {
+            Some(normals) if self.normals_complete => {
+                let identity = normal_matrix == Mat3::IDENTITY;
+                let map = |n: Vec3| {
+                    if identity {
+                        n
+                    } else {
+                        (normal_matrix * n).normalize_or_zero()
+                    }
+                };
+                self.mesh.normals.extend(normals.into_iter().map(map));
+            }
+            Some(_) => {}
+            None => {
+                self.normals_complete = false;
+                self.mesh.normals = Vec::new();
+            }
+        }
+        for t in part.indices.chunks_exact(3) {
+            let [a, b, c] = [t[0] + base, t[1] + base, t[2] + base];
+            self.mesh
+                .indices
+                .push(if flip { [a, c, b] } else { [a, b, c] });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,422 @@
+//! The reflection model of [`super::phong`], evaluated for [`LANES`] points at once.
+//!
+//! Same equations, same order of terms, restated over arrays of lanes so the compiler can keep
+//! every lane in a SIMD register: per light, the incident direction and `f_att` (× the spot cone),
+//! `max(L·n, 0)` and the specular lobe, masked to 0 where `L·n ≤ 0` instead of branching. The
+//! specular power uses [`pow_unit`], whose error is far below half a unit in the last 8-bit place
+//! (tested below against `f64::powf`). A test checks the whole kernel against `phong::shade`.
+
+use super::phong::{Attenuation, Light, LightKind, Material, SpecularModel, Terms};
+use glam::Vec3;
+
+/// Points shaded together.
+pub const LANES: usize = 8;
+
+/// One `f32` per lane.
+pub type Lane = [f32; LANES];
+
+/// A 3-vector per lane, component-major (`v[0]` holds every lane's x).
+pub type Lane3 = [Lane; 3];
+
+/// The per-material constants of the model, folded once per frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FoldedMaterial {
+    /// The whole ambient term `Ia·ka·Ca`.
+    pub ambient: Vec3,
+    /// `kd·Cd`.
+    pub kd_cd: Vec3,
+    /// `ks·Cs`.
+    pub ks_cs: Vec3,
+    /// The specular exponent.
+    pub shininess: f32,
+}
+
+impl FoldedMaterial {
+    /// Folds `material` under the ambient light `ambient` (`Ia`).
+    pub fn new(material: &Material, ambient: Vec3) -> Self {
+        FoldedMaterial {
+            ambient: ambient * material.ka * material.ambient_color,
+            kd_cd: material.kd * material.color,
+            ks_cs: material.ks * material.specular_color,
+            shininess: material.shininess,
+        }
+    }
+}
+
+/// The lanes' materials, gathered lane by lane.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MaterialLanes {
+    /// `kd·Cd` per lane.
+    pub kd_cd: Lane3,
+    /// `ks·Cs` per lane.
+    pub ks_cs: Lane3,
+    /// Shininess per lane.
+    pub shininess: Lane,
+}
+
+impl MaterialLanes {
+    /// Puts `m` into lane `i`.
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, m: &FoldedMaterial) {
+        for c in 0..3 {
+            self.kd_cd[c][i] = m.kd_cd[c];
+            self.ks_cs[c][i] = m.ks_cs[c];
+        }
+        self.shininess[i] = m.shininess;
+    }
+}
+
+/// The diffuse and specular sums per lane (the ambient term is per material, not per light).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LitLanes {
+    /// `Σ Ip·f_att·kd·Cd·max(L·n, 0)`.
+    pub diffuse: Lane3,
+    /// `Σ Ip·f_att·ks·Cs·spec`.
+    pub specular: Lane3,
+}
+
+/// `x^s` for `x ∈ [0, 1]` and `s ≥ 0`, with `0^0 = 1` and `0^s = 0` for `s > 0`.
+///
+/// `ln x` by range reduction to `m ∈ [√½, √2)` and the series of `2·atanh((m − 1)/(m + 1))`
+/// (truncation error < 1e-9), then `exp` by `2^k · e^f` with `|f| ≤ ln2 / 2` and a degree-7
+/// Taylor polynomial (truncation error < 1e-8). Branch-free apart from selects.
+#[inline(always)]
+pub fn pow_unit(x: f32, s: f32) -> f32 {
+    const LN2_HI: f32 = 0.693_145_75;
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    let bits = x.max(1e-30).to_bits();
+    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
+    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let big = m > std::f32::consts::SQRT_2;
+    m = if big { m * 0.5 } else { m };
+    e += big as i32;
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let series = 1.0 + t2 * (1.0 / 3.0 + t2 * (0.2 + t2 * (1.0 / 7.0 + t2 * (1.0 / 9.0))));
+    let ln_x = 2.0 * t * series + e as f32 * LN2_HI + e as f32 * LN2_LO;
+    let y = (s * ln_x).max(-87.0);
+    // y ≤ 0, so truncating y·log2(e) − ½ rounds to nearest (and vectorises, unlike round()).
+    let k = ((y * std::f32::consts::LOG2_E - 0.5) as i32) as f32;
+    let f = (y - k * LN2_HI) - k * LN2_LO;
+    let p = 1.0
+        + f * (1.0
+            + f * (0.5
+                + f * (1.0 / 6.0
+                    + f * (1.0 / 24.0
+                        + f * (1.0 / 120.0 + f * (1.0 / 720.0 + f * (1.0 / 5040.0)))))));
+    let scale = f32::from_bits(((k as i32 + 127).max(0) as u32) << 23);
+    let r = if x <= 0.0 || y <= -87.0 {
+        0.0
+    } else {
+        p * scale
+    };
+    if s == 0.0 { 1.0 } else { r }
+}
+
+/// A light with its constants folded for the kernel.
+#[derive(Clone, Copy, Debug)]
+struct FoldedLight {
+    kind: LightKind,
+    radiance: Vec3,
+}
+
+/// Everything the kernel needs besides the points: lights, eye, specular model.
+#[derive(Clone, Debug)]
+pub struct LightingCtx {
+    lights: Vec<FoldedLight>,
+    eye: Vec3,
+    specular: SpecularModel,
+}
+
+impl LightingCtx {
+    /// The frame's lighting.
+    pub fn new(lights: &[Light], eye: Vec3, specular: SpecularModel) -> Self {
+        LightingCtx {
+            lights: lights
+                .iter()
+                .map(|l| FoldedLight {
+                    kind: l.kind,
+                    radiance: l.radiance,
+                })
+                .collect(),
+            eye,
+            specular,
+        }
+    }
+}
+
+/// `f_att(d)` per lane, from `d` and `d²`.
+#[inline(always)]
+fn attenuation_lanes(a: Attenuation, d: &Lane, d2: &Lane) -> Lane {
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = match a {
+            Attenuation::Window { radius } => {
+                let x = d[i] / radius;
+                (1.0 - x * x).max(0.0)
+            }
+            Attenuation::InverseSquare => 1.0 / d2[i],
+            Attenuation::Quadratic {
+                constant,
+                linear,
+                quadratic,
+            } => 1.0 / (constant + linear * d[i] + quadratic * d2[i]),
+            Attenuation::None => 1.0,
+        };
+    }
+    out
+}
+
+/// The unit direction to the light and `f_att` × cone per lane (`incident` in `phong.rs`).
+#[inline(always)]
+fn incident_lanes(kind: &LightKind, p: &Lane3) -> (Lane3, Lane) {
+    let (position, attenuation, cone) = match *kind {
+        LightKind::Directional { direction } => {
+            let l = [-direction.x, -direction.y, -direction.z].map(|c| [c; LANES]);
+            return (l, [1.0; LANES]);
+        }
+        LightKind::Point {
+            position,
+            attenuation,
+        } => (position, attenuation, None),
+        LightKind::Spot {
+            position,
+            direction,
+            cos_inner,
+            cos_outer,
+            attenuation,
+        } => (
+            position,
+            attenuation,
+            Some((direction, cos_inner, cos_outer)),
+        ),
+    };
+    let mut l = [[0.0; LANES]; 3];
+    let mut d = [0.0; LANES];
+    let mut d2 = [0.0; LANES];
+    for i in 0..LANES {
+        let o = [
+            position.x - p[0][i],
+            position.y - p[1][i],
+            position.z - p[2][i],
+        ];
+        d2[i] = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+        d[i] = d2[i].sqrt();
+        let inv = if d[i] > 0.0 { 1.0 / d[i] } else { 0.0 };
+        for c in 0..3 {
+            l[c][i] = o[c] * inv;
+        }
+    }
+    let mut f = attenuation_lanes(attenuation, &d, &d2);
+    if let Some((dir, cos_inner, cos_outer)) = cone {
+        for i in 0..LANES {
+            let cos_t = -(l[0][i] * dir.x + l[1][i] * dir.y + l[2][i] * dir.z);
+            f[i] *= super::phong::spot_factor(cos_t, cos_inner, cos_outer);
+        }
+    }
+    (l, f)
+}
+
+/// The unit vectors from the points `p` to the eye.
+#[inline(always)]
+fn to_eye_lanes(eye: Vec3, p: &Lane3) -> Lane3 {
+    let mut v = [[0.0; LANES]; 3];
+    for i in 0..LANES {
+        let o = [eye.x - p[0][i], eye.y - p[1][i], eye.z - p[2][i]];
+        let len = (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]).sqrt();
+        let inv = if len > 0.0 { 1.0 / len } else { 0.0 };
+        for c in 0..3 {
+            v[c][i] = o[c] * inv;
+        }
+    }
+    v
+}
+
+/// `V·R` (Phong) or `n·H` (Blinn) per lane, before clamping.
+#[inline(always)]
+fn lobe_lanes(model: SpecularModel, n: &Lane3, l: &Lane3, v: &Lane3, n_dot_l: &Lane) -> Lane {
+    let mut lobe = [0.0; LANES];
+    match model {
+        SpecularModel::Phong => {
+            for i in 0..LANES {
+                let r = [0, 1, 2].map(|c| 2.0 * n_dot_l[i] * n[c][i] - l[c][i]);
+                lobe[i] = r[0] * v[0][i] + r[1] * v[1][i] + r[2] * v[2][i];
+            }
+        }
+        SpecularModel::Blinn => {
+            for i in 0..LANES {
+                let h = [0, 1, 2].map(|c| l[c][i] + v[c][i]);
+                let len = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                let inv = if len > 0.0 { 1.0 / len } else { 0.0 };
+                lobe[i] = (n[0][i] * h[0] + n[1][i] * h[1] + n[2][i] * h[2]) * inv;
+            }
+        }
+    }
+    lobe
+}
+
+/// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`.
+#[inline(always)]
+pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
+    let mut out = LitLanes::default();
+    let v = to_eye_lanes(ctx.eye, p);
+    for light in &ctx.lights {
+        let (l, f_att) = incident_lanes(&light.kind, p);
+        let mut n_dot_l = [0.0; LANES];
+        for i in 0..LANES {
+            n_dot_l[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
+        }
+        let lobe = lobe_lanes(ctx.specular, n, &l, &v, &n_dot_l);
+        let mut dw = [0.0; LANES];
+        let mut sw = [0.0; LANES];
+        for i in 0..LANES {
+            let spec = pow_unit(lobe[i].max(0.0), m.shininess[i]);
+            let lit = n_dot_l[i] > 0.0 && f_att[i] > 0.0 && f_att[i] < f32::INFINITY;
+            let w = if lit { f_att[i] } else { 0.0 };
+            dw[i] = w * n_dot_l[i].max(0.0);
+            sw[i] = w * spec;
+        }
+        for c in 0..3 {
+            let e = light.radiance[c];
+            for i in 0..LANES {
+                out.diffuse[c][i] += e * dw[i] * m.kd_cd[c][i];
+                out.specular[c][i] += e * sw[i] * m.ks_cs[c][i];
+            }
+        }
+    }
+    out
+}
+
+/// The full [`Terms`] of lane `i`.
+#[inline(always)]
+pub fn lane_terms(lit: &LitLanes, i: usize, ambient: Vec3) -> Terms {
+    Terms {
+        ambient,
+        diffuse: Vec3::new(lit.diffuse[0][i], lit.diffuse[1][i], lit.diffuse[2][i]),
+        specular: Vec3::new(lit.specular[0][i], lit.specular[1][i], lit.specular[2][i]),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shading::phong::{ShadePoint, shade};
+
+    #[test]
+    fn pow_unit_error_is_far_below_half_an_8_bit_step() {
+        let mut worst = 0.0f64;
+        for s in [0.5f32, 1.0, 2.0, 5.0, 8.0, 32.0, 50.0, 128.0, 256.0, 1000.0] {
+            for k in 0..=20000 {
+                let x = k as f32 / 20000.0;
+                let want = (x as f64).powf(s as f64);
+                worst = worst.max((pow_unit(x, s) as f64 - want).abs());
+            }
+        }
+        assert!(worst < 2e-6, "worst absolute error {worst}");
+        assert_eq!(pow_unit(0.0, 0.0), 1.0);
+        assert_eq!(pow_unit(0.3, 0.0), 1.0);
+        assert_eq!(pow_unit(0.0, 3.0), 0.0);
+        assert_eq!(pow_unit(1.0, 77.0), 1.0);
+    }
+
+    /// A small deterministic generator for test inputs.
+    fn lcg(seed: &mut u64) -> f32 {
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*seed >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    #[test]
+    fn kernel_matches_reference_model() {
+        let mut seed = 7u64;
+        let mut r = || lcg(&mut seed) * 2.0 - 1.0;
+        let att = [
+            Attenuation::Window { radius: 4.0 },
+            Attenuation::InverseSquare,
+            Attenuation::Quadratic {
+                constant: 0.5,
+                linear: 0.3,
+                quadratic: 0.2,
+            },
+            Attenuation::None,
+        ];
+        let mut lights: Vec<Light> = att
+            .iter()
+            .map(|&attenuation| Light {
+                kind: LightKind::Point {
+                    position: Vec3::new(r() * 3.0, r() * 3.0, 2.0),
+                    attenuation,
+                },
+                radiance: Vec3::new(0.9, 0.7, 0.5),
+            })
+            .collect();
+        lights.push(Light {
+            kind: LightKind::Directional {
+                direction: Vec3::new(0.2, -1.0, -0.3).normalize(),
+            },
+            radiance: Vec3::splat(0.4),
+        });
+        lights.push(Light {
+            kind: LightKind::Spot {
+                position: Vec3::new(0.0, 0.0, 3.0),
+                direction: Vec3::NEG_Z,
+                cos_inner: 0.95,
+                cos_outer: 0.8,
+                attenuation: Attenuation::Window { radius: 10.0 },
+            },
+            radiance: Vec3::ONE,
+        });
+        let eye = Vec3::new(0.3, 0.5, 4.0);
+        for model in [SpecularModel::Phong, SpecularModel::Blinn] {
+            let ctx = LightingCtx::new(&lights, eye, model);
+            for _ in 0..64 {
+                let material = Material {
+                    shininess: (r() + 1.0) * 60.0,
+                    ..Material::default()
+                };
+                let folded = FoldedMaterial::new(&material, Vec3::splat(0.2));
+                let (mut p, mut n, mut m) = (
+                    [[0.0; LANES]; 3],
+                    [[0.0; LANES]; 3],
+                    MaterialLanes::default(),
+                );
+                let mut points = Vec::new();
+                for i in 0..LANES {
+                    let pi = Vec3::new(r(), r(), r() * 0.2);
+                    let ni = Vec3::new(r() * 0.5, r() * 0.5, 1.0).normalize();
+                    for c in 0..3 {
+                        p[c][i] = pi[c];
+                        n[c][i] = ni[c];
+                    }
+                    m.set(i, &folded);
+                    points.push((pi, ni));
+                }
+                let lit = light_lanes(&ctx, &p, &n, &m);
+                for (i, &(pi, ni)) in points.iter().enumerate() {
+                    let want = shade(
+                        &ShadePoint {
+                            p_world: pi,
+                            normal: ni,
+                            eye,
+                        },
+                        &material,
+                        Vec3::splat(0.2),
+                        &lights,
+                        model,
+                    );
+                    let got = lane_terms(&lit, i, folded.ambient);
+                    assert!((got.ambient - want.ambient).abs().max_element() < 1e-6);
+                    assert!(
+                        (got.diffuse - want.diffuse).abs().max_element() < 1e-5,
+                        "{got:?} vs {want:?}"
+                    );
+                    assert!(
+                        (got.specular - want.specular).abs().max_element() < 1e-5,
+                        "{got:?} vs {want:?}"
+                    );
+                }
+            }
+        }
+    }
+}
