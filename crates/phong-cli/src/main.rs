@@ -4,7 +4,9 @@
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
 mod bench_cmd;
+mod convert_cmd;
 mod dump_cmd;
+mod info_cmd;
 mod output;
 mod render_cmd;
 mod scene_args;
@@ -26,6 +28,10 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Print a scene as TOML.
     Scene(PrintSceneArgs),
+    /// Print a mesh's vertex and triangle counts, bounds, and whether it is closed and manifold.
+    Info(info_cmd::InfoArgs),
+    /// Convert a mesh between OBJ, PLY, STL, glTF and GLB (by extension).
+    Convert(convert_cmd::ConvertArgs),
     /// Time N frames of a scene: median and spread per frame and per stage.
     Bench(bench_cmd::BenchArgs),
     /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
@@ -61,6 +67,8 @@ fn main() -> ExitCode {
         Command::Render(args) => render_cmd::run(args),
         Command::Scene(args) => scene_cmd(args),
         Command::Bench(args) => bench_cmd::run(args),
+        Command::Info(args) => info_cmd::run(args),
+        Command::Convert(args) => convert_cmd::run(args),
         Command::DumpWorld(args) => dump_cmd::run(args),
     };
     match result {

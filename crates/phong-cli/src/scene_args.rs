@@ -65,9 +65,8 @@ impl SceneArgs {
         let mut cache = MeshCache::new();
         if let Some(path) = &self.mesh {
             let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
-            let (min, max) = bounds(&loaded.mesh.positions)
-                .ok_or_else(|| format!("{}: the mesh has no vertices", path.display()))?;
-            let scene = mesh_scene(&path.to_string_lossy(), min, max);
+            let info = phong::mesh::mesh_info(&loaded.mesh);
+            let scene = mesh_scene(&path.to_string_lossy(), info.bounds_min, info.bounds_max);
             cache.insert(PathBuf::from(".").join(path), loaded.mesh);
             return Ok((scene, PathBuf::from("."), cache));
         }
@@ -109,13 +108,4 @@ impl SceneArgs {
             format!("--{flag} {}", bad.problem)
         })
     }
-}
-
-fn bounds(points: &[phong::glam::Vec3]) -> Option<(phong::glam::Vec3, phong::glam::Vec3)> {
-    let first = *points.first()?;
-    Some(
-        points
-            .iter()
-            .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))),
-    )
 }

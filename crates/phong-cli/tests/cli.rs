@@ -221,7 +221,7 @@ fn bad_input_fails_with_a_clear_message() {
     assert_fails(
         &["render", "scene.toml"],
         Some("[camera]\nfov_y = 45.0\nfovy = 30.0\n"),
-        "scene.toml:3:1: unknown field `fovy`",
+        "scene.toml:3:1: camera.fovy: unknown field `fovy`",
     );
     assert_fails(
         &["render", "scene.toml"],
@@ -245,4 +245,87 @@ fn bad_input_fails_with_a_clear_message() {
         Some("[[objects]]\nmesh = \"nowhere.obj\"\n"),
         "nowhere.obj",
     );
+}
+
+/// Runs `phong render --mesh FILE` on a file with `contents` and checks the failure.
+fn assert_mesh_fails(name: &str, contents: &[u8], expect: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), contents).unwrap();
+    let out = phong(dir.path(), &["render", "--mesh", name, "-o", "out.png"]);
+    let log = text(&out);
+    assert!(!out.status.success(), "{name} should fail:\n{log}");
+    assert!(
+        log.contains(expect),
+        "{name}: expected '{expect}' in:\n{log}"
+    );
+    assert!(!log.contains("panicked"), "{log}");
+    assert!(!dir.path().join("out.png").exists(), "{name} left an image");
+}
+
+#[test]
+fn bad_meshes_fail_with_file_line_and_reason() {
+    let bunny = std::fs::read(assets().join("bunny_lowres.ply")).unwrap();
+    assert_mesh_fails("trunc.ply", &bunny[..bunny.len() / 2], "trunc.ply:");
+    assert_mesh_fails(
+        "nan.obj",
+        b"v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n",
+        "nan.obj:2: vertex 1 has a non-finite coordinate",
+    );
+    assert_mesh_fails(
+        "inf.obj",
+        b"v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n",
+        "inf.obj:2: vertex 1 has a non-finite coordinate",
+    );
+    assert_mesh_fails(
+        "range.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n",
+        "range.obj:4: vertex index 9 is out of range",
+    );
+    let huge = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    assert_mesh_fails(
+        "huge.ply",
+        huge,
+        "huge.ply:3: header declares 4000000000 'vertex' elements",
+    );
+    assert_mesh_fails(
+        "latin1.obj",
+        b"v 0 0 0\n# caf\xe9\n",
+        "latin1.obj:2: text is not valid UTF-8",
+    );
+    assert_mesh_fails(
+        "empty.obj",
+        b"v 0 0 0\n",
+        "empty.obj: mesh has no triangles",
+    );
+    assert_mesh_fails(
+        "empty.stl",
+        b"solid x\nendsolid x\n",
+        "empty.stl: mesh has no triangles",
+    );
+    assert_mesh_fails("shape.xyz", b"", "unknown mesh file extension '.xyz'");
+    let dir = tempfile::tempdir().unwrap();
+    let out = phong(dir.path(), &["render", "--mesh", "nowhere.ply"]);
+    assert!(
+        !out.status.success() && text(&out).contains("nowhere.ply: file does not exist"),
+        "{}",
+        text(&out)
+    );
+}
+
+#[test]
+fn info_reports_counts_bounds_and_topology() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = assets().join("teapot.ply");
+    let out = phong(dir.path(), &["info", mesh.to_str().unwrap()]);
+    let log = text(&out);
+    assert!(out.status.success(), "{log}");
+    for want in [
+        "vertices:    792",
+        "triangles:   992",
+        "closed:      no",
+        "degenerate:  0",
+        "(-16.070313, -7.875, -10) .. (16.070313, 7.875, 10)",
+    ] {
+        assert!(log.contains(want), "missing '{want}' in:\n{log}");
+    }
 }

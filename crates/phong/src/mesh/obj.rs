@@ -84,7 +84,7 @@ fn prevalidate(text: &str) -> Parsed<()> {
             return Err(Failure::at(
                 line,
                 format!(
-                    "{} index {index} is out of range: the file has only {} {}s",
+                    "{} index {index} is out of range: the file has only {} {} entries",
                     KINDS[k], counts[k], KINDS[k]
                 ),
             ));

@@ -56,6 +56,46 @@ pub fn find_key(text: &str, path: &str) -> Option<(usize, usize)> {
     best.map(|span| line_col(&text.as_bytes()[..span.start]))
 }
 
+/// The key path (`objects[0].material.colr`) of the key or value whose text spans `offset`.
+pub fn path_at(text: &str, offset: usize) -> Option<String> {
+    let doc = ImDocument::parse(text).ok()?;
+    let mut path = String::new();
+    descend(doc.as_item(), offset, &mut path).then_some(path)
+}
+
+fn contains(span: Option<std::ops::Range<usize>>, offset: usize) -> bool {
+    span.is_some_and(|s| s.contains(&offset))
+}
+
+/// Extends `path` with the deepest entry of `item` that contains `offset`.
+fn descend(item: &Item, offset: usize, path: &mut String) -> bool {
+    if let Some(table) = item.as_table_like() {
+        for (k, v) in table.iter() {
+            let key_span = table.get_key_value(k).and_then(|(key, _)| key.span());
+            let sep = if path.is_empty() { "" } else { "." };
+            let mut sub = format!("{path}{sep}{k}");
+            if descend(v, offset, &mut sub)
+                || contains(key_span, offset)
+                || contains(v.span(), offset)
+            {
+                *path = sub;
+                return true;
+            }
+        }
+    }
+    if let Some(array) = item.as_array_of_tables() {
+        for (i, t) in array.iter().enumerate() {
+            let mut sub = format!("{path}[{i}]");
+            let found = descend(&Item::Table(t.clone()), offset, &mut sub);
+            if found || contains(t.span(), offset) {
+                *path = sub;
+                return true;
+            }
+        }
+    }
+    false
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -68,6 +108,23 @@ mod tests {
             Some((5, 35))
         );
         assert_eq!(find_key(text, "lights[0].type"), Some((2, 1)));
+    }
+
+    #[test]
+    fn path_at_names_the_enclosing_keys() {
+        let text =
+            "[[objects]]\nprimitive = \"sphere\"\n[objects.material]\ncolr = [1.0, 0.0, 0.0]\n";
+        let at = text.find("colr").unwrap();
+        assert_eq!(
+            path_at(text, at).as_deref(),
+            Some("objects[0].material.colr")
+        );
+        let text = "[[lights]]\nattenuation = { model = \"window\", radius = -2 }\n";
+        let at = text.find("-2").unwrap();
+        assert_eq!(
+            path_at(text, at).as_deref(),
+            Some("lights[0].attenuation.radius")
+        );
     }
 
     #[test]

@@ -84,14 +84,20 @@ impl Scene {
     /// Parses and checks TOML text; `file` is used in messages.
     pub fn from_toml_str(text: &str, file: &Path) -> Result<Scene, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| locate::line_col(&text.as_bytes()[..s.start]))
+            let start = e.span().map(|s| s.start);
+            let (line, column) = start
+                .map(|s| locate::line_col(&text.as_bytes()[..s]))
                 .unzip();
+            // Name the key: `objects[0].material.colr: unknown field ...`.
+            let message = e.message().trim_end();
+            let message = match start.and_then(|s| locate::path_at(text, s)) {
+                Some(key) => format!("{key}: {message}"),
+                None => message.to_string(),
+            };
             SceneError {
                 line,
                 column,
-                ..SceneError::in_file(file, e.message().trim_end().to_string())
+                ..SceneError::in_file(file, message)
             }
         })?;
         scene.validate().map_err(|bad| {

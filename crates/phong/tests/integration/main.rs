@@ -5,4 +5,5 @@ mod analytic;
 mod common;
 mod golden;
 mod raster_rules;
+mod scenes;
 mod shading_modes;
