@@ -6,10 +6,11 @@
 //! exactly once (tiles in parallel); resolve (tiles copied into the frame). Gouraud vertex
 //! colours and flat triangle colours are computed before rasterisation.
 
+use crate::pipeline::TILE;
 use crate::pipeline::bin::{Bins, bin_triangles};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
 use crate::pipeline::interp::Planes;
-use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
+use crate::pipeline::raster::{NO_TRIANGLE, TileTarget, raster_tile};
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::pipeline::vertex::transform_to_clip;
 use crate::shading::batch::{
@@ -103,9 +104,21 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
 /// Renders one frame of `world`; with `options.threads` set, in a pool of that many threads,
 /// else in the current rayon pool.
 pub fn render(world: &World, options: &RenderOptions) -> Result<(Frame, RenderStats), RenderError> {
+    let mut frame = Frame::default();
+    let stats = render_into(world, options, &mut frame)?;
+    Ok((frame, stats))
+}
+
+/// [`render`] into an existing frame, reusing its buffers (resized as needed): what a program
+/// rendering many frames calls, so the frame's memory is not allocated and faulted in again.
+pub fn render_into(
+    world: &World,
+    options: &RenderOptions,
+    frame: &mut Frame,
+) -> Result<RenderStats, RenderError> {
     match options.threads {
-        Some(n) => thread_pool(n).map(|pool| pool.install(|| render_frame(world, options))),
-        None => Ok(render_frame(world, options)),
+        Some(n) => thread_pool(n).map(|pool| pool.install(|| render_frame(world, options, frame))),
+        None => Ok(render_frame(world, options, frame)),
     }
 }
 
@@ -135,7 +148,7 @@ fn timed<T>(slot: &mut Duration, f: impl FnOnce() -> T) -> T {
     out
 }
 
-fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) {
+fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> RenderStats {
     let mut stats = RenderStats {
         triangles_in: world.triangles.len() + world.degenerate_triangles,
         triangles_degenerate: world.degenerate_triangles,
@@ -171,7 +184,7 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
-    let total_work = bins.lists.len() * 2;
+    let total_work = bins.tiles_y * 2;
     let done = AtomicUsize::new(0);
     let tick = || {
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -179,8 +192,13 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
             progress(d, total_work);
         }
     };
-    let vis = timed(&mut times.raster, || raster_all(world, &tris, &bins, &tick));
-    stats.fragments_rasterized = vis.iter().map(|b| b.fragments).sum();
+    let (width, height) = (world.viewport.width, world.viewport.height);
+    timed(&mut times.resolve, || {
+        frame.reset(width, height, world.background, options.layers)
+    });
+    stats.fragments_rasterized = timed(&mut times.raster, || {
+        raster_all(world, &tris, &bins, frame, &tick)
+    });
     let ctx = ShadeCtx {
         world,
         tris: &tris,
@@ -193,13 +211,9 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
             .collect(),
         lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
     };
-    let tiles = timed(&mut times.shading, || shade_all(&ctx, &bins, &vis, &tick));
-    stats.fragments_shaded = tiles.iter().map(|t| t.shaded).sum();
-    let frame = timed(&mut times.resolve, || {
-        resolve(world, &bins, vis, tiles, options.layers)
-    });
+    stats.fragments_shaded = timed(&mut times.shading, || shade_all(&ctx, frame, &tick));
     stats.times = times;
-    (frame, stats)
+    stats
 }
 
 /// Clips and sets up every triangle; returns the screen triangles in submission order and how
@@ -241,23 +255,45 @@ fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
     (chunks.into_iter().flat_map(|c| c.0).collect(), clipped)
 }
 
-/// Rasterises every tile (in parallel) into its visibility buffer.
+/// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
+const BAND: usize = TILE;
+
+/// Rasterises every band of tiles (in parallel) into the frame's depth and visibility buffers;
+/// returns the fragments that passed the depth test.
 fn raster_all(
     world: &World,
     tris: &[ScreenTri],
     bins: &Bins,
+    frame: &mut Frame,
     tick: &(dyn Fn() + Sync),
-) -> Vec<TileBuffers> {
-    (0..bins.lists.len())
-        .into_par_iter()
-        .map(|i| {
-            let rect = bins.tile_rect(i, world.viewport);
-            let mut buf = TileBuffers::new((rect[2] - rect[0]) * (rect[3] - rect[1]));
-            raster_tile(rect, tris, &bins.lists[i], &mut buf);
+) -> u64 {
+    let width = world.viewport.width as usize;
+    frame
+        .depth
+        .par_chunks_mut(width * BAND)
+        .zip(frame.ids.par_chunks_mut(width * BAND))
+        .enumerate()
+        .map(|(ty, (depth, ids))| {
+            let mut target = TileTarget {
+                depth,
+                ids,
+                stride: width,
+                y0: ty * BAND,
+                fragments: 0,
+            };
+            for tx in 0..bins.tiles_x {
+                let i = ty * bins.tiles_x + tx;
+                raster_tile(
+                    bins.tile_rect(i, world.viewport),
+                    tris,
+                    &bins.lists[i],
+                    &mut target,
+                );
+            }
             tick();
-            buf
+            target.fragments
         })
-        .collect()
+        .sum()
 }
 
 /// The shared inputs of the shading pass.
@@ -270,74 +306,90 @@ struct ShadeCtx<'a> {
     lighting: LightingCtx,
 }
 
-/// A shaded tile: the final colour and the requested layers, tile-local row-major.
-struct ShadedTile {
-    color: Vec<Vec3>,
-    layers: Vec<Vec<Vec3>>,
-    shaded: u64,
+/// One band of the frame's colour targets: the final colour and the requested layers, and the
+/// band's visibility buffer; row-major with the frame's width, starting at row `y0`.
+struct BandOut<'a> {
+    color: &'a mut [Vec3],
+    layers: Vec<&'a mut [Vec3]>,
+    ids: &'a [u32],
+    width: usize,
+    y0: usize,
 }
 
-fn shade_all(
-    ctx: &ShadeCtx,
-    bins: &Bins,
-    vis: &[TileBuffers],
-    tick: &(dyn Fn() + Sync),
-) -> Vec<ShadedTile> {
-    (0..bins.lists.len())
-        .into_par_iter()
-        .map(|i| {
-            let rect = bins.tile_rect(i, ctx.world.viewport);
-            let tile = crate::simd::with_best_simd(ShadeTile(ctx, rect, &vis[i]));
-            tick();
-            tile
+/// Shades every band (in parallel); returns the pixels shaded.
+fn shade_all(ctx: &ShadeCtx, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> u64 {
+    let width = frame.width as usize;
+    let chunk = width * BAND;
+    let mut layer_bands: Vec<std::slice::ChunksMut<'_, Vec3>> = frame
+        .layers
+        .iter_mut()
+        .map(|(_, buf)| buf.chunks_mut(chunk))
+        .collect();
+    let bands: Vec<BandOut> = frame
+        .color
+        .chunks_mut(chunk)
+        .zip(frame.ids.chunks(chunk))
+        .enumerate()
+        .map(|(b, (color, ids))| BandOut {
+            color,
+            layers: layer_bands.iter_mut().filter_map(Iterator::next).collect(),
+            ids,
+            width,
+            y0: b * BAND,
         })
-        .collect()
+        .collect();
+    bands
+        .into_par_iter()
+        .map(|mut band| {
+            let shaded = crate::simd::with_best_simd(ShadeBand(ctx, &mut band));
+            tick();
+            shaded
+        })
+        .sum()
 }
 
-/// The shading of one tile, as a [`crate::simd::Kernel`].
-struct ShadeTile<'a>(&'a ShadeCtx<'a>, [usize; 4], &'a TileBuffers);
+/// The shading of one band, as a [`crate::simd::Kernel`].
+struct ShadeBand<'a, 'b>(&'a ShadeCtx<'a>, &'a mut BandOut<'b>);
 
-impl crate::simd::Kernel for ShadeTile<'_> {
-    type Output = ShadedTile;
+impl crate::simd::Kernel for ShadeBand<'_, '_> {
+    type Output = u64;
     #[inline(always)]
-    fn run(self) -> ShadedTile {
-        shade_tile(self.0, self.1, self.2)
+    fn run(self) -> u64 {
+        shade_band(self.0, self.1)
     }
 }
 
+/// Shades every covered pixel of `band` (the background is already in place).
 #[inline(always)]
-fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile {
-    let bg = ctx.world.background;
-    let len = vis.ids.len();
-    let mut tile = ShadedTile {
-        color: vec![bg; len],
-        layers: vec![vec![bg; len]; ctx.layers.len()],
-        shaded: 0,
-    };
+fn shade_band(ctx: &ShadeCtx, band: &mut BandOut) -> u64 {
     let mut packet = Packet::default();
+    let mut shaded = 0;
+    let width = band.width;
     let pixels =
-        (rect[1]..rect[3]).flat_map(|y| (rect[0]..rect[2]).map(move |x| (x as i32, y as i32)));
-    for (i, (&id, (x, y))) in vis.ids.iter().zip(pixels).enumerate() {
+        (0..band.ids.len() / width).flat_map(|row| (0..width).map(move |x| (x as i32, row as i32)));
+    for (i, (x, row)) in pixels.enumerate() {
+        let id = band.ids[i];
         if id == NO_TRIANGLE {
             continue;
         }
-        tile.shaded += 1;
+        let y = band.y0 as i32 + row;
+        shaded += 1;
         if let Prelit::Planes(_) = ctx.prelit {
             packet.push(id, i, x, y);
             if packet.count == LANES {
-                packet.flush(ctx, &mut tile);
+                packet.flush(ctx, band);
             }
         } else {
             let s = shade_pixel(ctx, id, x, y);
-            tile.store(ctx.layers, i, &s);
+            band.store(ctx.layers, i, &s);
         }
     }
-    packet.flush(ctx, &mut tile);
-    tile
+    packet.flush(ctx, band);
+    shaded
 }
 
-impl ShadedTile {
-    /// Writes one shaded pixel into the tile's colour and layers.
+impl BandOut<'_> {
+    /// Writes one shaded pixel into the band's colour and layers.
     #[inline(always)]
     fn store(&mut self, layers: &[Aov], i: usize, s: &Sample) {
         self.color[i] = s.terms.total();
@@ -458,7 +510,7 @@ impl Packet {
 
     /// Shades the gathered pixels and stores them in `tile`.
     #[inline(always)]
-    fn flush(&mut self, ctx: &ShadeCtx, tile: &mut ShadedTile) {
+    fn flush(&mut self, ctx: &ShadeCtx, tile: &mut BandOut) {
         if self.count == 0 {
             return;
         }
@@ -566,37 +618,4 @@ fn flat_sample(w: &World, t: &ScreenTri) -> Sample {
     let normal = if t.back_facing { -face } else { face };
     let material = &w.materials[w.triangle_material[t.source as usize] as usize];
     evaluate(w, material, centroid, normal)
-}
-
-/// Copies the tiles into one frame.
-fn resolve(
-    world: &World,
-    bins: &Bins,
-    vis: Vec<TileBuffers>,
-    tiles: Vec<ShadedTile>,
-    layers: &[Aov],
-) -> Frame {
-    let (width, height) = (world.viewport.width, world.viewport.height);
-    let len = width as usize * height as usize;
-    let mut frame = Frame {
-        width,
-        height,
-        color: vec![Vec3::ZERO; len],
-        depth: vec![1.0; len],
-        layers: layers.iter().map(|&a| (a, vec![Vec3::ZERO; len])).collect(),
-    };
-    for (i, (v, t)) in vis.into_iter().zip(tiles).enumerate() {
-        let [x0, y0, x1, y1] = bins.tile_rect(i, world.viewport);
-        let stride = x1 - x0;
-        for y in y0..y1 {
-            let src = (y - y0) * stride..(y - y0 + 1) * stride;
-            let dst = y * width as usize + x0..y * width as usize + x1;
-            frame.color[dst.clone()].copy_from_slice(&t.color[src.clone()]);
-            frame.depth[dst.clone()].copy_from_slice(&v.depth[src.clone()]);
-            for (layer, tl) in frame.layers.iter_mut().zip(&t.layers) {
-                layer.1[dst.clone()].copy_from_slice(&tl[src.clone()]);
-            }
-        }
-    }
-    frame
 }

@@ -99,7 +99,7 @@ pub fn quantize(v: f32, encoding: Encoding) -> u8 {
 }
 
 /// A rendered frame: linear colour buffers (unclamped) and the depth buffer, row 0 at the top.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
     /// Width in pixels.
     pub width: u32,
@@ -111,6 +111,8 @@ pub struct Frame {
     pub depth: Vec<f32>,
     /// Requested per-term colour images (`Ambient`, `Diffuse`, `Specular`, `Unlit`, `Normal`).
     pub layers: Vec<(Aov, Vec<Vec3>)>,
+    /// The visibility buffer: the screen triangle drawn at each pixel (renderer scratch).
+    pub(crate) ids: Vec<u32>,
 }
 
 /// Why an image could not be produced from a frame.
@@ -134,6 +136,34 @@ impl fmt::Display for ImageError {
 impl std::error::Error for ImageError {}
 
 impl Frame {
+    /// Clears the frame for a `width × height` render with `layers`: colours to `background`,
+    /// depth to the far value, no triangle anywhere. Buffers are reused when large enough.
+    pub(crate) fn reset(&mut self, width: u32, height: u32, background: Vec3, layers: &[Aov]) {
+        let len = width as usize * height as usize;
+        self.width = width;
+        self.height = height;
+        let fill = |buf: &mut Vec<Vec3>| {
+            buf.clear();
+            buf.resize(len, background);
+        };
+        fill(&mut self.color);
+        self.depth.clear();
+        self.depth.resize(len, 1.0);
+        self.ids.clear();
+        self.ids.resize(len, crate::pipeline::raster::NO_TRIANGLE);
+        self.layers.retain(|(a, _)| layers.contains(a));
+        for &aov in layers {
+            if !self.layers.iter().any(|(a, _)| *a == aov) {
+                self.layers.push((aov, Vec::new()));
+            }
+        }
+        self.layers
+            .sort_by_key(|(a, _)| layers.iter().position(|l| l == a));
+        for (_, buf) in &mut self.layers {
+            fill(buf);
+        }
+    }
+
     /// The colour buffer of `aov` (`Final` or a requested colour term).
     pub fn layer(&self, aov: Aov) -> Option<&[Vec3]> {
         if aov == Aov::Final {

@@ -13,39 +13,33 @@ use super::setup::{ScreenTri, is_top_left};
 /// The triangle index stored where no triangle was drawn.
 pub const NO_TRIANGLE: u32 = u32::MAX;
 
-/// A tile's depth and visibility buffers, `width × height` row-major.
-#[derive(Clone, Debug)]
-pub struct TileBuffers {
-    /// Window depth per pixel, initialised to 1.0 (the far value).
-    pub depth: Vec<f32>,
+/// Where a band of tiles is rasterised: depth and visibility rows of the frame, from row `y0`.
+#[derive(Debug)]
+pub struct TileTarget<'a> {
+    /// Window depth per pixel (1.0, the far value, where nothing was drawn).
+    pub depth: &'a mut [f32],
     /// Index of the nearest triangle per pixel, or [`NO_TRIANGLE`].
-    pub ids: Vec<u32>,
+    pub ids: &'a mut [u32],
+    /// Pixels per row.
+    pub stride: usize,
+    /// The image row of `depth[0]`.
+    pub y0: usize,
     /// Fragments that passed the depth test (overdraw included).
     pub fragments: u64,
 }
 
-impl TileBuffers {
-    /// Cleared buffers for `len` pixels.
-    pub fn new(len: usize) -> Self {
-        TileBuffers {
-            depth: vec![1.0; len],
-            ids: vec![NO_TRIANGLE; len],
-            fragments: 0,
-        }
-    }
-}
-
-/// Rasterises the triangles `list` (indices into `tris`) into the tile `rect = [x0, y0, x1, y1)`.
-pub fn raster_tile(rect: [usize; 4], tris: &[ScreenTri], list: &[u32], buf: &mut TileBuffers) {
-    let stride = rect[2] - rect[0];
+/// Rasterises the triangles `list` (indices into `tris`) into the tile
+/// `rect = [x0, y0, x1, y1)` of `target`.
+pub fn raster_tile(rect: [usize; 4], tris: &[ScreenTri], list: &[u32], target: &mut TileTarget) {
+    let (stride, y0) = (target.stride, target.y0);
     for &index in list {
         let t = &tris[index as usize];
         for_each_fragment(t, rect, |x, y, z| {
-            let i = (y as usize - rect[1]) * stride + (x as usize - rect[0]);
-            if z < buf.depth[i] {
-                buf.depth[i] = z;
-                buf.ids[i] = index;
-                buf.fragments += 1;
+            let i = (y as usize - y0) * stride + x as usize;
+            if z < target.depth[i] {
+                target.depth[i] = z;
+                target.ids[i] = index;
+                target.fragments += 1;
             }
         });
     }
