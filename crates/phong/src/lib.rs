@@ -31,6 +31,7 @@ pub mod pipeline;
 pub mod render;
 pub mod scene;
 pub mod shading;
+pub mod simplify;
 pub mod target;
 pub mod world;
 

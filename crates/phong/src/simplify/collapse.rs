@@ -1,0 +1,308 @@
+//! The edge-collapse loop of Garland & Heckbert (1997): every edge gets the cost of collapsing
+//! it to the point that minimises the sum of its end points' quadrics; the cheapest edge that
+//! keeps the surface manifold and unflipped is collapsed; the edges around the survivor are
+//! re-costed.
+//!
+//! Data structures, chosen for speed on million-triangle meshes:
+//! - a binary heap of 16-byte entries with lazy invalidation: an entry stores the sum of its
+//!   two vertices' version stamps, and every collapse bumps the survivor's stamp (and kills the
+//!   other vertex), so a stale entry is recognised when popped and skipped;
+//! - the compact vertex → face [`Adjacency`], kept free of dead faces;
+//! - a per-vertex mark array with a running stamp for the link condition (no hashing).
+
+use super::quadric::{Quadric, dvec};
+use super::topology::Adjacency;
+use glam::Vec3;
+use std::cmp::Ordering;
+
+/// A collapse is rejected when a surviving face's normal turns by 90° or more.
+const MIN_NORMAL_COS: f32 = 0.0;
+/// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
+/// nearly singular system) and replaced by the best point on the edge.
+const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
+
+/// A heap entry: the collapse of edge `(a, b)`, `a < b`, costing `cost` (as `f32` bits, which
+/// order like the non-negative floats they encode), valid while `version[a] + version[b]`
+/// still equals `stamp`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Entry {
+    cost: u32,
+    a: u32,
+    b: u32,
+    stamp: u32,
+}
+
+impl Ord for Entry {
+    /// Reversed, so that `BinaryHeap` pops the cheapest entry; ties go to the lower edge index.
+    fn cmp(&self, o: &Self) -> Ordering {
+        (o.cost, o.a, o.b, o.stamp).cmp(&(self.cost, self.a, self.b, self.stamp))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// A planned collapse: `remove` merges into `keep`, which moves to `pos`; `cost` is the merged
+/// quadric's value there and `weight` its total plane weight.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Plan {
+    pub keep: u32,
+    pub remove: u32,
+    pub pos: Vec3,
+    pub cost: f64,
+    pub weight: f64,
+}
+
+/// The mutable mesh being simplified.
+pub(crate) struct State {
+    pub pos: Vec<Vec3>,
+    pub quad: Vec<Quadric>,
+    pub boundary: Vec<bool>,
+    pub faces: Vec<[u32; 3]>,
+    /// Each face's normal in the input (unnormalised), which it must never turn away from.
+    pub face_normal0: Vec<Vec3>,
+    pub face_alive: Vec<bool>,
+    pub vertex_alive: Vec<bool>,
+    pub adj: Adjacency,
+    pub lock_boundary: bool,
+    pub live_faces: usize,
+    pub live_vertices: usize,
+    version: Vec<u32>,
+    mark: Vec<u32>,
+    stamp: u32,
+    scratch: Vec<u32>,
+    scratch2: Vec<u32>,
+}
+
+impl State {
+    /// Wraps prepared arrays (see `super::prepare`).
+    pub fn new(
+        pos: Vec<Vec3>,
+        quad: Vec<Quadric>,
+        boundary: Vec<bool>,
+        faces: Vec<[u32; 3]>,
+        adj: Adjacency,
+        lock_boundary: bool,
+    ) -> State {
+        let n = pos.len();
+        let used = (0..n as u32).filter(|&v| !adj.faces(v).is_empty()).count();
+        let face_normal0 = faces
+            .iter()
+            .map(|t| {
+                let p = t.map(|i| pos[i as usize]);
+                (p[1] - p[0]).cross(p[2] - p[0])
+            })
+            .collect();
+        State {
+            vertex_alive: (0..n as u32).map(|v| !adj.faces(v).is_empty()).collect(),
+            live_faces: faces.len(),
+            live_vertices: used,
+            face_alive: vec![true; faces.len()],
+            face_normal0,
+            version: vec![0; n],
+            mark: vec![0; n],
+            stamp: 0,
+            scratch: Vec::new(),
+            scratch2: Vec::new(),
+            pos,
+            quad,
+            boundary,
+            faces,
+            adj,
+            lock_boundary,
+        }
+    }
+
+    /// The cheapest way to collapse edge `(a, b)`, or `None` when the boundary lock forbids it.
+    pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
+        let q = self.quad[a as usize].sum(self.quad[b as usize]);
+        let (ba, bb) = (self.boundary[a as usize], self.boundary[b as usize]);
+        let (pa, pb) = (dvec(self.pos[a as usize]), dvec(self.pos[b as usize]));
+        let fixed = |keep: u32, remove: u32, p: Vec3| {
+            let cost = q.eval(dvec(p));
+            Some(Plan {
+                keep,
+                remove,
+                pos: p,
+                cost,
+                weight: q.weight,
+            })
+        };
+        if self.lock_boundary && (ba || bb) {
+            return match (ba, bb) {
+                (true, true) => None,
+                (true, false) => fixed(a, b, self.pos[a as usize]),
+                _ => fixed(b, a, self.pos[b as usize]),
+            };
+        }
+        let mid = (pa + pb) * 0.5;
+        let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
+        let (p, cost) = match q.optimum() {
+            Some(x) if x.distance_squared(mid) <= limit => (x, q.eval(x)),
+            _ => q.best_on_segment(pa, pb),
+        };
+        let (keep, remove) = (a.min(b), a.max(b));
+        let pos = p.as_vec3();
+        let cost = if pos.as_dvec3() == p {
+            cost
+        } else {
+            q.eval(pos.as_dvec3())
+        };
+        Some(Plan {
+            keep,
+            remove,
+            pos,
+            cost,
+            weight: q.weight,
+        })
+    }
+
+    /// A heap entry for `plan` on edge `(a, b)`.
+    pub fn entry(&self, a: u32, b: u32, plan: &Plan) -> Entry {
+        let cost = plan.cost as f32;
+        Entry {
+            cost: if cost.is_finite() {
+                cost.to_bits()
+            } else {
+                f32::MAX.to_bits()
+            },
+            a: a.min(b),
+            b: a.max(b),
+            stamp: self.version[a as usize].wrapping_add(self.version[b as usize]),
+        }
+    }
+
+    /// Whether `e` still describes the current edge (both ends alive and unchanged).
+    pub fn is_current(&self, e: &Entry) -> bool {
+        self.vertex_alive[e.a as usize]
+            && self.vertex_alive[e.b as usize]
+            && self.version[e.a as usize].wrapping_add(self.version[e.b as usize]) == e.stamp
+    }
+
+    /// The edge's ends, as stored.
+    pub fn ends(e: &Entry) -> (u32, u32) {
+        (e.a, e.b)
+    }
+
+    /// Whether `plan` keeps the mesh manifold (the link condition: the ends' common neighbours
+    /// are exactly the apexes of the faces on the edge; no interior edge joins two boundary
+    /// vertices) and no surviving face flips or degenerates.
+    pub fn allowed(&mut self, plan: &Plan) -> bool {
+        let (k, r) = (plan.keep, plan.remove);
+        if self.live_vertices <= 4 {
+            return false;
+        }
+        self.stamp = self.stamp.wrapping_add(2);
+        let (s, s2) = (self.stamp, self.stamp.wrapping_add(1));
+        for &f in self.adj.faces(k) {
+            for v in self.faces[f as usize] {
+                self.mark[v as usize] = s;
+            }
+        }
+        let (mut shared, mut common) = (0, 0);
+        for &f in self.adj.faces(r) {
+            let t = self.faces[f as usize];
+            if t.contains(&k) {
+                shared += 1;
+            }
+            for v in t {
+                if v != k && v != r && self.mark[v as usize] == s {
+                    self.mark[v as usize] = s2;
+                    common += 1;
+                }
+            }
+        }
+        if shared == 0 || common != shared {
+            return false;
+        }
+        if shared == 2 && self.boundary[k as usize] && self.boundary[r as usize] {
+            return false;
+        }
+        self.keeps_orientation(k, r, plan.pos) && self.keeps_orientation(r, k, plan.pos)
+    }
+
+    /// Whether every face of `v` not on edge `(v, other)` keeps its orientation when `v` moves
+    /// to `p`: its normal turns by less than 90° from now and from the input (so that a face
+    /// cannot turn over in several small steps either).
+    fn keeps_orientation(&self, v: u32, other: u32, p: Vec3) -> bool {
+        self.adj.faces(v).iter().all(|&f| {
+            let t = self.faces[f as usize];
+            if t.contains(&other) {
+                return true;
+            }
+            let q = t.map(|i| self.pos[i as usize]);
+            let moved = t.map(|i| if i == v { p } else { self.pos[i as usize] });
+            let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
+            let n1 = (moved[1] - moved[0]).cross(moved[2] - moved[0]);
+            let d = n0.dot(n1);
+            let cos2 = MIN_NORMAL_COS * MIN_NORMAL_COS;
+            d > 0.0
+                && d * d > cos2 * n0.length_squared() * n1.length_squared()
+                && n1.dot(self.face_normal0[f as usize]) > 0.0
+        })
+    }
+
+    /// Performs `plan`: removes the faces on the edge, hands the other faces of `remove` to
+    /// `keep`, merges the quadrics and moves `keep`.
+    pub fn collapse(&mut self, plan: &Plan) {
+        let (k, r) = (plan.keep, plan.remove);
+        self.scratch.clear();
+        self.scratch2.clear();
+        for &f in self.adj.faces(k) {
+            if !self.faces[f as usize].contains(&r) {
+                self.scratch.push(f);
+            }
+        }
+        self.scratch2.extend_from_slice(self.adj.faces(r));
+        for i in 0..self.scratch2.len() {
+            let f = self.scratch2[i];
+            let t = &mut self.faces[f as usize];
+            if t.contains(&k) {
+                let apex = t.iter().copied().find(|&v| v != k && v != r);
+                self.face_alive[f as usize] = false;
+                self.live_faces -= 1;
+                if let Some(c) = apex {
+                    self.adj.remove(c, f);
+                }
+            } else {
+                for v in t.iter_mut() {
+                    if *v == r {
+                        *v = k;
+                    }
+                }
+                self.scratch.push(f);
+            }
+        }
+        let list = std::mem::take(&mut self.scratch);
+        self.adj.set(k, &list);
+        self.scratch = list;
+        self.adj.clear(r);
+        let qr = self.quad[r as usize];
+        self.quad[k as usize] += qr;
+        self.pos[k as usize] = plan.pos;
+        self.boundary[k as usize] |= self.boundary[r as usize];
+        self.vertex_alive[r as usize] = false;
+        self.live_vertices -= 1;
+        self.version[k as usize] = self.version[k as usize].wrapping_add(1);
+        self.version[r as usize] = self.version[r as usize].wrapping_add(1);
+    }
+
+    /// The distinct neighbours of `v`, into `out`.
+    pub fn neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
+        out.clear();
+        self.stamp = self.stamp.wrapping_add(2);
+        let s = self.stamp;
+        self.mark[v as usize] = s;
+        for &f in self.adj.faces(v) {
+            for w in self.faces[f as usize] {
+                if self.mark[w as usize] != s {
+                    self.mark[w as usize] = s;
+                    out.push(w);
+                }
+            }
+        }
+    }
+}

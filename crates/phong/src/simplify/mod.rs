@@ -1,0 +1,254 @@
+//! Mesh simplification by iterative edge collapse with quadric error metrics: Michael Garland and
+//! Paul S. Heckbert, "Surface Simplification Using Quadric Error Metrics", SIGGRAPH 1997.
+//!
+//! 1. Vertices with bit-identical positions are welded (so UV seams do not read as holes) and
+//!    degenerate triangles dropped.
+//! 2. Each vertex gets the quadric of its faces' planes, weighted by face area, plus penalty
+//!    planes perpendicular to its boundary edges (weighted by edge length squared).
+//! 3. Each edge is costed at its optimal point (the 3×3 solve of [`quadric`], in `f64`, with a
+//!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
+//!    are performed from a heap ([`collapse`]) until the triangle target is met.
+//! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
+//!    two boundary vertices through the interior, or flip or degenerate a surviving face; with
+//!    `lock_boundary` boundary vertices neither move nor disappear.
+//!
+//! The result is deterministic: the same input gives the same output bytes (the heap breaks ties
+//! by edge index; the parallel set-up only maps, in a fixed order).
+//!
+//! ```
+//! use phong::simplify::{SimplifyOptions, simplify};
+//! let sphere = phong::mesh::shapes::sphere(32);
+//! let opts = SimplifyOptions { target_triangles: 200, max_error: None, lock_boundary: false };
+//! let out = simplify(&sphere, &opts);
+//! assert!(out.triangles_after <= 200 && out.triangles_after >= 198);
+//! ```
+
+mod collapse;
+pub mod error;
+mod quadric;
+mod topology;
+
+#[cfg(test)]
+mod tests;
+
+pub use topology::{ManifoldReport, manifold_report};
+
+use crate::mesh::Mesh;
+use collapse::State;
+use glam::Vec3;
+use quadric::{Quadric, dvec};
+use rayon::prelude::*;
+use std::collections::BinaryHeap;
+use topology::Adjacency;
+
+/// Weight of a boundary edge's penalty plane, per unit of squared edge length.
+const BOUNDARY_WEIGHT: f64 = 4.0;
+
+/// What to simplify to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimplifyOptions {
+    /// Stop once the mesh has at most this many triangles.
+    pub target_triangles: usize,
+    /// Never perform a collapse whose error (the root mean squared distance to the planes merged
+    /// into the vertex) exceeds this fraction of the bounding-box diagonal.
+    pub max_error: Option<f32>,
+    /// Boundary vertices neither move nor disappear (so the outline is kept bit for bit).
+    pub lock_boundary: bool,
+}
+
+/// The simplified mesh and what happened.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimplifyResult {
+    /// The simplified mesh, with no normals (renderers recompute area-weighted ones).
+    pub mesh: Mesh,
+    /// True when the target was not reached because further collapses exceeded `max_error`.
+    pub stopped_by_error: bool,
+    /// Triangles in the input.
+    pub triangles_before: usize,
+    /// Triangles in the output.
+    pub triangles_after: usize,
+    /// The largest error of a performed collapse, relative to the bounding-box diagonal.
+    pub max_collapse_error: f32,
+}
+
+/// Simplifies `mesh` to at most `opts.target_triangles` triangles (see the module docs).
+pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
+    let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
+    let mut state = prepare(mesh, opts.lock_boundary);
+    let mut heap = initial_heap(&state);
+    let max_error = opts.max_error.map(f64::from);
+    let (mut worst, mut skipped_for_error) = (0.0f64, false);
+    let mut around = Vec::new();
+    // Invariant: every current edge has at least one current entry in the heap unless its last
+    // collapse plan was rejected; stale entries (an end changed since) are skipped when popped.
+    while state.live_faces > opts.target_triangles {
+        let Some(entry) = heap.pop() else { break };
+        if !state.is_current(&entry) {
+            continue;
+        }
+        let (a, b) = State::ends(&entry);
+        let Some(plan) = state.plan(a, b) else {
+            continue;
+        };
+        let err = (plan.cost / plan.weight.max(f64::MIN_POSITIVE)).sqrt() / diag;
+        if max_error.is_some_and(|m| err > m) {
+            skipped_for_error = true;
+            continue;
+        }
+        if !state.allowed(&plan) {
+            continue;
+        }
+        state.collapse(&plan);
+        worst = worst.max(err);
+        state.neighbours(plan.keep, &mut around);
+        for &w in &around {
+            if let Some(p) = state.plan(plan.keep, w) {
+                heap.push(state.entry(plan.keep, w, &p));
+            }
+        }
+    }
+    let triangles_before = mesh.indices.len();
+    let out = compact(&state);
+    SimplifyResult {
+        stopped_by_error: skipped_for_error && out.indices.len() > opts.target_triangles,
+        triangles_before,
+        triangles_after: out.indices.len(),
+        max_collapse_error: worst as f32,
+        mesh: out,
+    }
+}
+
+/// The length of the diagonal of the axis-aligned bounding box of `points` (0 when empty).
+pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let (lo, hi) = points.iter().fold((points[0], points[0]), |(lo, hi), &p| {
+        (lo.min(p), hi.max(p))
+    });
+    (hi - lo).length()
+}
+
+/// Welds, builds the adjacency, the quadrics and the boundary flags.
+fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
+    let (pos, faces, _) = topology::weld(mesh);
+    let adj = Adjacency::build(pos.len(), &faces);
+    let face_q: Vec<Quadric> = faces
+        .par_iter()
+        .map(|t| face_quadric(t.map(|i| pos[i as usize])))
+        .collect();
+    let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
+        .into_par_iter()
+        .map_init(Vec::new, |buf, v| {
+            let mut q = Quadric::default();
+            for &f in adj.faces(v) {
+                q += face_q[f as usize];
+            }
+            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj, buf);
+            (q.sum(pen), on_boundary)
+        })
+        .unzip();
+    State::new(pos, quad, boundary, faces, adj, lock_boundary)
+}
+
+/// The area-weighted plane quadric of a triangle (zero for a degenerate one).
+fn face_quadric(p: [Vec3; 3]) -> Quadric {
+    let [a, b, c] = p.map(dvec);
+    let n = (b - a).cross(c - a);
+    let len = n.length();
+    if !(len > 0.0) {
+        return Quadric::default();
+    }
+    Quadric::from_plane(n / len, a, 0.5 * len)
+}
+
+/// The penalty quadric of `v`'s boundary edges (those with one face; edges with more than two
+/// faces count too, so non-manifold seams are kept in place), and whether there are any.
+fn boundary_penalty(
+    v: u32,
+    pos: &[Vec3],
+    faces: &[[u32; 3]],
+    adj: &Adjacency,
+    buf: &mut Vec<(u32, u32)>,
+) -> (Quadric, bool) {
+    buf.clear();
+    for &f in adj.faces(v) {
+        let t = faces[f as usize];
+        buf.extend(t.iter().filter(|&&w| w != v).map(|&w| (w, f)));
+    }
+    buf.sort_unstable();
+    let mut q = Quadric::default();
+    let mut on_boundary = false;
+    for run in buf.chunk_by(|x, y| x.0 == y.0) {
+        if run.len() == 2 {
+            continue;
+        }
+        on_boundary = true;
+        let (w, f) = run[0];
+        let t = faces[f as usize].map(|i| dvec(pos[i as usize]));
+        let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
+        let normal = (t[1] - t[0]).cross(t[2] - t[0]);
+        let edge = pw - pv;
+        let side = edge.cross(normal).normalize_or_zero();
+        q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
+    }
+    (q, on_boundary)
+}
+
+/// Costs every edge once (in parallel, in a fixed order) and heapifies.
+fn initial_heap(state: &State) -> BinaryHeap<collapse::Entry> {
+    let n = state.pos.len() as u32;
+    let entries: Vec<collapse::Entry> = (0..n)
+        .into_par_iter()
+        .fold_with(Vec::new(), |mut out, v| {
+            for &f in state.adj.faces(v) {
+                let t = state.faces[f as usize];
+                for (k, &w) in t.iter().enumerate() {
+                    // Edge (v, w) with v < w, taken from the face where it runs v → w, or from
+                    // the face where it runs w → v when that is its only face (a boundary).
+                    let next = t[(k + 2) % 3] == v;
+                    if w > v && (next || !has_half_edge(state, v, w)) {
+                        if let Some(p) = state.plan(v, w) {
+                            out.push(state.entry(v, w, &p));
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .flatten()
+        .collect();
+    BinaryHeap::from(entries)
+}
+
+/// Whether some face of `v` runs `v → w`.
+fn has_half_edge(state: &State, v: u32, w: u32) -> bool {
+    state.adj.faces(v).iter().any(|&f| {
+        let t = state.faces[f as usize];
+        (0..3).any(|k| t[k] == v && t[(k + 1) % 3] == w)
+    })
+}
+
+/// The live vertices (in input order) and faces (in input order) as a mesh.
+fn compact(state: &State) -> Mesh {
+    let mut new_id = vec![u32::MAX; state.pos.len()];
+    let mut positions = Vec::with_capacity(state.live_vertices);
+    for (v, id) in new_id.iter_mut().enumerate() {
+        if state.vertex_alive[v] {
+            *id = positions.len() as u32;
+            positions.push(state.pos[v]);
+        }
+    }
+    let indices = state
+        .faces
+        .iter()
+        .zip(&state.face_alive)
+        .filter(|(_, alive)| **alive)
+        .map(|(t, _)| t.map(|i| new_id[i as usize]))
+        .collect();
+    Mesh {
+        positions,
+        normals: Vec::new(),
+        indices,
+    }
+}

@@ -1,0 +1,210 @@
+//! Connectivity for the simplifier: welding by position, a compact vertex → face adjacency
+//! that edits in place, and a manifoldness report.
+//!
+//! The adjacency is one pool of face ids with a `(start, len, cap)` slot per vertex, filled
+//! CSR-style (a counting sort of the faces' corners). A collapse rewrites the kept vertex's list
+//! in its slot when it fits and at the end of the pool when it does not, so the hot loop never
+//! allocates or hashes.
+
+use crate::mesh::Mesh;
+use glam::Vec3;
+use rayon::prelude::*;
+
+/// Vertices with bit-identical positions merged into one (the lowest index of each group) and
+/// triangles that become degenerate dropped: `(positions, triangles, original → welded index)`.
+pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+    let key = |i: usize| {
+        // Adding +0.0 turns −0.0 into +0.0, so the two zeros weld.
+        let p = (mesh.positions[i] + Vec3::ZERO)
+            .to_array()
+            .map(f32::to_bits);
+        (u128::from(p[0]) << 96) | (u128::from(p[1]) << 64) | (u128::from(p[2]) << 32) | i as u128
+    };
+    let mut keys: Vec<u128> = (0..mesh.positions.len()).map(key).collect();
+    keys.par_sort_unstable();
+    // Each group's representative is its first (lowest-index) member; new ids follow the
+    // representatives' original order so the output keeps the input's vertex order.
+    let mut rep = vec![0u32; mesh.positions.len()];
+    let mut group_start = 0;
+    for k in 1..=keys.len() {
+        if k == keys.len() || keys[k] >> 32 != keys[group_start] >> 32 {
+            let first = keys[group_start] as u32;
+            for key in &keys[group_start..k] {
+                rep[*key as u32 as usize] = first;
+            }
+            group_start = k;
+        }
+    }
+    let mut new_id = vec![u32::MAX; mesh.positions.len()];
+    let mut positions = Vec::new();
+    for i in 0..mesh.positions.len() {
+        if rep[i] as usize == i {
+            new_id[i] = positions.len() as u32;
+            positions.push(mesh.positions[i]);
+        }
+    }
+    let remap: Vec<u32> = rep.iter().map(|&r| new_id[r as usize]).collect();
+    let triangles = mesh
+        .indices
+        .iter()
+        .map(|t| t.map(|i| remap[i as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+        .collect();
+    (positions, triangles, remap)
+}
+
+/// Vertex → incident faces, editable in place (see the module docs).
+pub(crate) struct Adjacency {
+    start: Vec<u32>,
+    len: Vec<u32>,
+    cap: Vec<u32>,
+    pool: Vec<u32>,
+}
+
+impl Adjacency {
+    /// The faces around each of `vertex_count` vertices, in increasing face order.
+    pub fn build(vertex_count: usize, faces: &[[u32; 3]]) -> Adjacency {
+        let mut len = vec![0u32; vertex_count];
+        for f in faces {
+            for &v in f {
+                len[v as usize] += 1;
+            }
+        }
+        let mut start = Vec::with_capacity(vertex_count);
+        let mut total = 0u32;
+        for &l in &len {
+            start.push(total);
+            total += l;
+        }
+        let mut pool = vec![0u32; total as usize];
+        let mut fill = start.clone();
+        for (fi, f) in faces.iter().enumerate() {
+            for &v in f {
+                pool[fill[v as usize] as usize] = fi as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        let cap = len.clone();
+        Adjacency {
+            start,
+            len,
+            cap,
+            pool,
+        }
+    }
+
+    /// The faces around `v`.
+    #[inline]
+    pub fn faces(&self, v: u32) -> &[u32] {
+        let s = self.start[v as usize] as usize;
+        &self.pool[s..s + self.len[v as usize] as usize]
+    }
+
+    /// Removes face `f` from `v`'s list (order is not kept).
+    pub fn remove(&mut self, v: u32, f: u32) {
+        let s = self.start[v as usize] as usize;
+        let l = self.len[v as usize] as usize;
+        if let Some(i) = self.pool[s..s + l].iter().position(|&g| g == f) {
+            self.pool.swap(s + i, s + l - 1);
+            self.len[v as usize] -= 1;
+        }
+    }
+
+    /// Replaces `v`'s list with `list`, moving it to the end of the pool if it does not fit.
+    pub fn set(&mut self, v: u32, list: &[u32]) {
+        let vi = v as usize;
+        if list.len() as u32 > self.cap[vi] {
+            self.start[vi] = self.pool.len() as u32;
+            self.cap[vi] = list.len() as u32 + 4;
+            self.pool
+                .resize(self.pool.len() + self.cap[vi] as usize, u32::MAX);
+        }
+        let s = self.start[vi] as usize;
+        self.pool[s..s + list.len()].copy_from_slice(list);
+        self.len[vi] = list.len() as u32;
+    }
+
+    /// Empties `v`'s list.
+    pub fn clear(&mut self, v: u32) {
+        self.len[v as usize] = 0;
+    }
+}
+
+/// How far a mesh is from a closed, consistently oriented 2-manifold (by vertex index).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ManifoldReport {
+    /// Undirected edges used by exactly one face (holes).
+    pub boundary_edges: usize,
+    /// Undirected edges used by more than two faces.
+    pub nonmanifold_edges: usize,
+    /// Edges used by two faces in the same direction (inconsistent orientation).
+    pub misoriented_edges: usize,
+    /// Faces that repeat an index.
+    pub degenerate_faces: usize,
+}
+
+impl ManifoldReport {
+    /// True for a closed, consistently oriented edge-manifold mesh.
+    pub fn is_closed_manifold(&self) -> bool {
+        *self == ManifoldReport::default()
+    }
+}
+
+/// Counts the boundary, non-manifold and misoriented edges of `mesh` (sorting its half-edges).
+pub fn manifold_report(mesh: &Mesh) -> ManifoldReport {
+    let mut report = ManifoldReport::default();
+    // (min, max, forward?) per half-edge.
+    let mut half: Vec<(u32, u32, bool)> = Vec::with_capacity(mesh.indices.len() * 3);
+    for t in &mesh.indices {
+        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+            report.degenerate_faces += 1;
+            continue;
+        }
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            half.push((a.min(b), a.max(b), a < b));
+        }
+    }
+    half.par_sort_unstable();
+    for run in half.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        match run {
+            [_] => report.boundary_edges += 1,
+            [x, y] if x.2 == y.2 => report.misoriented_edges += 1,
+            [_, _] => {}
+            _ => report.nonmanifold_edges += 1,
+        }
+    }
+    report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::shapes;
+
+    #[test]
+    fn welding_closes_the_uv_sphere() {
+        // The cube's faces have their own copies of the corners.
+        let m = shapes::cube();
+        assert!(!manifold_report(&m).is_closed_manifold());
+        let (positions, triangles, _) = weld(&m);
+        let welded = Mesh {
+            positions,
+            normals: Vec::new(),
+            indices: triangles,
+        };
+        assert_eq!(manifold_report(&welded), ManifoldReport::default());
+    }
+
+    #[test]
+    fn adjacency_edits_in_place_and_grows() {
+        let faces = [[0, 1, 2], [0, 2, 3], [0, 3, 1]];
+        let mut adj = Adjacency::build(4, &faces);
+        assert_eq!(adj.faces(0), &[0, 1, 2]);
+        adj.remove(0, 1);
+        assert_eq!(adj.faces(0).len(), 2);
+        adj.set(1, &[7, 8, 9, 10]);
+        assert_eq!(adj.faces(1), &[7, 8, 9, 10]);
+        assert_eq!(adj.faces(2), &[0, 1]);
+    }
+}
