@@ -3,50 +3,30 @@
 //! keeps the surface manifold and unflipped is collapsed; the edges around the survivor are
 //! re-costed.
 //!
-//! Data structures, chosen for speed on million-triangle meshes:
-//! - a binary heap of 16-byte entries with lazy invalidation: an entry stores the sum of its
-//!   two vertices' version stamps, and every collapse bumps the survivor's stamp (and kills the
-//!   other vertex), so a stale entry is recognised when popped and skipped;
+//! This module holds the mesh being edited and the per-collapse tests; the queue is in
+//! [`super::queue`]. Data structures, chosen for speed on million-triangle meshes:
 //! - the compact vertex → face [`Adjacency`], kept free of dead faces;
 //! - a per-vertex mark array with a running stamp for the link condition (no hashing).
 
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
-use std::cmp::Ordering;
 
 /// A collapse is rejected when a surviving face's normal turns by 90° or more.
 const MIN_NORMAL_COS: f32 = 0.0;
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
 /// nearly singular system) and replaced by the best point on the edge.
 const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
-
-/// A heap entry: the collapse of edge `(a, b)`, `a < b`, costing `cost` (as `f32` bits, which
-/// order like the non-negative floats they encode), valid while `version[a] + version[b]`
-/// still equals `stamp`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Entry {
-    cost: u32,
-    a: u32,
-    b: u32,
-    stamp: u32,
-}
-
-impl Ord for Entry {
-    /// Reversed, so that `BinaryHeap` pops the cheapest entry; ties go to the lower edge index.
-    fn cmp(&self, o: &Self) -> Ordering {
-        (o.cost, o.a, o.b, o.stamp).cmp(&(self.cost, self.a, self.b, self.stamp))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
+/// The priority adds `LENGTH_WEIGHT · weight · length²` to the quadric error, so that where the
+/// error is (nearly) zero — planar regions — short edges go first and triangles stay round
+/// instead of fanning out around one vertex.
+const LENGTH_WEIGHT: f64 = 1e-4;
+/// Collapses that would leave a triangle of quality (`4√3·area / Σ edge²`, 1 for equilateral)
+/// below this, and below the worst quality they replace, are postponed with a higher priority.
+const QUALITY_THRESHOLD: f32 = 0.3;
 
 /// A planned collapse: `remove` merges into `keep`, which moves to `pos`; `cost` is the merged
-/// quadric's value there and `weight` its total plane weight.
+/// quadric's value there, `weight` its total plane weight, and `priority` the heap key.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Plan {
     pub keep: u32,
@@ -54,6 +34,19 @@ pub(crate) struct Plan {
     pub pos: Vec3,
     pub cost: f64,
     pub weight: f64,
+    pub priority: f64,
+}
+
+/// `4√3·area / (sum of squared edge lengths)`: 1 for an equilateral triangle, 0 for a sliver.
+fn quality(p: [Vec3; 3]) -> f32 {
+    let (e0, e1, e2) = (p[1] - p[0], p[2] - p[1], p[0] - p[2]);
+    let twice_area = e0.cross(-e2).length();
+    let sum = e0.length_squared() + e1.length_squared() + e2.length_squared();
+    if sum > 0.0 {
+        2.0 * 3f32.sqrt() * twice_area / sum
+    } else {
+        0.0
+    }
 }
 
 /// The mutable mesh being simplified.
@@ -70,7 +63,8 @@ pub(crate) struct State {
     pub lock_boundary: bool,
     pub live_faces: usize,
     pub live_vertices: usize,
-    version: Vec<u32>,
+    /// Bumped whenever a vertex moves or dies (heap entries remember the sum of two).
+    pub version: Vec<u32>,
     mark: Vec<u32>,
     stamp: u32,
     scratch: Vec<u32>,
@@ -121,70 +115,61 @@ impl State {
         let q = self.quad[a as usize].sum(self.quad[b as usize]);
         let (ba, bb) = (self.boundary[a as usize], self.boundary[b as usize]);
         let (pa, pb) = (dvec(self.pos[a as usize]), dvec(self.pos[b as usize]));
-        let fixed = |keep: u32, remove: u32, p: Vec3| {
-            let cost = q.eval(dvec(p));
+        let length_term = LENGTH_WEIGHT * q.weight * pa.distance_squared(pb);
+        let plan = |keep: u32, remove: u32, pos: Vec3| {
+            let cost = q.eval(dvec(pos));
+            let priority = cost + length_term;
             Some(Plan {
                 keep,
                 remove,
-                pos: p,
+                pos,
                 cost,
                 weight: q.weight,
+                priority,
             })
         };
         if self.lock_boundary && (ba || bb) {
             return match (ba, bb) {
                 (true, true) => None,
-                (true, false) => fixed(a, b, self.pos[a as usize]),
-                _ => fixed(b, a, self.pos[b as usize]),
+                (true, false) => plan(a, b, self.pos[a as usize]),
+                _ => plan(b, a, self.pos[b as usize]),
             };
         }
         let mid = (pa + pb) * 0.5;
         let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
-        let (p, cost) = match q.optimum() {
-            Some(x) if x.distance_squared(mid) <= limit => (x, q.eval(x)),
-            _ => q.best_on_segment(pa, pb),
+        let p = match q.optimum() {
+            Some(x) if x.distance_squared(mid) <= limit => x,
+            _ => q.best_on_segment(pa, pb).0,
         };
-        let (keep, remove) = (a.min(b), a.max(b));
-        let pos = p.as_vec3();
-        let cost = if pos.as_dvec3() == p {
-            cost
-        } else {
-            q.eval(pos.as_dvec3())
-        };
-        Some(Plan {
-            keep,
-            remove,
-            pos,
-            cost,
-            weight: q.weight,
-        })
+        plan(a.min(b), a.max(b), p.as_vec3())
     }
 
-    /// A heap entry for `plan` on edge `(a, b)`.
-    pub fn entry(&self, a: u32, b: u32, plan: &Plan) -> Entry {
-        let cost = plan.cost as f32;
-        Entry {
-            cost: if cost.is_finite() {
-                cost.to_bits()
-            } else {
-                f32::MAX.to_bits()
-            },
-            a: a.min(b),
-            b: a.max(b),
-            stamp: self.version[a as usize].wrapping_add(self.version[b as usize]),
+    /// How much to raise the priority of `plan` for the shape of the triangles it leaves: 1 when
+    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
+    pub fn quality_factor(&self, plan: &Plan) -> f64 {
+        let (k, r) = (plan.keep, plan.remove);
+        let (mut before, mut after) = (f32::INFINITY, f32::INFINITY);
+        for (v, other) in [(k, r), (r, k)] {
+            for &f in self.adj.faces(v) {
+                let t = self.faces[f as usize];
+                let q = t.map(|i| self.pos[i as usize]);
+                before = before.min(quality(q));
+                if !t.contains(&other) {
+                    after = after.min(quality(t.map(|i| {
+                        if i == v {
+                            plan.pos
+                        } else {
+                            self.pos[i as usize]
+                        }
+                    })));
+                }
+            }
         }
-    }
-
-    /// Whether `e` still describes the current edge (both ends alive and unchanged).
-    pub fn is_current(&self, e: &Entry) -> bool {
-        self.vertex_alive[e.a as usize]
-            && self.vertex_alive[e.b as usize]
-            && self.version[e.a as usize].wrapping_add(self.version[e.b as usize]) == e.stamp
-    }
-
-    /// The edge's ends, as stored.
-    pub fn ends(e: &Entry) -> (u32, u32) {
-        (e.a, e.b)
+        if after >= QUALITY_THRESHOLD || after >= before {
+            return 1.0;
+        }
+        let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
+        ratio * ratio
     }
 
     /// Whether `plan` keeps the mesh manifold (the link condition: the ends' common neighbours
@@ -290,19 +275,13 @@ impl State {
         self.version[r as usize] = self.version[r as usize].wrapping_add(1);
     }
 
-    /// The distinct neighbours of `v`, into `out`.
-    pub fn neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
+    /// The distinct neighbours of `v`, sorted, into `out`.
+    pub fn neighbours(&self, v: u32, out: &mut Vec<u32>) {
         out.clear();
-        self.stamp = self.stamp.wrapping_add(2);
-        let s = self.stamp;
-        self.mark[v as usize] = s;
         for &f in self.adj.faces(v) {
-            for w in self.faces[f as usize] {
-                if self.mark[w as usize] != s {
-                    self.mark[w as usize] = s;
-                    out.push(w);
-                }
-            }
+            out.extend(self.faces[f as usize].iter().filter(|&&w| w != v));
         }
+        out.sort_unstable();
+        out.dedup();
     }
 }

@@ -7,7 +7,9 @@
 //!    planes perpendicular to its boundary edges (weighted by edge length squared).
 //! 3. Each edge is costed at its optimal point (the 3×3 solve of [`quadric`], in `f64`, with a
 //!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
-//!    are performed from a heap ([`collapse`]) until the triangle target is met.
+//!    are performed ([`collapse`]) in the order of a heap with lazy invalidation ([`queue`])
+//!    until the triangle target is met. The priority adds a small edge-length term to the
+//!    quadric error, and collapses that would leave slivers are postponed.
 //! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
 //!    two boundary vertices through the interior, or flip or degenerate a surviving face; with
 //!    `lock_boundary` boundary vertices neither move nor disappear.
@@ -26,6 +28,7 @@
 mod collapse;
 pub mod error;
 mod quadric;
+mod queue;
 mod topology;
 
 #[cfg(test)]
@@ -38,7 +41,6 @@ use collapse::State;
 use glam::Vec3;
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
-use std::collections::BinaryHeap;
 use topology::Adjacency;
 
 /// Weight of a boundary edge's penalty plane, per unit of squared edge length.
@@ -75,45 +77,15 @@ pub struct SimplifyResult {
 pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
     let mut state = prepare(mesh, opts.lock_boundary);
-    let mut heap = initial_heap(&state);
-    let max_error = opts.max_error.map(f64::from);
-    let (mut worst, mut skipped_for_error) = (0.0f64, false);
-    let mut around = Vec::new();
-    // Invariant: every current edge has at least one current entry in the heap unless its last
-    // collapse plan was rejected; stale entries (an end changed since) are skipped when popped.
-    while state.live_faces > opts.target_triangles {
-        let Some(entry) = heap.pop() else { break };
-        if !state.is_current(&entry) {
-            continue;
-        }
-        let (a, b) = State::ends(&entry);
-        let Some(plan) = state.plan(a, b) else {
-            continue;
-        };
-        let err = (plan.cost / plan.weight.max(f64::MIN_POSITIVE)).sqrt() / diag;
-        if max_error.is_some_and(|m| err > m) {
-            skipped_for_error = true;
-            continue;
-        }
-        if !state.allowed(&plan) {
-            continue;
-        }
-        state.collapse(&plan);
-        worst = worst.max(err);
-        state.neighbours(plan.keep, &mut around);
-        for &w in &around {
-            if let Some(p) = state.plan(plan.keep, w) {
-                heap.push(state.entry(plan.keep, w, &p));
-            }
-        }
-    }
+    let max_error = opts.max_error.map(|e| f64::from(e) * diag);
+    let outcome = queue::run(&mut state, opts.target_triangles, max_error);
     let triangles_before = mesh.indices.len();
     let out = compact(&state);
     SimplifyResult {
-        stopped_by_error: skipped_for_error && out.indices.len() > opts.target_triangles,
+        stopped_by_error: outcome.skipped_for_error && out.indices.len() > opts.target_triangles,
         triangles_before,
         triangles_after: out.indices.len(),
-        max_collapse_error: worst as f32,
+        max_collapse_error: (outcome.worst_error / diag) as f32,
         mesh: out,
     }
 }
@@ -131,7 +103,8 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 
 /// Welds, builds the adjacency, the quadrics and the boundary flags.
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
-    let (pos, faces, _) = topology::weld(mesh);
+    let (mut pos, mut faces, _) = topology::weld(mesh);
+    topology::spatial_order(&mut pos, &mut faces);
     let adj = Adjacency::build(pos.len(), &faces);
     let face_q: Vec<Quadric> = faces
         .par_iter()
@@ -193,40 +166,6 @@ fn boundary_penalty(
         q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
     }
     (q, on_boundary)
-}
-
-/// Costs every edge once (in parallel, in a fixed order) and heapifies.
-fn initial_heap(state: &State) -> BinaryHeap<collapse::Entry> {
-    let n = state.pos.len() as u32;
-    let entries: Vec<collapse::Entry> = (0..n)
-        .into_par_iter()
-        .fold_with(Vec::new(), |mut out, v| {
-            for &f in state.adj.faces(v) {
-                let t = state.faces[f as usize];
-                for (k, &w) in t.iter().enumerate() {
-                    // Edge (v, w) with v < w, taken from the face where it runs v → w, or from
-                    // the face where it runs w → v when that is its only face (a boundary).
-                    let next = t[(k + 2) % 3] == v;
-                    if w > v && (next || !has_half_edge(state, v, w)) {
-                        if let Some(p) = state.plan(v, w) {
-                            out.push(state.entry(v, w, &p));
-                        }
-                    }
-                }
-            }
-            out
-        })
-        .flatten()
-        .collect();
-    BinaryHeap::from(entries)
-}
-
-/// Whether some face of `v` runs `v → w`.
-fn has_half_edge(state: &State, v: u32, w: u32) -> bool {
-    state.adj.faces(v).iter().any(|&f| {
-        let t = state.faces[f as usize];
-        (0..3).any(|k| t[k] == v && t[(k + 1) % 3] == w)
-    })
 }
 
 /// The live vertices (in input order) and faces (in input order) as a mesh.

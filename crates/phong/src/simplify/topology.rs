@@ -53,6 +53,47 @@ pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
     (positions, triangles, remap)
 }
 
+/// Renumbers vertices along a Morton (Z-order) curve and sorts the faces by their first vertex,
+/// so that mesh neighbours are memory neighbours (the collapse loop is bound by cache misses).
+pub(crate) fn spatial_order(positions: &mut Vec<Vec3>, triangles: &mut [[u32; 3]]) {
+    let (lo, hi) = positions
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+    let scale = 1023.0 / (hi - lo).max_element().max(f32::MIN_POSITIVE);
+    let mut keys: Vec<u64> = positions
+        .par_iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let q = ((p - lo) * scale).as_uvec3();
+            (morton(q.x, q.y, q.z) << 32) | i as u64
+        })
+        .collect();
+    keys.par_sort_unstable();
+    let mut new_id = vec![0u32; positions.len()];
+    for (n, k) in keys.iter().enumerate() {
+        new_id[*k as u32 as usize] = n as u32;
+    }
+    *positions = keys.iter().map(|k| positions[*k as u32 as usize]).collect();
+    for t in triangles.iter_mut() {
+        *t = t.map(|i| new_id[i as usize]);
+    }
+    triangles.par_sort_by_key(|t| t.iter().copied().min());
+}
+
+/// Interleaves the low 10 bits of `x`, `y`, `z` into a 30-bit Morton code.
+fn morton(x: u32, y: u32, z: u32) -> u64 {
+    let spread = |v: u32| {
+        let mut v = u64::from(v & 0x3ff);
+        v = (v | (v << 16)) & 0x0300_00ff;
+        v = (v | (v << 8)) & 0x0300_f00f;
+        v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
+    };
+    spread(x) | (spread(y) << 1) | (spread(z) << 2)
+}
+
 /// Vertex → incident faces, editable in place (see the module docs).
 pub(crate) struct Adjacency {
     start: Vec<u32>,
@@ -131,7 +172,7 @@ impl Adjacency {
 }
 
 /// How far a mesh is from a closed, consistently oriented 2-manifold (by vertex index).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct ManifoldReport {
     /// Undirected edges used by exactly one face (holes).
     pub boundary_edges: usize,
@@ -194,6 +235,15 @@ mod tests {
             indices: triangles,
         };
         assert_eq!(manifold_report(&welded), ManifoldReport::default());
+    }
+
+    #[test]
+    fn morton_interleaves() {
+        assert_eq!(morton(1, 0, 0), 1);
+        assert_eq!(morton(0, 1, 0), 2);
+        assert_eq!(morton(0, 0, 1), 4);
+        assert_eq!(morton(3, 0, 0), 9);
+        assert_eq!(morton(1023, 1023, 1023), (1 << 30) - 1);
     }
 
     #[test]
