@@ -26,7 +26,7 @@ pub struct SurfaceError {
 }
 
 /// Samples `samples` points on each mesh and measures their distance to the other (see the
-/// module docs); the one-sided maxima also include every vertex. Deterministic in `seed`.
+/// module docs); the one-sided maxima also include every vertex used by a face. Deterministic in `seed`.
 pub fn surface_error(a: &Mesh, b: &Mesh, samples: usize, seed: u64) -> SurfaceError {
     let diag = f64::from(bbox_diagonal(&a.positions)).max(f64::MIN_POSITIVE);
     let (mean_ab, max_ab) = one_sided(a, &Bvh::new(b), samples, seed);
@@ -49,10 +49,16 @@ fn one_sided(from: &Mesh, to: &Bvh, samples: usize, seed: u64) -> (f64, f64) {
         .into_par_iter()
         .map(|i| to.distance(sampler.sample(seed, i)))
         .collect();
+    let mut used = vec![false; from.positions.len()];
+    for &i in from.indices.iter().flatten() {
+        used[i as usize] = true;
+    }
     let vmax = from
         .positions
         .par_iter()
-        .map(|&p| to.distance(p))
+        .zip(&used)
+        .filter(|(_, u)| **u)
+        .map(|(&p, _)| to.distance(p))
         .reduce(|| 0.0, f64::max);
     let mean = dist.iter().sum::<f64>() / samples.max(1) as f64;
     (mean, dist.iter().copied().fold(vmax, f64::max))
