@@ -310,7 +310,7 @@ fn closest_point_d(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
         return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
     }
     let denom = va + vb + vc;
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         // Degenerate triangle: the nearest of its vertices.
         return [a, b, c]
             .into_iter()

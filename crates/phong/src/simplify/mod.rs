@@ -129,7 +129,7 @@ fn face_quadric(p: [Vec3; 3]) -> Quadric {
     let [a, b, c] = p.map(dvec);
     let n = (b - a).cross(c - a);
     let len = n.length();
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return Quadric::default();
     }
     Quadric::from_plane(n / len, a, 0.5 * len)

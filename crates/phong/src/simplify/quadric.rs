@@ -87,7 +87,7 @@ impl Quadric {
         let c02 = a01 * a12 - a02 * a11;
         let det = a00 * c00 + a01 * c01 + a02 * c02;
         let trace = a00 + a11 + a22;
-        if !(det > 1e-9 * trace * trace * trace) {
+        if det.is_nan() || det <= 1e-9 * trace * trace * trace {
             return None;
         }
         let c11 = a00 * a22 - a02 * a02;

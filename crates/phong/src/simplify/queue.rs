@@ -9,9 +9,9 @@
 //!
 //! - an entry `(v → t)` stores `version[v] + version[t]`; both only grow, so the entry is current
 //!   exactly while the sum is unchanged and both are alive;
-//! - after a collapse into `k`, `k` gets its new best edge; a neighbour `w` whose best edge led
-//!   to `k` or to the removed vertex is re-costed in full; any other neighbour gets a new entry
-//!   only if its edge to `k` became its cheapest;
+//! - after a collapse into `k`, `k` gets its new best edge; a neighbour `w` gets an entry for
+//!   its edge to `k` if its best edge led to `k` or to the removed vertex, or if the edge to `k`
+//!   became its cheapest (its other edges are picked up when `w` or their far ends change);
 //! - a popped collapse that would break the mesh is replaced by the vertex's best *allowed*
 //!   edge at its quality-adjusted priority, marked final; one that would leave a sliver (see
 //!   [`State::quality_factor`]) is pushed back at a raised priority, marked final, so that
@@ -22,7 +22,6 @@
 use super::collapse::{Plan, State};
 use rayon::prelude::*;
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// A heap entry: collapse `v`'s edge to `t` at priority `cost` (`f32` bits, which order like
 /// the non-negative floats they encode); current while `version[v] + version[t]` equals
@@ -36,11 +35,11 @@ struct Entry {
 }
 
 impl Ord for Entry {
-    /// Reversed, so that `BinaryHeap` pops the cheapest entry; ties go to the lower index.
+    /// By priority, ties to the lower vertex index (the heap pops the least).
     fn cmp(&self, o: &Self) -> Ordering {
         let key = |e: &Entry| (u64::from(e.cost) << 32) | u64::from(e.v);
-        match key(o).cmp(&key(self)) {
-            Ordering::Equal => (o.t, o.stamp).cmp(&(self.t, self.stamp)),
+        match key(self).cmp(&key(o)) {
+            Ordering::Equal => (self.t, self.stamp).cmp(&(o.t, o.stamp)),
             unequal => unequal,
         }
     }
@@ -49,6 +48,73 @@ impl Ord for Entry {
 impl PartialOrd for Entry {
     fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
         Some(self.cmp(o))
+    }
+}
+
+/// A 4-ary min-heap of entries: half the depth of a binary heap, and the four children of a
+/// node share one 64-byte cache line, so a sift costs about half the cache misses.
+struct QuadHeap {
+    items: Vec<Entry>,
+}
+
+impl QuadHeap {
+    fn from_vec(items: Vec<Entry>) -> QuadHeap {
+        let mut heap = QuadHeap { items };
+        for i in (0..heap.items.len() / 4 + 1).rev() {
+            heap.sift_down(i);
+        }
+        heap
+    }
+
+    fn push(&mut self, e: Entry) {
+        let mut i = self.items.len();
+        self.items.push(e);
+        while i > 0 {
+            let parent = (i - 1) / 4;
+            if self.items[parent] <= e {
+                break;
+            }
+            self.items[i] = self.items[parent];
+            i = parent;
+        }
+        self.items[i] = e;
+    }
+
+    fn pop(&mut self) -> Option<Entry> {
+        let last = self.items.pop()?;
+        if self.items.is_empty() {
+            return Some(last);
+        }
+        let top = std::mem::replace(&mut self.items[0], last);
+        self.sift_down(0);
+        Some(top)
+    }
+
+    fn sift_down(&mut self, mut i: usize) {
+        let n = self.items.len();
+        if i >= n {
+            return;
+        }
+        let e = self.items[i];
+        loop {
+            let first = 4 * i + 1;
+            if first >= n {
+                break;
+            }
+            let end = (first + 4).min(n);
+            let mut best = first;
+            for c in first + 1..end {
+                if self.items[c] < self.items[best] {
+                    best = c;
+                }
+            }
+            if self.items[best] >= e {
+                break;
+            }
+            self.items[i] = self.items[best];
+            i = best;
+        }
+        self.items[i] = e;
     }
 }
 
@@ -62,7 +128,7 @@ pub(crate) struct Outcome {
 
 /// The heap and each vertex's best known edge.
 struct Queue {
-    heap: BinaryHeap<Entry>,
+    heap: QuadHeap,
     best_priority: Vec<f32>,
     best_target: Vec<u32>,
 }
@@ -104,10 +170,10 @@ fn best_edge(state: &State, v: u32, around: &mut Vec<u32>) -> Option<(u32, Plan)
     state.neighbours(v, around);
     let mut best: Option<(u32, Plan)> = None;
     for &w in around.iter() {
-        if let Some(p) = state.plan(v, w) {
-            if best.is_none_or(|(_, b)| p.priority < b.priority) {
-                best = Some((w, p));
-            }
+        if let Some(p) = state.plan(v, w)
+            && best.is_none_or(|(_, b)| p.priority < b.priority)
+        {
+            best = Some((w, p));
         }
     }
     best
@@ -123,7 +189,7 @@ fn initial(state: &State) -> Queue {
         })
         .collect();
     let mut queue = Queue {
-        heap: BinaryHeap::new(),
+        heap: QuadHeap { items: Vec::new() },
         best_priority: vec![f32::INFINITY; n],
         best_target: vec![u32::MAX; n],
     };
@@ -142,7 +208,7 @@ fn initial(state: &State) -> Queue {
             queue.best_target[v] = t;
         }
     }
-    queue.heap = BinaryHeap::from(entries);
+    queue.heap = QuadHeap::from_vec(entries);
     queue
 }
 
@@ -158,7 +224,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         worst_error: 0.0,
         skipped_for_error: false,
     };
-    let (mut around, mut scratch) = (Vec::new(), Vec::new());
+    let mut around = Vec::new();
     while state.live_faces > target {
         let Some(e) = queue.heap.pop() else { break };
         let (v, t) = (e.v, e.t);
@@ -189,7 +255,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         }
         state.collapse(&plan);
         out.worst_error = out.worst_error.max(err);
-        after_collapse(state, &mut queue, &plan, &mut around, &mut scratch);
+        after_collapse(state, &mut queue, &plan, &mut around);
     }
     out
 }
@@ -215,13 +281,7 @@ fn reconsider(state: &mut State, queue: &mut Queue, v: u32, around: &mut Vec<u32
 }
 
 /// Re-costs around the survivor `plan.keep` (see the module docs).
-fn after_collapse(
-    state: &State,
-    queue: &mut Queue,
-    plan: &Plan,
-    around: &mut Vec<u32>,
-    scratch: &mut Vec<u32>,
-) {
+fn after_collapse(state: &State, queue: &mut Queue, plan: &Plan, around: &mut Vec<u32>) {
     let (k, r) = (plan.keep, plan.remove);
     queue.clear(r);
     state.neighbours(k, around);
@@ -232,12 +292,7 @@ fn after_collapse(
             best = Some((w, p.priority));
         }
         let wt = queue.best_target[w as usize];
-        if wt == k || wt == r {
-            match best_edge(state, w, scratch) {
-                Some((t, q)) => queue.push(state, w, t, q.priority, false),
-                None => queue.clear(w),
-            }
-        } else if (p.priority as f32) < queue.best_priority[w as usize] {
+        if wt == k || wt == r || (p.priority as f32) < queue.best_priority[w as usize] {
             queue.push(state, w, k, p.priority, false);
         }
     }

@@ -179,7 +179,7 @@ fn bunny_meets_targets_closed_and_unflipped() {
         .map(|d| d.join("bunny.ply"))
         .filter(|p| p.exists())
     else {
-        println!("skipped: shared/meshes/bunny.ply not found (set PHONG_MESHES)");
+        eprintln!("skipped: shared/meshes/bunny.ply not found (set PHONG_MESHES)");
         return;
     };
     let bunny = read_ply(&path);
