@@ -20,7 +20,7 @@ const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
 /// The priority adds `LENGTH_WEIGHT · weight · length²` to the quadric error, so that where the
 /// error is (nearly) zero — planar regions — short edges go first and triangles stay round
 /// instead of fanning out around one vertex.
-const LENGTH_WEIGHT: f64 = 1e-4;
+const LENGTH_WEIGHT: f64 = 1e-8;
 /// Collapses that would leave a triangle of quality (`4√3·area / Σ edge²`, 1 for equilateral)
 /// below this, and below the worst quality they replace, are postponed with a higher priority.
 const QUALITY_THRESHOLD: f32 = 0.3;

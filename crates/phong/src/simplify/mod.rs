@@ -5,9 +5,9 @@
 //!    degenerate triangles dropped.
 //! 2. Each vertex gets the quadric of its faces' planes, weighted by face area, plus penalty
 //!    planes perpendicular to its boundary edges (weighted by edge length squared).
-//! 3. Each edge is costed at its optimal point (the 3×3 solve of [`quadric`], in `f64`, with a
+//! 3. Each edge is costed at its optimal point (the 3×3 solve of `quadric.rs`, in `f64`, with a
 //!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
-//!    are performed ([`collapse`]) in the order of a heap with lazy invalidation ([`queue`])
+//!    are performed (`collapse.rs`) in the order of a heap with lazy invalidation (`queue.rs`)
 //!    until the triangle target is met. The priority adds a small edge-length term to the
 //!    quadric error, and collapses that would leave slivers are postponed.
 //! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
@@ -15,7 +15,7 @@
 //!    `lock_boundary` boundary vertices neither move nor disappear.
 //!
 //! The result is deterministic: the same input gives the same output bytes (the heap breaks ties
-//! by edge index; the parallel set-up only maps, in a fixed order).
+//! by vertex index; the parallel set-up only maps, in a fixed order).
 //!
 //! ```
 //! use phong::simplify::{SimplifyOptions, simplify};
