@@ -32,6 +32,7 @@ pub mod render;
 pub mod scene;
 pub mod shading;
 mod simd;
+pub mod simplify;
 pub mod target;
 pub mod world;
 
