@@ -170,15 +170,7 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         Shading::Flat => {
             prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
         }
-        Shading::Phong => {
-            prelit = Prelit::Planes(
-                tris.par_iter()
-                    .with_min_len(256)
-                    .map(|t| PhongTri::new(world, t))
-                    .collect(),
-            );
-        }
-        Shading::Gouraud => {}
+        Shading::Phong | Shading::Gouraud => {}
     }
     times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
@@ -199,6 +191,13 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     stats.fragments_rasterized = timed(&mut times.raster, || {
         raster_all(world, &tris, &bins, frame, &tick)
     });
+    if world.shading == Shading::Phong {
+        // Planes only for the triangles that won a pixel: most of a dense mesh's don't.
+        prelit = timed(&mut times.shading, || {
+            Prelit::Planes(phong_planes(world, &tris, &frame.ids))
+        });
+    }
+    let planes_time = times.shading;
     let ctx = ShadeCtx {
         world,
         tris: &tris,
@@ -212,6 +211,7 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
     };
     stats.fragments_shaded = timed(&mut times.shading, || shade_all(&ctx, frame, &tick));
+    times.shading += planes_time;
     stats.times = times;
     stats
 }
@@ -420,6 +420,28 @@ struct Packet {
     m: MaterialLanes,
 }
 
+/// [`PhongTri`]s for the screen triangles that appear in the visibility buffer `ids` (the
+/// others get an empty placeholder that no pixel refers to).
+fn phong_planes(world: &World, tris: &[ScreenTri], ids: &[u32]) -> Vec<PhongTri> {
+    let mut visible = vec![false; tris.len()];
+    for &id in ids {
+        if id != NO_TRIANGLE {
+            visible[id as usize] = true;
+        }
+    }
+    tris.par_iter()
+        .zip(&visible)
+        .with_min_len(1024)
+        .map(|(t, &seen)| {
+            if seen {
+                PhongTri::new(world, t)
+            } else {
+                PhongTri::UNUSED
+            }
+        })
+        .collect()
+}
+
 /// What per-pixel Phong needs of a screen triangle: planes of world position and normal
 /// (see [`Planes`]), its facing and its material.
 struct PhongTri {
@@ -429,6 +451,17 @@ struct PhongTri {
 }
 
 impl PhongTri {
+    /// The entry of a triangle no pixel shows.
+    const UNUSED: PhongTri = PhongTri {
+        planes: Planes {
+            origin: [0; 2],
+            q: [0.0; 3],
+            a: [[0.0; 3]; 6],
+        },
+        sign: 1.0,
+        material: 0,
+    };
+
     fn new(w: &World, t: &ScreenTri) -> Self {
         let vi = w.triangles[t.source as usize].map(|v| v as usize);
         let attrs = t.bary.map(|b| {
