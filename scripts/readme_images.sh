@@ -11,3 +11,21 @@ mkdir -p "$out"
 for s in flat gouraud phong; do
   "$phong" render -o "$out/shading-$s.png" --width 480 --height 270 --shading "$s"
 done
+
+# Simplification: the bunny at 100%, 10% and 1% of its triangles, in each shading mode.
+meshes=${PHONG_MESHES:-../shared/meshes}
+if [ -f "$meshes/bunny.ply" ]; then
+  tmp=$(mktemp -d)
+  cp "$meshes/bunny.ply" "$tmp/bunny-100.ply"
+  "$phong" simplify "$meshes/bunny.ply" -o "$tmp/bunny-10.ply" --ratio 0.1 --samples 0 >/dev/null
+  "$phong" simplify "$meshes/bunny.ply" -o "$tmp/bunny-1.ply" --ratio 0.01 --samples 0 >/dev/null
+  for pct in 100 10 1; do
+    for s in flat gouraud phong; do
+      "$phong" render --mesh "$tmp/bunny-$pct.ply" --shading "$s" --width 320 --height 240 \
+        -o "$out/simplify-$pct-$s.png" >/dev/null
+    done
+  done
+  rm -r "$tmp"
+else
+  echo "skipped the simplification pictures: $meshes/bunny.ply not found"
+fi

@@ -10,6 +10,7 @@ mod info_cmd;
 mod output;
 mod render_cmd;
 mod scene_args;
+mod simplify_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -32,6 +33,8 @@ enum Command {
     Info(info_cmd::InfoArgs),
     /// Convert a mesh between OBJ, PLY, STL, glTF and GLB (by extension).
     Convert(convert_cmd::ConvertArgs),
+    /// Reduce a mesh's triangle count (Garland–Heckbert quadric edge collapse).
+    Simplify(simplify_cmd::SimplifyArgs),
     /// Time N frames of a scene: median and spread per frame and per stage.
     Bench(bench_cmd::BenchArgs),
     /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench_cmd::run(args),
         Command::Info(args) => info_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
+        Command::Simplify(args) => simplify_cmd::run(args),
         Command::DumpWorld(args) => dump_cmd::run(args),
     };
     match result {

@@ -329,3 +329,55 @@ fn info_reports_counts_bounds_and_topology() {
         assert!(log.contains(want), "missing '{want}' in:\n{log}");
     }
 }
+
+#[test]
+fn simplify_reaches_the_target_and_reports_the_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh = assets().join("bunny_lowres.ply");
+    let out = phong(
+        dir.path(),
+        &[
+            "simplify",
+            mesh.to_str().unwrap(),
+            "-o",
+            "small.obj",
+            "--ratio",
+            "0.5",
+            "--samples",
+            "20000",
+        ],
+    );
+    let log = text(&out);
+    assert!(out.status.success(), "{log}");
+    let after: usize = log
+        .lines()
+        .find_map(|l| l.strip_prefix("triangles: 3674 -> "))
+        .and_then(|rest| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no triangle count in:\n{log}"));
+    assert!(after.abs_diff(1837) <= 18, "{after} triangles");
+    assert!(log.contains("error:     mean "), "{log}");
+    let info = phong(dir.path(), &["info", "small.obj"]);
+    assert!(
+        text(&info).contains(&format!("triangles:   {after}")),
+        "{}",
+        text(&info)
+    );
+    let bad = phong(
+        dir.path(),
+        &[
+            "simplify",
+            mesh.to_str().unwrap(),
+            "-o",
+            "x.obj",
+            "--ratio",
+            "1.5",
+        ],
+    );
+    assert!(!bad.status.success() && text(&bad).contains("--ratio must be in (0, 1], got 1.5"));
+    assert!(!dir.path().join("x.obj").exists());
+    let none = phong(
+        dir.path(),
+        &["simplify", mesh.to_str().unwrap(), "-o", "x.obj"],
+    );
+    assert!(!none.status.success(), "a target is required");
+}

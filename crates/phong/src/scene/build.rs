@@ -60,6 +60,8 @@ impl Scene {
                 (None, Some(shape)) => &primitive_mesh(shape, object.resolution),
                 (None, None) => unreachable!("validated: an object has a mesh or a primitive"),
             };
+            let reduced = object.simplify.map(|spec| simplified(mesh, spec));
+            let mesh = reduced.as_ref().unwrap_or(mesh);
             world.add_mesh(
                 mesh,
                 object.world_from_object(),
@@ -68,6 +70,21 @@ impl Scene {
         }
         Ok(world)
     }
+}
+
+/// `mesh` reduced as `spec` asks (its normals are recomputed from the reduced surface).
+fn simplified(mesh: &Mesh, spec: SimplifyDef) -> Mesh {
+    let before = mesh.indices.len();
+    let target = match spec {
+        SimplifyDef::Ratio(r) => ((before as f64 * r).round() as usize).max(1),
+        SimplifyDef::Target { triangles } => triangles,
+    };
+    let options = crate::simplify::SimplifyOptions {
+        target_triangles: target,
+        max_error: None,
+        lock_boundary: false,
+    };
+    crate::simplify::simplify(mesh, &options).mesh
 }
 
 /// The built-in shape with its resolution (default 64 segments; plane: 1 division).

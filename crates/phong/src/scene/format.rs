@@ -249,8 +249,24 @@ pub struct ObjectDef {
     pub rotate: Triple,
     /// Scale factor(s), non-zero.
     pub scale: Scale,
+    /// Reduce the mesh before drawing: a ratio in (0, 1] or `{ triangles = N }`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub simplify: Option<SimplifyDef>,
     /// The surface.
     pub material: MaterialDef,
+}
+
+/// `simplify = 0.1` (keep that fraction of the triangles) or `simplify = { triangles = 5000 }`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SimplifyDef {
+    /// The fraction of triangles to keep, in (0, 1].
+    Ratio(f64),
+    /// The triangle count to reach.
+    Target {
+        /// Triangles to keep, ≥ 1.
+        triangles: usize,
+    },
 }
 
 /// `[objects.material]`.

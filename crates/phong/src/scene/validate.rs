@@ -312,6 +312,18 @@ impl ObjectDef {
                 format!("must not be 0 on any axis, got {scale:?}"),
             );
         }
+        match self.simplify {
+            Some(SimplifyDef::Ratio(r)) if !(r > 0.0 && r <= 1.0) => {
+                return fail(&key("simplify"), format!("must be in (0, 1], got {r}"));
+            }
+            Some(SimplifyDef::Target { triangles: 0 }) => {
+                return fail(
+                    &key("simplify.triangles"),
+                    "must be at least 1, got 0".into(),
+                );
+            }
+            _ => {}
+        }
         self.material.validate(&key("material"))
     }
 }

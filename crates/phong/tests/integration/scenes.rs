@@ -268,3 +268,26 @@ mod fuzzish {
         }
     }
 }
+
+#[test]
+fn objects_can_be_simplified_by_ratio_or_count() {
+    for (spec, want) in [("0.1", 367usize), ("{ triangles = 500 }", 500)] {
+        let text = format!("[[objects]]\nmesh = \"bunny_lowres.ply\"\nsimplify = {spec}\n");
+        let scene = Scene::from_toml_str(&text, Path::new("s.toml")).unwrap();
+        let world = scene.to_world(&assets()).unwrap();
+        let got = world.triangles.len() + world.degenerate_triangles;
+        assert!(
+            got.abs_diff(want) <= want / 100 + 1,
+            "{spec}: {got} triangles"
+        );
+    }
+    let err = Scene::from_toml_str(
+        "[[objects]]\nprimitive = \"sphere\"\nsimplify = 0.0\n",
+        Path::new("s.toml"),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "s.toml:3:1: objects[0].simplify must be in (0, 1], got 0"
+    );
+}
