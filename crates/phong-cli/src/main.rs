@@ -44,18 +44,28 @@ enum Command {
 #[derive(clap::Args)]
 struct PrintSceneArgs {
     /// Print the built-in default scene (rendering it gives the same bytes as `phong render`).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "mesh")]
     default: bool,
+    /// Print the automatic scene of `phong render --mesh FILE` (camera framing the mesh, light rig).
+    #[arg(long, value_name = "FILE")]
+    mesh: Option<std::path::PathBuf>,
     /// Print it as JSON instead of TOML.
     #[arg(long)]
     json: bool,
 }
 
 fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
-    if !args.default {
-        return Err("nothing to print: use `phong scene --default`".into());
-    }
-    let scene = phong::scene::Scene::default_scene();
+    let scene = match (&args.mesh, args.default) {
+        (Some(path), _) => {
+            let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
+            let info = phong::mesh::mesh_info(&loaded.mesh);
+            phong::scene::mesh_scene(&path.to_string_lossy(), info.bounds_min, info.bounds_max)
+        }
+        (None, true) => phong::scene::Scene::default_scene(),
+        (None, false) => {
+            return Err("nothing to print: use `phong scene --default` or `--mesh FILE`".into());
+        }
+    };
     if args.json {
         println!("{}", scene.to_json_string());
     } else {
