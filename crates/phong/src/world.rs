@@ -116,14 +116,19 @@ impl World {
             computed = crate::mesh::normals::area_weighted_normals(&mesh.positions, &mesh.indices);
             &computed
         };
-        for (p, n) in mesh.positions.iter().zip(normals) {
-            self.positions.push(world_from_object.transform_point3(*p));
+        // Vertices in the order the triangles first use them, so every stage that walks the
+        // triangles reads vertex data nearly sequentially (the image does not change: each
+        // triangle keeps its place and its vertices' values). Unused vertices are dropped.
+        let (order, remap) = first_use_order(&mesh.indices, mesh.positions.len());
+        for &old in &order {
+            let (p, n) = (mesh.positions[old as usize], normals[old as usize]);
+            self.positions.push(world_from_object.transform_point3(p));
             self.normals
-                .push((normal_from_object * *n).normalize_or_zero());
+                .push((normal_from_object * n).normalize_or_zero());
             self.vertex_material.push(id);
         }
         for tri in &mesh.indices {
-            let global = tri.map(|i| i + base);
+            let global = tri.map(|i| remap[i as usize] + base);
             let p = global.map(|i| self.positions[i as usize]);
             if face_normal_weighted(p) == Vec3::ZERO {
                 self.degenerate_triangles += 1;
@@ -133,4 +138,17 @@ impl World {
             self.triangle_material.push(id);
         }
     }
+}
+
+/// The vertices of `indices` in order of first use, and each old index's new index.
+fn first_use_order(indices: &[[u32; 3]], vertices: usize) -> (Vec<u32>, Vec<u32>) {
+    let mut remap = vec![u32::MAX; vertices];
+    let mut order = Vec::with_capacity(vertices);
+    for &i in indices.iter().flatten() {
+        if remap[i as usize] == u32::MAX {
+            remap[i as usize] = order.len() as u32;
+            order.push(i);
+        }
+    }
+    (order, remap)
 }

@@ -59,6 +59,13 @@ pub fn is_top_left(a: IVec2, b: IVec2) -> bool {
     dy < 0 || (dy == 0 && dx > 0)
 }
 
+/// Rounds half away from zero, as `f32::round` (whose libm call this avoids on the hot path):
+/// `v ± 0.5` in f64, where the sum of an f32 and 0.5 is exact, then truncated.
+#[inline(always)]
+fn round_to_i32(v: f32) -> i32 {
+    (v as f64 + 0.5f64.copysign(v as f64)) as i32
+}
+
 /// Projects a clip-space vertex to fixed-point window x, y and window depth.
 fn to_window(p: Vec4, vp: Viewport) -> (IVec2, f32, f32) {
     let inv_w = 1.0 / p.w;
@@ -66,7 +73,7 @@ fn to_window(p: Vec4, vp: Viewport) -> (IVec2, f32, f32) {
     let x = (ndc.x + 1.0) * 0.5 * vp.width as f32;
     let y = (1.0 - ndc.y) * 0.5 * vp.height as f32;
     let scale = (1u32 << SUBPIXEL_BITS) as f32;
-    let fixed = IVec2::new((x * scale).round() as i32, (y * scale).round() as i32);
+    let fixed = IVec2::new(round_to_i32(x * scale), round_to_i32(y * scale));
     (fixed, 0.5 * ndc.z + 0.5, inv_w)
 }
 
@@ -105,7 +112,7 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
         bary.swap(1, 2);
     }
     let bbox = pixel_bounds(&v, vp)?;
-    Some(ScreenTri {
+    let tri = ScreenTri {
         source,
         v,
         z,
@@ -114,7 +121,12 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
         area: signed.abs(),
         back_facing,
         bbox,
-    })
+    };
+    // A small triangle whose few candidate pixel centres all lie outside it draws nothing:
+    // drop it here rather than bin and rasterise it (most of a dense mesh's triangles).
+    let small = (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1) <= 4;
+    let covers_any = || (bbox[1]..=bbox[3]).any(|y| (bbox[0]..=bbox[2]).any(|x| tri.covers(x, y)));
+    (!small || covers_any()).then_some(tri)
 }
 
 impl ScreenTri {
@@ -123,6 +135,15 @@ impl ScreenTri {
     pub fn pixel_centre(x: i32, y: i32) -> IVec2 {
         let half = (SUBPIXEL_ONE / 2) as i32;
         IVec2::new((x << SUBPIXEL_BITS) + half, (y << SUBPIXEL_BITS) + half)
+    }
+
+    /// Whether the centre of pixel (x, y) is inside, by the rasteriser's own rule (edge
+    /// functions, top-left ownership of centres exactly on an edge).
+    pub fn covers(&self, x: i32, y: i32) -> bool {
+        let e = self.edges_at(Self::pixel_centre(x, y));
+        let [a, b, c] = self.v;
+        let owned = [is_top_left(b, c), is_top_left(c, a), is_top_left(a, b)];
+        (0..3).all(|k| e[k] > 0 || (e[k] == 0 && owned[k]))
     }
 
     /// The three edge functions at `p`: `[E_12, E_20, E_01]`, the unnormalised weights of
@@ -203,6 +224,20 @@ mod tests {
         assert!(!is_top_left(IVec2::new(10, 0), a)); // bottom
         assert!(is_top_left(IVec2::new(0, 10), a)); // left: going up
         assert!(!is_top_left(a, IVec2::new(0, 10))); // right
+    }
+
+    #[test]
+    fn round_to_i32_matches_round() {
+        for v in [
+            0.0f32, 0.49999997, 0.5, 1.5, 2.5, -0.5, -1.5, -2.4999998, 1234.5, -99999.5, 8388607.0,
+        ] {
+            assert_eq!(round_to_i32(v), v.round() as i32, "{v}");
+        }
+        let mut x = 0.123f32;
+        for _ in 0..10000 {
+            x = (x * 7.77 + 0.31) % 70000.0 - 35000.0;
+            assert_eq!(round_to_i32(x), x.round() as i32, "{x}");
+        }
     }
 
     #[test]
