@@ -300,3 +300,12 @@ fn exponential_instancing_is_refused() {
         "{err}"
     );
 }
+
+/// Regression (found by the proptest in `fuzz_tests.rs`): gltf-json's validation indexed the
+/// accessor list unchecked and panicked when `POSITION` named an accessor that does not exist.
+#[test]
+fn regression_position_naming_a_missing_accessor_is_an_error() {
+    let text = text_of(&quad()).replace(r#""POSITION":0"#, r#""POSITION":9"#);
+    let err = load_err(&text);
+    assert!(err.message.contains("POSITION refers to accessor 9"), "{err}");
+}
