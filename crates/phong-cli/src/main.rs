@@ -5,6 +5,7 @@
 
 mod output;
 mod render_cmd;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +24,8 @@ enum Command {
     Render(render_cmd::RenderArgs),
     /// Print a scene as TOML.
     Scene(SceneArgs),
+    /// Explore the lighting interactively in the browser (WebGL2), with CPU reference renders.
+    View(view::ViewArgs),
 }
 
 #[derive(clap::Args)]
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render_cmd::run(args),
         Command::Scene(args) => scene_cmd(args),
+        Command::View(args) => view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,195 @@
+//! The page's API: the opened scene as JSON, vertex data for primitives, scene meshes and
+//! uploads, CPU renders of a posted scene (any term) as PNG, and scene JSON → TOML with the
+//! serializer the CLI reads.
+
+use super::http::{Reply, query_value};
+use super::state::{State, lock};
+use super::vertex;
+use phong::mesh::Mesh;
+use phong::scene::{Primitive, Scene, primitive_mesh};
+use phong::{Aov, RenderOptions};
+use std::path::Path;
+
+/// The file name scene errors name (as `phong render scene.json` would).
+const SCENE_NAME: &str = "scene.json";
+/// The largest image the viewer renders on the CPU (pixels).
+pub const MAX_PIXELS: u64 = 4096 * 4096;
+const BINARY: &str = "application/octet-stream";
+
+/// `GET /api/scene`: the opened scene (SPEC §5 keys) as JSON.
+pub fn scene(state: &State) -> Reply {
+    Reply::ok(
+        "application/json",
+        state.scene.to_json_string().into_bytes(),
+    )
+}
+
+/// `GET /api/primitive/<name>?resolution=N`: a built-in shape's vertex data.
+pub fn primitive(name: &str, query: &str) -> Reply {
+    let shape = match name {
+        "sphere" => Primitive::Sphere,
+        "plane" => Primitive::Plane,
+        "cube" => Primitive::Cube,
+        "torus" => Primitive::Torus,
+        _ => return Reply::not_found(),
+    };
+    let resolution = match query_value(query, "resolution") {
+        None => None,
+        Some(r) => match r.parse::<u32>() {
+            Ok(r) if (1..=4096).contains(&r) && (shape == Primitive::Plane || r >= 3) => Some(r),
+            _ => {
+                return Reply::text(
+                    400,
+                    format!("error: resolution must be in [1, 4096], got {r}"),
+                );
+            }
+        },
+    };
+    let resolution = resolution.filter(|_| shape != Primitive::Cube);
+    Reply::ok(BINARY, vertex::encode(&primitive_mesh(shape, resolution)))
+}
+
+/// `GET /api/mesh/<name>`: the vertex data of a scene mesh or an uploaded one; 404 for
+/// anything else.
+pub fn mesh(state: &State, name: &str) -> Reply {
+    match state.mesh(name) {
+        Ok(Some(mesh)) => Reply::ok(BINARY, vertex::encode(&mesh)),
+        Ok(None) => Reply::not_found(),
+        Err(message) => Reply::text(400, format!("error: {message}")),
+    }
+}
+
+/// Parses an uploaded mesh file by its name's extension. Until the library's byte loaders
+/// land, the bytes go through a temporary file and `phong::mesh::load_mesh`.
+fn parse_mesh(bytes: &[u8], name: &str) -> Result<Mesh, String> {
+    let ext = Path::new(name)
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    let tmp = std::env::temp_dir().join(format!(
+        "phong-view-{}-{:?}.{ext}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::write(&tmp, bytes).map_err(|e| format!("{name}: cannot store the upload: {e}"))?;
+    let result = phong::mesh::load_mesh(&tmp);
+    let _ = std::fs::remove_file(&tmp);
+    let tmp_name = tmp.display().to_string();
+    result
+        .map(|l| l.mesh)
+        .map_err(|e| e.to_string().replace(&tmp_name, name))
+}
+
+/// `POST /api/upload/<name>`: parses the mesh file in the body and answers its vertex data;
+/// the mesh is kept under its file name (renamed `upload-<name>` if the scene uses that name)
+/// for CPU renders of scenes that use it.
+pub fn upload(state: &State, name: &str, body: &[u8]) -> Reply {
+    let file = Path::new(name)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned());
+    let Some(file) = file.filter(|f| f == name && !f.contains('\\')) else {
+        return Reply::text(400, format!("error: '{name}' is not a file name"));
+    };
+    let file = if state.is_scene_mesh(&file) {
+        format!("upload-{file}")
+    } else {
+        file
+    };
+    match parse_mesh(body, &file) {
+        Ok(mesh) if mesh.indices.is_empty() => {
+            Reply::text(400, format!("error: {file}: the mesh has no triangles"))
+        }
+        Ok(mesh) => {
+            let bytes = vertex::encode(&mesh);
+            state.add_upload(&file, mesh);
+            Reply::ok(BINARY, bytes)
+        }
+        Err(message) => Reply::text(400, format!("error: {message}")),
+    }
+}
+
+/// Parses and checks posted scene JSON; errors read as the CLI prints them.
+fn parse_scene(body: &[u8]) -> Result<Scene, Reply> {
+    let text = std::str::from_utf8(body).map_err(|_| {
+        Reply::text(
+            400,
+            format!("error: {SCENE_NAME}: the scene is not valid UTF-8 text"),
+        )
+    })?;
+    Scene::from_json_str(text, Path::new(SCENE_NAME))
+        .map_err(|e| Reply::text(400, format!("error: {e}")))
+}
+
+/// Refuses meshes the server may not read and images too large to render here.
+fn check_renderable(state: &State, scene: &Scene) -> Result<(), Reply> {
+    for (i, object) in scene.objects.iter().enumerate() {
+        let Some(name) = &object.mesh else { continue };
+        if state.scene_mesh_path(name).is_none() && !state.is_upload(name) {
+            return Err(Reply::text(
+                400,
+                format!(
+                    "error: {SCENE_NAME}: objects[{i}].mesh '{name}' is neither a mesh of the opened scene nor an uploaded one"
+                ),
+            ));
+        }
+    }
+    let pixels = u64::from(scene.render.width) * u64::from(scene.render.height);
+    if pixels > MAX_PIXELS {
+        return Err(Reply::text(
+            400,
+            format!(
+                "error: {SCENE_NAME}: render.width × render.height must be at most {MAX_PIXELS} pixels in the viewer, got {pixels}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `POST /api/render?aov=TERM`: the CPU renderer's PNG of the posted scene (final image by
+/// default); 503 when both render slots stay busy.
+pub fn render(state: &State, query: &str, body: &[u8]) -> Reply {
+    let aov = match query_value(query, "aov")
+        .unwrap_or_else(|| "final".into())
+        .parse::<Aov>()
+    {
+        Ok(aov) => aov,
+        Err(message) => return Reply::text(400, format!("error: aov: {message}")),
+    };
+    let scene = match parse_scene(body).and_then(|s| check_renderable(state, &s).map(|()| s)) {
+        Ok(scene) => scene,
+        Err(reply) => return reply,
+    };
+    let Some(_slot) = state.render_slot() else {
+        return Reply::text(503, "error: the renderer is busy, try again");
+    };
+    let world = match scene.to_world_cached(&state.base_dir, &mut lock(&state.cache)) {
+        Ok(world) => world,
+        Err(e) => return Reply::text(400, format!("error: {e}")),
+    };
+    let layers: &[Aov] = match aov {
+        Aov::Final | Aov::Depth => &[],
+        _ => std::slice::from_ref(&aov),
+    };
+    let options = RenderOptions {
+        layers,
+        ..RenderOptions::default()
+    };
+    let png = phong::render(&world, &options)
+        .map_err(|e| e.to_string())
+        .and_then(|(frame, _)| frame.png(aov, world.encoding).map_err(|e| e.to_string()));
+    match png {
+        Ok(bytes) => Reply::ok("image/png", bytes),
+        Err(message) => Reply::text(500, format!("error: {message}")),
+    }
+}
+
+/// `POST /api/toml`: the posted scene JSON as the TOML `phong render` reads.
+pub fn toml(body: &[u8]) -> Reply {
+    match parse_scene(body) {
+        Ok(scene) => Reply::ok(
+            "text/plain; charset=utf-8",
+            scene.to_toml_string().into_bytes(),
+        ),
+        Err(reply) => reply,
+    }
+}

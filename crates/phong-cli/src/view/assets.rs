@@ -1,0 +1,89 @@
+//! The page, embedded in the binary from the top-level `viewer/` folder: only these files are
+//! ever served as static content (looked up by exact name, so no path reaches the disk).
+
+/// `(URL path, content type, bytes)` of every embedded file.
+const ASSETS: &[(&str, &str, &[u8])] = &[
+    ("/", HTML, include_bytes!("../../../../viewer/index.html")),
+    (
+        "/index.html",
+        HTML,
+        include_bytes!("../../../../viewer/index.html"),
+    ),
+    (
+        "/style.css",
+        "text/css; charset=utf-8",
+        include_bytes!("../../../../viewer/style.css"),
+    ),
+    ("/main.js", JS, include_bytes!("../../../../viewer/main.js")),
+    ("/gl.js", JS, include_bytes!("../../../../viewer/gl.js")),
+    ("/ui.js", JS, include_bytes!("../../../../viewer/ui.js")),
+    (
+        "/camera.js",
+        JS,
+        include_bytes!("../../../../viewer/camera.js"),
+    ),
+    ("/mat.js", JS, include_bytes!("../../../../viewer/mat.js")),
+    ("/api.js", JS, include_bytes!("../../../../viewer/api.js")),
+    (
+        "/state.js",
+        JS,
+        include_bytes!("../../../../viewer/state.js"),
+    ),
+    (
+        "/lights.js",
+        JS,
+        include_bytes!("../../../../viewer/lights.js"),
+    ),
+    (
+        "/reference.js",
+        JS,
+        include_bytes!("../../../../viewer/reference.js"),
+    ),
+    (
+        "/panels.js",
+        JS,
+        include_bytes!("../../../../viewer/panels.js"),
+    ),
+    (
+        "/phong.vert",
+        GLSL,
+        include_bytes!("../../../../viewer/phong.vert"),
+    ),
+    (
+        "/phong.frag",
+        GLSL,
+        include_bytes!("../../../../viewer/phong.frag"),
+    ),
+];
+
+const HTML: &str = "text/html; charset=utf-8";
+const JS: &str = "text/javascript; charset=utf-8";
+const GLSL: &str = "text/plain; charset=utf-8";
+
+/// The embedded file at URL path `path` (already percent-decoded): its content type and bytes.
+pub fn asset(path: &str) -> Option<(&'static str, &'static [u8])> {
+    ASSETS
+        .iter()
+        .find(|(p, _, _)| *p == path)
+        .map(|&(_, ct, bytes)| (ct, bytes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn serves_only_exact_names() {
+        assert!(asset("/main.js").is_some());
+        assert!(asset("/").is_some());
+        for bad in [
+            "/../Cargo.toml",
+            "/main.js/..",
+            "//main.js",
+            "/./main.js",
+            "main.js",
+        ] {
+            assert!(asset(bad).is_none(), "{bad}");
+        }
+    }
+}

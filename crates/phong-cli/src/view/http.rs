@@ -1,0 +1,174 @@
+//! Requests in, replies out: percent-decoding, routing, bodies read with a size limit, and a
+//! handler that turns a panic into a 500 so a bad request never takes the server down.
+
+use super::api;
+use super::assets::asset;
+use super::state::State;
+use std::io::Read;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use tiny_http::{Header, Method, Request, Response};
+
+/// The largest mesh upload accepted (64 MiB).
+pub const UPLOAD_LIMIT: usize = 64 << 20;
+/// The largest scene JSON accepted (4 MiB).
+pub const SCENE_LIMIT: usize = 4 << 20;
+
+/// A reply: status, content type, body.
+pub struct Reply {
+    /// HTTP status code.
+    pub status: u16,
+    /// `Content-Type`.
+    pub content_type: &'static str,
+    /// The body.
+    pub body: Vec<u8>,
+}
+
+impl Reply {
+    /// 200 with `body`.
+    pub fn ok(content_type: &'static str, body: Vec<u8>) -> Reply {
+        Reply {
+            status: 200,
+            content_type,
+            body,
+        }
+    }
+
+    /// A plain-text reply (errors carry the message the CLI would print).
+    pub fn text(status: u16, message: impl Into<String>) -> Reply {
+        Reply {
+            status,
+            content_type: "text/plain; charset=utf-8",
+            body: message.into().into_bytes(),
+        }
+    }
+
+    /// 404.
+    pub fn not_found() -> Reply {
+        Reply::text(404, "not found")
+    }
+}
+
+/// `%xx` decoding of a URL component; `None` for a malformed escape or non-UTF-8 result.
+pub fn percent_decode(s: &str) -> Option<String> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// The value of `key` in a query string (`a=1&b=2`), decoded.
+pub fn query_value(query: &str, key: &str) -> Option<String> {
+    query
+        .split('&')
+        .filter_map(|kv| kv.split_once('='))
+        .find(|(k, _)| *k == key)
+        .and_then(|(_, v)| percent_decode(&v.replace('+', " ")))
+}
+
+/// Reads the body, refusing (413) one over `limit` by its `Content-Length` or by what arrives.
+fn read_body(request: &mut Request, limit: usize) -> Result<Vec<u8>, Reply> {
+    let too_large = || {
+        Reply::text(
+            413,
+            format!("error: the upload is over {} MiB", limit >> 20),
+        )
+    };
+    if request.body_length().is_some_and(|n| n > limit) {
+        return Err(too_large());
+    }
+    let mut body = Vec::new();
+    request
+        .as_reader()
+        .take(limit as u64 + 1)
+        .read_to_end(&mut body)
+        .map_err(|e| Reply::text(400, format!("error: cannot read the request: {e}")))?;
+    if body.len() > limit {
+        return Err(too_large());
+    }
+    Ok(body)
+}
+
+/// Routes one request to its handler.
+fn route(state: &State, request: &mut Request) -> Reply {
+    let url = request.url().to_string();
+    let (raw_path, query) = url.split_once('?').unwrap_or((&url, ""));
+    let Some(path) = percent_decode(raw_path) else {
+        return Reply::not_found();
+    };
+    let post = |request: &mut Request, limit, f: &dyn Fn(Vec<u8>) -> Reply| match read_body(
+        request, limit,
+    ) {
+        Ok(body) => f(body),
+        Err(reply) => reply,
+    };
+    match (request.method(), path.as_str()) {
+        (Method::Get, "/api/scene") => api::scene(state),
+        (Method::Get, p) if p.starts_with("/api/primitive/") => {
+            api::primitive(&p["/api/primitive/".len()..], query)
+        }
+        (Method::Get, p) if p.starts_with("/api/mesh/") => {
+            api::mesh(state, &p["/api/mesh/".len()..])
+        }
+        (Method::Post, p) if p.starts_with("/api/upload/") => {
+            let name = p["/api/upload/".len()..].to_string();
+            post(request, UPLOAD_LIMIT, &|body| {
+                api::upload(state, &name, &body)
+            })
+        }
+        (Method::Post, "/api/render") => post(request, SCENE_LIMIT, &|body| {
+            api::render(state, query, &body)
+        }),
+        (Method::Post, "/api/toml") => post(request, SCENE_LIMIT, &|body| api::toml(&body)),
+        (Method::Get, p) => asset(p).map_or_else(Reply::not_found, |(ct, bytes)| {
+            Reply::ok(ct, bytes.to_vec())
+        }),
+        _ => Reply::not_found(),
+    }
+}
+
+fn header(name: &str, value: &str) -> Header {
+    Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("a valid ASCII header")
+}
+
+/// Answers one request; a panic in a handler becomes a 500, never a dead server.
+pub fn handle(state: &State, mut request: Request) {
+    let reply = catch_unwind(AssertUnwindSafe(|| route(state, &mut request)))
+        .unwrap_or_else(|_| Reply::text(500, "error: internal error"));
+    let mut response = Response::from_data(reply.body)
+        .with_status_code(reply.status)
+        .with_header(header("Content-Type", reply.content_type))
+        .with_header(header("Cache-Control", "no-store"))
+        .with_header(header("X-Content-Type-Options", "nosniff"));
+    if reply.status == 413 {
+        response = response.with_header(header("Connection", "close"));
+    }
+    let _ = request.respond(response);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percent_decoding_handles_escapes_and_rejects_bad_ones() {
+        assert_eq!(percent_decode("/%2e%2E/a%2Fb").as_deref(), Some("/../a/b"));
+        assert_eq!(percent_decode("/%5c"), Some("/\\".to_string()));
+        assert_eq!(percent_decode("/%zz"), None);
+        assert_eq!(percent_decode("/%2"), None);
+        assert_eq!(percent_decode("/%ff"), None);
+        assert_eq!(
+            query_value("a=1&aov=diffuse", "aov").as_deref(),
+            Some("diffuse")
+        );
+    }
+}

@@ -1,0 +1,114 @@
+//! `phong view`: the interactive lighting explorer. A small HTTP server on loopback serves the
+//! page embedded from `viewer/` (WebGL2, a port of `shading/phong.rs`) and an API backed by the
+//! library: the scene as JSON, vertex data, CPU reference renders and TOML export.
+//!
+//! Requests are answered by a pool of worker threads, so a slow CPU render never blocks the
+//! page; at most two renders run at once (the rest wait briefly, then get 503).
+
+mod api;
+mod assets;
+mod http;
+mod state;
+mod vertex;
+
+use clap::Args;
+use phong::scene::{MeshCache, Scene, mesh_scene};
+use state::State;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Worker threads answering requests.
+const WORKERS: usize = 8;
+
+/// Options of `phong view`.
+#[derive(Args)]
+pub struct ViewArgs {
+    /// A scene file (TOML, or JSON by extension) or a mesh file (OBJ, PLY, STL, glTF) to open.
+    /// Default: the built-in default scene.
+    #[arg(value_name = "SCENE.toml | MESH")]
+    input: Option<PathBuf>,
+    /// Port to listen on [default: a free one].
+    #[arg(long, default_value_t = 0)]
+    port: u16,
+    /// Address to bind. Anything but loopback exposes the server to the network.
+    #[arg(long, default_value = "127.0.0.1")]
+    host: String,
+}
+
+/// Whether `path` names a mesh file (by extension) rather than a scene.
+fn is_mesh_file(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    matches!(ext.as_deref(), Some("obj" | "ply" | "stl" | "gltf" | "glb"))
+}
+
+/// The scene to open, its folder and the meshes already loaded.
+fn open(input: Option<&Path>) -> Result<(Scene, PathBuf, MeshCache), String> {
+    let Some(path) = input else {
+        return Ok((Scene::default_scene(), PathBuf::from("."), MeshCache::new()));
+    };
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    if !is_mesh_file(path) {
+        return Ok((
+            Scene::load(path).map_err(|e| e.to_string())?,
+            dir,
+            MeshCache::new(),
+        ));
+    }
+    let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
+    let first = *loaded
+        .mesh
+        .positions
+        .first()
+        .ok_or_else(|| format!("{}: the mesh has no vertices", path.display()))?;
+    let (min, max) = loaded
+        .mesh
+        .positions
+        .iter()
+        .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut cache = MeshCache::new();
+    cache.insert(dir.join(&name), loaded.mesh);
+    Ok((mesh_scene(&name, min, max), dir, cache))
+}
+
+/// Runs the server until the process is stopped.
+pub fn run(args: &ViewArgs) -> Result<(), String> {
+    let (scene, dir, cache) = open(args.input.as_deref())?;
+    let addr = format!("{}:{}", args.host, args.port);
+    let server =
+        tiny_http::Server::http(&addr).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
+    let bound = server
+        .server_addr()
+        .to_ip()
+        .ok_or_else(|| format!("cannot listen on {addr}: not an IP address"))?;
+    if !bound.ip().is_loopback() {
+        eprintln!(
+            "warning: serving on {bound}, reachable from other machines; the viewer has no authentication"
+        );
+    }
+    println!("phong view: http://{bound}/  (Ctrl-C to stop)");
+    let state = Arc::new(State::new(scene, dir, cache));
+    let server = Arc::new(server);
+    let workers: Vec<_> = (0..WORKERS)
+        .map(|_| {
+            let (server, state) = (Arc::clone(&server), Arc::clone(&state));
+            std::thread::spawn(move || {
+                while let Ok(request) = server.recv() {
+                    http::handle(&state, request);
+                }
+            })
+        })
+        .collect();
+    for worker in workers {
+        let _ = worker.join();
+    }
+    Ok(())
+}
