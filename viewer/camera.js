@@ -1,0 +1,90 @@
+// camera.js: orbit (left drag or arrow keys), pan (right / shift drag), zoom (wheel or +/-)
+// about the camera's target; the camera stays the scene's [camera] (position, target, up).
+
+import { add, cross, length, normalize, scale, sub } from './mat.js';
+
+/** Rotates the eye about the target: `yaw` about the up axis, `pitch` about the right axis. */
+export function orbit(cam, yaw, pitch) {
+  const up = normalize(cam.up);
+  let off = sub(cam.position, cam.target);
+  off = rotate(off, up, yaw);
+  const right = normalize(cross(up, off));
+  const next = rotate(off, right, pitch);
+  // Keep away from the poles so the view never flips.
+  if (Math.abs(dotUnit(next, up)) < 0.995) off = next;
+  cam.position = add(cam.target, off);
+}
+
+/** Moves the eye towards (factor < 1) or away from the target. */
+export function zoom(cam, factor) {
+  const off = sub(cam.position, cam.target);
+  cam.position = add(cam.target, scale(off, Math.max(factor, 1e-3)));
+}
+
+/** Moves eye and target in the view plane by (dx, dy) in units of the distance. */
+export function pan(cam, dx, dy) {
+  const off = sub(cam.position, cam.target);
+  const d = length(off);
+  const fwd = normalize(scale(off, -1));
+  const right = normalize(cross(fwd, cam.up));
+  const up = cross(right, fwd);
+  const move = add(scale(right, -dx * d), scale(up, dy * d));
+  cam.position = add(cam.position, move);
+  cam.target = add(cam.target, move);
+}
+
+function dotUnit(a, b) {
+  const n = normalize(a);
+  return n[0] * b[0] + n[1] * b[1] + n[2] * b[2];
+}
+
+/** Rodrigues' rotation of v about the unit axis k by `angle` radians. */
+function rotate(v, k, angle) {
+  const c = Math.cos(angle);
+  const s = Math.sin(angle);
+  const kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+  const kxv = cross(k, v);
+  return [0, 1, 2].map((i) => v[i] * c + kxv[i] * s + k[i] * kv * (1 - c));
+}
+
+/** Wires mouse and keyboard on `canvas`; `changed()` is called after each move. */
+export function attachControls(canvas, getCamera, changed) {
+  let drag = null;
+  canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+  canvas.addEventListener('pointerdown', (e) => {
+    drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey };
+    canvas.setPointerCapture(e.pointerId);
+  });
+  canvas.addEventListener('pointerup', () => (drag = null));
+  canvas.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    const dx = (e.clientX - drag.x) / canvas.clientHeight;
+    const dy = (e.clientY - drag.y) / canvas.clientHeight;
+    drag.x = e.clientX;
+    drag.y = e.clientY;
+    if (drag.pan) pan(getCamera(), dx, dy);
+    else orbit(getCamera(), -dx * Math.PI, -dy * Math.PI);
+    changed();
+  });
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    zoom(getCamera(), Math.exp(e.deltaY * 0.001));
+    changed();
+  }, { passive: false });
+  canvas.addEventListener('keydown', (e) => {
+    const step = Math.PI / 36;
+    const keys = {
+      ArrowLeft: () => orbit(getCamera(), -step, 0),
+      ArrowRight: () => orbit(getCamera(), step, 0),
+      ArrowUp: () => orbit(getCamera(), 0, -step),
+      ArrowDown: () => orbit(getCamera(), 0, step),
+      '+': () => zoom(getCamera(), 0.9),
+      '=': () => zoom(getCamera(), 0.9),
+      '-': () => zoom(getCamera(), 1 / 0.9),
+    };
+    if (!keys[e.key]) return;
+    e.preventDefault();
+    keys[e.key]();
+    changed();
+  });
+}

@@ -1,0 +1,326 @@
+// gl.js: WebGL2 drawing. Programs from phong.vert / phong.frag (the vertex shader's
+// `#include "phong.frag" model` line is replaced by the fragment shader's model region), mesh
+// buffers (indexed for Gouraud and Phong; expanded per triangle with its world centroid and face
+// normal for flat), a wireframe overlay, and one or three viewports.
+
+import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
+  perspective } from './mat.js';
+
+const INCLUDE = /^#include "phong\.frag" model\s*$/m;
+export const SHADINGS = ['flat', 'gouraud', 'phong'];
+export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth'];
+const LIGHT_KINDS = { point: 0, directional: 1, spot: 2 };
+const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
+
+/** The fragment shader's model region (the GLSL port of shading/phong.rs). */
+export function modelRegion(frag) {
+  const m = frag.match(/\/\/ #region model\n([\s\S]*?)\/\/ #endregion model/);
+  return m ? m[1] : '';
+}
+
+/** The vertex shader with the model pasted in (line numbers of errors refer to this text). */
+export function expandVertex(vert, frag) {
+  return vert.replace(INCLUDE, () => modelRegion(frag));
+}
+
+/** sRGB transfer function, as target.rs's srgb_encode. */
+export const srgbEncode = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055);
+
+export class Renderer {
+  constructor(canvas) {
+    this.canvas = canvas;
+    const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true });
+    if (!gl) throw new Error('WebGL2 is not available');
+    this.gl = gl;
+    this.program = null;
+    this.wire = this.link(WIRE_VERT, WIRE_FRAG);
+    this.meshes = new Map();
+  }
+
+  compile(type, source) {
+    const gl = this.gl;
+    const shader = gl.createShader(type);
+    gl.shaderSource(shader, source);
+    gl.compileShader(shader);
+    if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) {
+      const log = gl.getShaderInfoLog(shader);
+      gl.deleteShader(shader);
+      throw new Error(`${type === gl.VERTEX_SHADER ? 'phong.vert' : 'phong.frag'}: ${log}`);
+    }
+    return shader;
+  }
+
+  link(vert, frag) {
+    const gl = this.gl;
+    const program = gl.createProgram();
+    gl.attachShader(program, this.compile(gl.VERTEX_SHADER, vert));
+    gl.attachShader(program, this.compile(gl.FRAGMENT_SHADER, frag));
+    gl.bindAttribLocation(program, 0, 'a_position');
+    gl.bindAttribLocation(program, 1, 'a_normal');
+    gl.bindAttribLocation(program, 2, 'a_centroid');
+    gl.bindAttribLocation(program, 3, 'a_face_normal');
+    gl.linkProgram(program);
+    if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+      throw new Error(`link: ${gl.getProgramInfoLog(program)}`);
+    }
+    return program;
+  }
+
+  /** Compiles the Phong program; throws with the compiler's log (the old program stays). */
+  setShaders(vert, frag) {
+    const program = this.link(expandVertex(vert, frag), frag);
+    if (this.program) this.gl.deleteProgram(this.program);
+    this.program = program;
+    this.locations = new Map();
+  }
+
+  loc(name) {
+    if (!this.locations.has(name)) {
+      this.locations.set(name, this.gl.getUniformLocation(this.program, name));
+    }
+    return this.locations.get(name);
+  }
+
+  buffer(target, data) {
+    const gl = this.gl;
+    const b = gl.createBuffer();
+    gl.bindBuffer(target, b);
+    gl.bufferData(target, data, gl.STATIC_DRAW);
+    return b;
+  }
+
+  /** Uploads a mesh ({positions, normals, indices} typed arrays) under `key`. */
+  addMesh(key, mesh) {
+    const gl = this.gl;
+    const edges = new Uint32Array(mesh.indices.length * 2);
+    for (let t = 0; t < mesh.indices.length; t += 3) {
+      for (let k = 0; k < 3; k++) {
+        edges[(t + k) * 2] = mesh.indices[t + k];
+        edges[(t + k) * 2 + 1] = mesh.indices[t + ((k + 1) % 3)];
+      }
+    }
+    this.meshes.set(key, {
+      source: mesh,
+      positions: this.buffer(gl.ARRAY_BUFFER, mesh.positions),
+      normals: this.buffer(gl.ARRAY_BUFFER, mesh.normals),
+      indices: this.buffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices),
+      edges: this.buffer(gl.ELEMENT_ARRAY_BUFFER, edges),
+      count: mesh.indices.length,
+      flat: new Map(),
+    });
+  }
+
+  /** The flat-shading buffers of mesh `key` placed by `m`: one vertex per triangle corner,
+   * each carrying the triangle's world centroid and unit face normal (as render.rs's
+   * flat_sample computes them, in world space). */
+  flatBuffers(key, m) {
+    const mesh = this.meshes.get(key);
+    const id = Array.from(m).join(',');
+    if (mesh.flat.has(id)) return mesh.flat.get(id);
+    const { positions, indices } = mesh.source;
+    const n = indices.length;
+    const pos = new Float32Array(n * 3);
+    const cen = new Float32Array(n * 3);
+    const face = new Float32Array(n * 3);
+    const at = (i) => [positions[i * 3], positions[i * 3 + 1], positions[i * 3 + 2]];
+    for (let t = 0; t < n; t += 3) {
+      const p = [0, 1, 2].map((k) => at(indices[t + k]));
+      const w = p.map((q) => transformPoint(m, q).map(Math.fround));
+      const c = [0, 1, 2].map((a) => (w[0][a] + w[1][a] + w[2][a]) / 3);
+      const f = normalize(cross(sub(w[1], w[0]), sub(w[2], w[0])));
+      for (let k = 0; k < 3; k++) {
+        pos.set(p[k], (t + k) * 3);
+        cen.set(c, (t + k) * 3);
+        face.set(f, (t + k) * 3);
+      }
+    }
+    const gl = this.gl;
+    const bufs = {
+      positions: this.buffer(gl.ARRAY_BUFFER, pos),
+      centroids: this.buffer(gl.ARRAY_BUFFER, cen),
+      faces: this.buffer(gl.ARRAY_BUFFER, face),
+    };
+    mesh.flat.set(id, bufs);
+    return bufs;
+  }
+
+  attrib(index, buffer) {
+    const gl = this.gl;
+    if (!buffer) {
+      gl.disableVertexAttribArray(index);
+      gl.vertexAttrib3f(index, 0, 0, 0);
+      return;
+    }
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+    gl.enableVertexAttribArray(index);
+    gl.vertexAttribPointer(index, 3, gl.FLOAT, false, 0, 0);
+  }
+}
+
+const WIRE_VERT = `#version 300 es
+in vec3 a_position;
+uniform mat4 u_clip_from_object;
+void main() { gl_Position = u_clip_from_object * vec4(a_position, 1.0); }`;
+const WIRE_FRAG = `#version 300 es
+precision highp float;
+uniform vec3 u_color;
+out vec4 frag_color;
+void main() { frag_color = vec4(u_color, 1.0); }`;
+
+const f32 = (m) => Float32Array.from(m);
+
+/** Background clear colour of `view` for the scene (encoded like the CPU's output). */
+function clearColor(scene, view) {
+  if (view === 'depth') return [1, 1, 1];
+  const bg = scene.render.background.map((c) => Math.min(Math.max(c, 0), 1));
+  return scene.render.encoding === 'srgb' ? bg.map(srgbEncode) : bg;
+}
+
+/** Sets the scene-wide uniforms: lights, ambient, eye, modes. */
+function setSceneUniforms(r, scene, view, shading) {
+  const gl = r.gl;
+  const lights = scene.lights.slice(0, 8);
+  gl.uniform1i(r.loc('u_light_count'), lights.length);
+  lights.forEach((l, i) => setLight(r, `u_lights[${i}]`, l));
+  const a = scene.ambient;
+  gl.uniform3fv(r.loc('u_ambient'), a.color.map((c) => c * a.intensity));
+  gl.uniform1i(r.loc('u_specular'), scene.render.specular === 'blinn' ? 1 : 0);
+  gl.uniform3fv(r.loc('u_eye'), scene.camera.position);
+  gl.uniform1i(r.loc('u_view'), VIEWS.indexOf(view));
+  gl.uniform1i(r.loc('u_shading'), SHADINGS.indexOf(shading));
+  gl.uniform1i(r.loc('u_srgb'), scene.render.encoding === 'srgb' ? 1 : 0);
+}
+
+/** One light with build.rs's defaults (position [2, 4, 3], direction [0, −1, 0], window 20). */
+function setLight(r, name, l) {
+  const gl = r.gl;
+  const att = l.attenuation || { model: 'window', radius: 20 };
+  const dir = normalize(l.direction || [0, -1, 0]);
+  const rad = (d) => (d * Math.PI) / 180;
+  gl.uniform1i(r.loc(`${name}.kind`), LIGHT_KINDS[l.type || 'point']);
+  gl.uniform3fv(r.loc(`${name}.position`), l.position || [2, 4, 3]);
+  gl.uniform3fv(r.loc(`${name}.direction`), dir);
+  gl.uniform1f(r.loc(`${name}.cos_inner`), Math.cos(rad(l.inner_angle ?? 20)));
+  gl.uniform1f(r.loc(`${name}.cos_outer`), Math.cos(rad(l.outer_angle ?? 30)));
+  gl.uniform1i(r.loc(`${name}.attenuation`), ATTENUATIONS[att.model]);
+  gl.uniform1f(r.loc(`${name}.radius`), att.radius ?? 20);
+  gl.uniform1f(r.loc(`${name}.constant`), att.constant ?? 1);
+  gl.uniform1f(r.loc(`${name}.linear`), att.linear ?? 0);
+  gl.uniform1f(r.loc(`${name}.quadratic`), att.quadratic ?? 0);
+  gl.uniform3fv(r.loc(`${name}.radiance`), l.color.map((c) => c * l.intensity));
+}
+
+/** The key of an object's mesh in the renderer (`primitive:sphere:64` or `mesh:NAME`). */
+export function meshKey(o) {
+  if (o.mesh) return `mesh:${o.mesh}`;
+  const res = o.primitive === 'cube' ? '' : o.resolution ?? (o.primitive === 'plane' ? 1 : 64);
+  return `primitive:${o.primitive}:${res}`;
+}
+
+function setMaterial(r, mat) {
+  const gl = r.gl;
+  gl.uniform3fv(r.loc('u_material.color'), mat.color);
+  gl.uniform3fv(r.loc('u_material.ambient_color'), mat.ambient_color || mat.color);
+  gl.uniform3fv(r.loc('u_material.specular_color'), mat.specular_color || [1, 1, 1]);
+  gl.uniform1f(r.loc('u_material.ka'), mat.ka);
+  gl.uniform1f(r.loc('u_material.kd'), mat.kd);
+  gl.uniform1f(r.loc('u_material.ks'), mat.ks);
+  gl.uniform1f(r.loc('u_material.shininess'), mat.shininess);
+}
+
+/** Draws one object with the Phong program. */
+function drawObject(r, o, shading) {
+  const gl = r.gl;
+  const key = meshKey(o);
+  const mesh = r.meshes.get(key);
+  if (!mesh) return;
+  const m = worldFromObject(o.translate, o.rotate, o.scale);
+  gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
+  gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
+  setMaterial(r, o.material);
+  if (shading === 'flat') {
+    const b = r.flatBuffers(key, m);
+    r.attrib(0, b.positions);
+    r.attrib(1, null);
+    r.attrib(2, b.centroids);
+    r.attrib(3, b.faces);
+    gl.drawArrays(gl.TRIANGLES, 0, mesh.count);
+    return;
+  }
+  r.attrib(0, mesh.positions);
+  r.attrib(1, mesh.normals);
+  r.attrib(2, null);
+  r.attrib(3, null);
+  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices);
+  gl.drawElements(gl.TRIANGLES, mesh.count, gl.UNSIGNED_INT, 0);
+}
+
+/** Draws every object's edges over the image. */
+function drawWire(r, scene, clipFromWorld, view) {
+  const gl = r.gl;
+  gl.useProgram(r.wire);
+  const color = view === 'depth' || view === 'normal' ? [0, 0, 0] : [1, 1, 1];
+  gl.uniform3fv(gl.getUniformLocation(r.wire, 'u_color'), color);
+  for (const o of scene.objects) {
+    const mesh = r.meshes.get(meshKey(o));
+    if (!mesh) continue;
+    const m = mul(clipFromWorld, worldFromObject(o.translate, o.rotate, o.scale));
+    gl.uniformMatrix4fv(gl.getUniformLocation(r.wire, 'u_clip_from_object'), false, f32(m));
+    r.attrib(0, mesh.positions);
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.edges);
+    gl.drawElements(gl.LINES, mesh.count * 2, gl.UNSIGNED_INT, 0);
+  }
+}
+
+/** Draws the scene in the viewport [x, y, w, h] with one shading. */
+function drawView(r, scene, rect, view, shading, wire) {
+  const gl = r.gl;
+  const [x, y, w, h] = rect;
+  gl.viewport(x, y, w, h);
+  gl.scissor(x, y, w, h);
+  const bg = clearColor(scene, view);
+  gl.clearColor(bg[0], bg[1], bg[2], 1);
+  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+  const c = scene.camera;
+  const clipFromWorld = mul(perspective(c.fov_y, w / h, c.near, c.far), lookAt(c.position, c.target, c.up));
+  gl.useProgram(r.program);
+  gl.uniformMatrix4fv(r.loc('u_clip_from_world'), false, f32(clipFromWorld));
+  setSceneUniforms(r, scene, view, shading);
+  gl.enable(gl.POLYGON_OFFSET_FILL);
+  gl.polygonOffset(wire ? 1 : 0, wire ? 1 : 0);
+  for (const o of scene.objects) drawObject(r, o, shading);
+  gl.disable(gl.POLYGON_OFFSET_FILL);
+  if (wire) drawWire(r, scene, clipFromWorld, view);
+}
+
+/** Draws a frame: the scene's shading, or flat | Gouraud | Phong side by side. */
+export function drawFrame(r, scene, { view, split, wire }) {
+  const gl = r.gl;
+  if (!r.program) return;
+  gl.enable(gl.DEPTH_TEST);
+  gl.depthFunc(gl.LESS);
+  gl.disable(gl.CULL_FACE);
+  gl.enable(gl.SCISSOR_TEST);
+  const { width, height } = r.canvas;
+  if (!split) {
+    drawView(r, scene, [0, 0, width, height], view, scene.render.shading, wire);
+    return;
+  }
+  SHADINGS.forEach((s, i) => {
+    const x0 = Math.round((i * width) / 3);
+    const x1 = Math.round(((i + 1) * width) / 3);
+    drawView(r, scene, [x0, 0, x1 - x0, height], view, s, wire);
+  });
+}
+
+/** The canvas as RGBA bytes, row 0 at the top (like the CPU's PNG). */
+export function readImage(r) {
+  const gl = r.gl;
+  const { width, height } = r.canvas;
+  const px = new Uint8Array(width * height * 4);
+  gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const out = new Uint8ClampedArray(px.length);
+  const row = width * 4;
+  for (let y = 0; y < height; y++) out.set(px.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+  return new ImageData(out, width, height);
+}

@@ -1,0 +1,211 @@
+// main.js: the page. Loads the scene (from the URL hash, else the server), the meshes and the
+// shaders; builds the panels; draws on demand (when something changes, or while auto-rotating);
+// keeps the hash current; CPU reference, PNG save, TOML export, mesh upload.
+
+import { fetchObjectMesh, fetchScene, toToml, uploadMesh } from './api.js';
+import { attachControls, orbit } from './camera.js';
+import { Renderer, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
+import { buildLights } from './lights.js';
+import { compare } from './reference.js';
+import { decodeHash, defaultUi, encodeHash } from './state.js';
+import { buildPanels, frameObject } from './panels.js';
+
+const app = {
+  scene: null,
+  ui: defaultUi(),
+  uploads: [],
+  frames: 0,
+  pending: 0,
+  scheduled: false,
+  lastTime: null,
+  changed: () => {},
+};
+window.phongViewer = app;
+
+function status(text) {
+  document.getElementById('status').textContent = text;
+}
+
+/** Loads the vertex data of every object whose mesh the renderer lacks. */
+async function loadMeshes() {
+  const todo = app.scene.objects.filter((o) => !app.renderer.meshes.has(meshKey(o)));
+  const keys = [...new Set(todo.map(meshKey))];
+  await Promise.all(keys.map(async (key) => {
+    const o = todo.find((x) => meshKey(x) === key);
+    app.pending++;
+    try {
+      app.renderer.addMesh(key, await fetchObjectMesh(o));
+    } catch (e) {
+      status(`cannot load ${key}: ${e.message}`);
+    } finally {
+      app.pending--;
+    }
+  }));
+  requestFrame();
+}
+
+function requestFrame() {
+  if (app.scheduled) return;
+  app.scheduled = true;
+  requestAnimationFrame(frame);
+}
+
+function frame(time) {
+  app.scheduled = false;
+  if (!app.scene) return;
+  if (app.ui.rotate) {
+    if (app.lastTime !== null) orbit(app.scene.camera, ((time - app.lastTime) / 1000) * 0.5, 0);
+    app.lastTime = time;
+    requestFrame();
+  } else {
+    app.lastTime = null;
+  }
+  resize();
+  drawFrame(app.renderer, app.scene, app.ui);
+  app.frames++;
+}
+
+function resize() {
+  const c = app.renderer.canvas;
+  const { width, height } = app.scene.render;
+  if (c.width !== width || c.height !== height) {
+    c.width = width;
+    c.height = height;
+  }
+}
+
+let hashTimer = null;
+/** Called after every change: redraw, load what is missing, update the URL (debounced). */
+function changed() {
+  loadMeshes();
+  requestFrame();
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(() => history.replaceState(null, '', encodeHash(app)), 250);
+}
+app.changed = changed;
+
+/** Resolves once every mesh is loaded and a frame after the last change is drawn. */
+app.settle = async () => {
+  for (let i = 0; i < 600 && (app.pending > 0 || app.scheduled); i++) {
+    await new Promise((r) => setTimeout(r, 10));
+  }
+  await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  return app.frames;
+};
+
+/** The scene exactly as the CPU should render the current (single) view. */
+app.cpuScene = () => {
+  const s = structuredClone(app.scene);
+  s.render.width = app.renderer.canvas.width;
+  s.render.height = app.renderer.canvas.height;
+  return s;
+};
+
+/** Renders the current view on the CPU and compares it with a fresh WebGL frame. */
+app.reference = async () => {
+  status('rendering on the CPU…');
+  drawFrame(app.renderer, app.scene, { ...app.ui, split: false });
+  const glImage = readImage(app.renderer);
+  requestFrame();
+  try {
+    app.lastReference = await compare(app.cpuScene(), app.ui.view, glImage, document.getElementById('reference'));
+    status(`PSNR ${app.lastReference.psnr.toFixed(2)} dB`);
+  } catch (e) {
+    status(e.message);
+  }
+  return app.lastReference;
+};
+
+app.exportToml = async () => {
+  app.lastToml = await toToml(app.cpuScene());
+  download(new Blob([app.lastToml], { type: 'application/toml' }), 'scene.toml');
+  return app.lastToml;
+};
+
+/** The canvas pixels as ImageData (row 0 at the top). */
+app.readImage = () => readImage(app.renderer);
+
+app.savePng = () => app.renderer.canvas.toBlob((b) => download(b, 'phong-view.png'));
+
+function download(blob, name) {
+  const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: name });
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+/** Uploads a mesh file, makes it the selected object's model and frames it. */
+app.openMesh = async (file) => {
+  const taken = app.scene.objects.some((o) => o.mesh === file.name);
+  const name = taken ? `upload-${file.name}` : file.name;
+  status(`uploading ${file.name}…`);
+  try {
+    const mesh = await uploadMesh(file.name, await file.arrayBuffer());
+    app.renderer.addMesh(`mesh:${name}`, mesh);
+    if (!app.uploads.includes(name)) app.uploads.push(name);
+    const o = app.scene.objects[app.ui.object];
+    delete o.primitive;
+    delete o.resolution;
+    o.mesh = name;
+    frameObject(app, o, mesh);
+    status(`opened ${name}: ${mesh.indices.length / 3} triangles`);
+  } catch (e) {
+    status(e.message);
+  }
+  app.refresh();
+  changed();
+};
+
+/** Compiles the shader sources in the editors; shows the compiler's errors. */
+function compileShaders() {
+  const errors = document.getElementById('shader-errors');
+  try {
+    app.renderer.setShaders(document.getElementById('vert-src').value, document.getElementById('frag-src').value);
+    errors.textContent = '';
+    app.shaderError = null;
+  } catch (e) {
+    errors.textContent = e.message;
+    app.shaderError = e.message;
+  }
+  requestFrame();
+}
+
+async function main() {
+  const canvas = document.getElementById('gl');
+  app.renderer = new Renderer(canvas);
+  const [vert, frag] = await Promise.all(['/phong.vert', '/phong.frag'].map(async (u) => (await fetch(u)).text()));
+  document.getElementById('vert-src').value = vert;
+  document.getElementById('frag-src').value = frag;
+  compileShaders();
+  let timer = null;
+  for (const id of ['vert-src', 'frag-src']) {
+    document.getElementById(id).addEventListener('input', () => {
+      clearTimeout(timer);
+      timer = setTimeout(compileShaders, 200);
+    });
+  }
+  const fromHash = decodeHash(location.hash);
+  app.scene = fromHash ? fromHash.scene : await fetchScene();
+  app.ui = fromHash ? fromHash.ui : defaultUi();
+  app.refresh = buildPanels(app, { SHADINGS, VIEWS, buildLights });
+  attachControls(canvas, () => app.scene.camera, changed);
+  canvas.addEventListener('dragover', (e) => e.preventDefault());
+  canvas.addEventListener('drop', (e) => {
+    e.preventDefault();
+    if (e.dataTransfer.files[0]) app.openMesh(e.dataTransfer.files[0]);
+  });
+  document.getElementById('open-mesh').addEventListener('change', (e) => {
+    if (e.target.files[0]) app.openMesh(e.target.files[0]);
+  });
+  window.addEventListener('hashchange', () => {
+    const s = decodeHash(location.hash);
+    if (!s) return;
+    Object.assign(app, { scene: s.scene, ui: s.ui });
+    app.refresh();
+    changed();
+  });
+  changed();
+  app.ready = true;
+  status('ready');
+}
+
+main().catch((e) => status(`error: ${e.message}`));

@@ -1,0 +1,123 @@
+// panels.js: the side panels: view (shading, image, specular lobe, side by side, wireframe,
+// auto-rotate, size, background), camera (fov, near, far), object and material (model menu,
+// ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
+
+import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
+import { length, sub, transformPoint, worldFromObject } from './mat.js';
+
+const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
+const names = (list) => list.map((v) => [v, v]);
+
+function viewPanel(app, p, { SHADINGS, VIEWS }, changed) {
+  const ui = app.ui;
+  const r = () => app.scene.render;
+  select(p, { id: 'shading', label: 'shading', options: names(SHADINGS), get: () => r().shading, set: (v) => (r().shading = v), changed });
+  select(p, { id: 'view', label: 'image', options: names(VIEWS), get: () => ui.view, set: (v) => (ui.view = v), changed });
+  select(p, { id: 'specular', label: 'specular', options: [['phong', 'Phong (V·R)'], ['blinn', 'Blinn-Phong (n·H)']],
+    get: () => r().specular, set: (v) => (r().specular = v), changed });
+  checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui.split, set: (v) => (ui.split = v), changed });
+  checkbox(p, { id: 'wire', label: 'wireframe', get: () => ui.wire, set: (v) => (ui.wire = v), changed });
+  checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui.rotate, set: (v) => (ui.rotate = v), changed });
+  number(p, { id: 'width', label: 'width', min: 16, max: 4096, step: 1, get: () => r().width, set: (v) => (r().width = Math.round(v)), changed });
+  number(p, { id: 'height', label: 'height', min: 16, max: 4096, step: 1, get: () => r().height, set: (v) => (r().height = Math.round(v)), changed });
+  color(p, { id: 'background', label: 'background', get: () => r().background, set: (v) => (r().background = v), changed });
+}
+
+function cameraPanel(app, p, changed) {
+  const c = () => app.scene.camera;
+  slider(p, { id: 'fov', label: 'fov y (°)', min: 5, max: 150, step: 0.5, get: () => c().fov_y, set: (v) => (c().fov_y = v), changed });
+  number(p, { id: 'near', label: 'near', min: 1e-4, step: 0.01, get: () => c().near,
+    set: (v) => (c().near = Math.min(v, c().far * 0.999)), changed });
+  number(p, { id: 'far', label: 'far', min: 1e-3, step: 1, get: () => c().far,
+    set: (v) => (c().far = Math.max(v, c().near * 1.001)), changed });
+}
+
+function modelName(o) {
+  return o.mesh ? `mesh:${o.mesh}` : `primitive:${o.primitive}`;
+}
+
+function setModel(o, value) {
+  const [kind, name] = [value.slice(0, value.indexOf(':')), value.slice(value.indexOf(':') + 1)];
+  delete o.resolution;
+  if (kind === 'mesh') {
+    delete o.primitive;
+    o.mesh = name;
+  } else {
+    delete o.mesh;
+    o.primitive = name;
+  }
+}
+
+function materialPanel(app, p, changed) {
+  const o = () => app.scene.objects[Math.min(app.ui.object, app.scene.objects.length - 1)];
+  const m = () => o().material;
+  select(p, { id: 'object', label: 'object', get: () => String(app.ui.object),
+    options: () => app.scene.objects.map((x, i) => [String(i), `${i + 1}: ${x.mesh || x.primitive}`]),
+    set: (v) => (app.ui.object = Number(v)), changed: () => { refreshAll(); changed(); } });
+  select(p, { id: 'model', label: 'model', get: () => modelName(o()), set: (v) => setModel(o(), v), changed,
+    options: () => {
+      const meshes = new Set([...app.scene.objects.filter((x) => x.mesh).map((x) => x.mesh), ...app.uploads]);
+      return [...PRIMITIVES.map((s) => [`primitive:${s}`, s]), ...[...meshes].map((n) => [`mesh:${n}`, n])];
+    } });
+  for (const k of ['ka', 'kd', 'ks']) {
+    slider(p, { id: k, label: k, min: 0, max: 1, step: 0.01, get: () => m()[k], set: (v) => (m()[k] = v), changed });
+  }
+  slider(p, { id: 'shininess', label: 'shininess', min: 0, max: 256, step: 1, get: () => m().shininess, set: (v) => (m().shininess = v), changed });
+  color(p, { id: 'ambient-color', label: 'ambient Ca', get: () => m().ambient_color || m().color, set: (v) => (m().ambient_color = v), changed });
+  color(p, { id: 'diffuse-color', label: 'diffuse Cd', get: () => m().color, set: (v) => (m().color = v), changed });
+  color(p, { id: 'specular-color', label: 'specular Cs', get: () => m().specular_color || [1, 1, 1], set: (v) => (m().specular_color = v), changed });
+}
+
+function ambientPanel(app, p, changed) {
+  const a = () => app.scene.ambient;
+  color(p, { id: 'ambient-light', label: 'colour', get: () => a().color, set: (v) => (a().color = v), changed });
+  slider(p, { id: 'ambient-intensity', label: 'intensity Ia', min: 0, max: 1, step: 0.01, get: () => a().intensity, set: (v) => (a().intensity = v), changed });
+}
+
+function actions(app) {
+  const p = document.getElementById('actions');
+  button(p, { id: 'cpu-reference', label: 'CPU reference', click: () => app.reference() });
+  button(p, { id: 'save-png', label: 'save PNG', click: () => app.savePng() });
+  button(p, { id: 'export-toml', label: 'export TOML', click: () => app.exportToml() });
+}
+
+/** Points the camera at object `o` (with vertex data `mesh`), framing its bounding sphere like
+ * scene::mesh_scene does for a bare mesh. */
+export function frameObject(app, o, mesh) {
+  const m = worldFromObject(o.translate, o.rotate, o.scale);
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < mesh.positions.length; i += 3) {
+    const w = transformPoint(m, [mesh.positions[i], mesh.positions[i + 1], mesh.positions[i + 2]]);
+    for (let k = 0; k < 3; k++) {
+      lo[k] = Math.min(lo[k], w[k]);
+      hi[k] = Math.max(hi[k], w[k]);
+    }
+  }
+  const centre = lo.map((v, k) => (v + hi[k]) / 2);
+  const radius = Math.max(length(sub(hi, lo)) / 2, 1e-6);
+  const c = app.scene.camera;
+  const dir = sub(c.position, c.target);
+  const d = radius / Math.sin((c.fov_y * Math.PI) / 360) * 1.05;
+  const l = length(dir) || 1;
+  c.target = centre;
+  c.position = centre.map((v, k) => v + (dir[k] / l) * d);
+  c.near = Math.max((d - radius) * 0.5, d * 1e-3);
+  c.far = d + radius * 2;
+}
+
+/** Builds every panel; returns a function that re-reads them all from the state. */
+export function buildPanels(app, deps) {
+  const changed = () => app.changed();
+  viewPanel(app, document.getElementById('view-panel'), deps, changed);
+  cameraPanel(app, document.getElementById('camera-panel'), changed);
+  materialPanel(app, document.getElementById('material-panel'), changed);
+  ambientPanel(app, document.getElementById('ambient-panel'), changed);
+  actions(app);
+  const lights = document.getElementById('lights-panel');
+  deps.buildLights(lights, app);
+  return () => {
+    deps.buildLights(lights, app);
+    refreshAll();
+  };
+}

@@ -1,0 +1,217 @@
+#version 300 es
+// viewer/phong.frag: THE reflection model of SPEC §1 for WebGL2, a term-for-term port of
+// crates/phong/src/shading/phong.rs (same names, same order); the two change in the same commit.
+// The block between "#region model" and "#endregion model" is also pasted into phong.vert
+// (Gouraud lights the vertices with it), so the model exists once in GLSL too.
+//
+//   I = Ia·ka·Ca + Σ_i Ip_i·f_att_i·( kd·Cd·max(L_i·n, 0) + ks·Cs·spec_i )
+//   spec_i = max(V·R_i, 0)^shininess  if L_i·n > 0, else 0      R_i = 2(L_i·n)n − L_i
+//
+// Blinn-Phong replaces max(V·R, 0) by max(n·H, 0), H = normalize(L + V). The ambient term is
+// never attenuated. 0^0 is 1. Output: round(255·clamp(I)) (linear unless the scene says srgb).
+precision highp float;
+precision highp int;
+
+// #region model
+const int MAX_LIGHTS = 8;
+// LightKind
+const int POINT = 0;
+const int DIRECTIONAL = 1;
+const int SPOT = 2;
+// Attenuation
+const int WINDOW = 0;
+const int INVERSE_SQUARE = 1;
+const int QUADRATIC = 2;
+const int NONE = 3;
+// SpecularModel
+const int PHONG_LOBE = 0;
+const int BLINN_LOBE = 1;
+// The image shown (the CPU renderer's Aov)
+const int VIEW_FINAL = 0;
+const int VIEW_AMBIENT = 1;
+const int VIEW_DIFFUSE = 2;
+const int VIEW_SPECULAR = 3;
+const int VIEW_UNLIT = 4;
+const int VIEW_NORMAL = 5;
+const int VIEW_DEPTH = 6;
+// Shading
+const int FLAT = 0;
+const int GOURAUD = 1;
+const int PHONG = 2;
+
+/// A surface's reflection coefficients and colours (linear RGB).
+struct Material {
+  vec3 color;          // Cd
+  vec3 ambient_color;  // Ca
+  vec3 specular_color; // Cs
+  float ka;
+  float kd;
+  float ks;
+  float shininess;
+};
+
+/// A light source: its geometry (LightKind), attenuation, and Ip = colour × intensity.
+struct Light {
+  int kind;
+  vec3 position;
+  vec3 direction;      // unit length, the way the light travels
+  float cos_inner;
+  float cos_outer;
+  int attenuation;
+  float radius;        // Window
+  float constant;      // Quadratic
+  float linear;
+  float quadratic;
+  vec3 radiance;       // Ip
+};
+
+/// The three terms of the model at one point, each an RGB colour before clamping.
+struct Terms {
+  vec3 ambient;
+  vec3 diffuse;
+  vec3 specular;
+};
+
+uniform Material u_material;
+uniform Light u_lights[MAX_LIGHTS];
+uniform int u_light_count;
+uniform vec3 u_ambient;   // Ia
+uniform int u_specular;   // SpecularModel
+uniform vec3 u_eye;       // world-space eye (a local viewer)
+uniform int u_view;
+uniform int u_shading;
+
+/// glam's normalize_or_zero: v·(1/|v|), or 0 when that is not finite.
+vec3 normalize_or_zero(vec3 v) {
+  float rcp = 1.0 / length(v);
+  return (isinf(rcp) || isnan(rcp) || rcp <= 0.0) ? vec3(0.0) : v * rcp;
+}
+
+/// The final colour I: the sum of the three terms.
+vec3 total(Terms t) {
+  return t.ambient + t.diffuse + t.specular;
+}
+
+/// f_att(d).
+float factor(Light light, float d) {
+  if (light.attenuation == WINDOW) {
+    float x = d / light.radius;
+    return max(1.0 - x * x, 0.0);
+  }
+  if (light.attenuation == INVERSE_SQUARE) return 1.0 / (d * d);
+  if (light.attenuation == QUADRATIC) {
+    return 1.0 / (light.constant + light.linear * d + light.quadratic * d * d);
+  }
+  return 1.0;
+}
+
+/// R = 2(L·n)n − L: the light direction mirrored about the normal.
+vec3 reflect_about(vec3 to_light, vec3 normal) {
+  return 2.0 * dot(to_light, normal) * normal - to_light;
+}
+
+/// A spot light's cone factor: 1 inside the inner cone, 0 outside the outer one,
+/// smoothstep(cos_outer, cos_inner, cos_t) between.
+float spot_factor(float cos_t, float cos_inner, float cos_outer) {
+  if (cos_t >= cos_inner) return 1.0;
+  if (cos_t <= cos_outer) return 0.0;
+  float t = clamp((cos_t - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+/// x^n with 0^0 = 1 and no NaN for x = 0.
+float pow_spec(float x, float n) {
+  return n == 0.0 ? 1.0 : pow(x, n);
+}
+
+/// The unit vector to the light and the light's f_att × cone factor at p.
+void incident(Light light, vec3 p, out vec3 to_light, out float f_att) {
+  if (light.kind == DIRECTIONAL) {
+    to_light = -light.direction;
+    f_att = 1.0;
+    return;
+  }
+  vec3 offset = light.position - p;
+  float d = length(offset);
+  to_light = normalize_or_zero(offset);
+  f_att = factor(light, d);
+  if (light.kind == SPOT) {
+    float cone = spot_factor(dot(-to_light, light.direction), light.cos_inner, light.cos_outer);
+    f_att = f_att * cone;
+  }
+}
+
+/// Evaluates the reflection model at one point: ambient once, then diffuse and specular summed
+/// over the lights. u_ambient is Ia (colour × intensity).
+Terms shade(vec3 p_world, vec3 normal, vec3 eye) {
+  vec3 n = normal;
+  vec3 to_eye = normalize_or_zero(eye - p_world);
+  Terms terms = Terms(u_ambient * u_material.ka * u_material.ambient_color, vec3(0.0), vec3(0.0));
+  for (int i = 0; i < MAX_LIGHTS; i++) {
+    if (i >= u_light_count) break;
+    vec3 to_light;
+    float f_att;
+    incident(u_lights[i], p_world, to_light, f_att);
+    // A light exactly at the point has no direction (and 1/d² is infinite): it adds nothing.
+    if (isnan(f_att) || f_att <= 0.0 || isinf(f_att) || to_light == vec3(0.0)) continue;
+    float n_dot_l = dot(n, to_light);
+    if (n_dot_l <= 0.0) continue;
+    float lobe = u_specular == BLINN_LOBE
+      ? dot(n, normalize_or_zero(to_light + to_eye))
+      : dot(reflect_about(to_light, n), to_eye);
+    float spec = pow_spec(max(lobe, 0.0), u_material.shininess);
+    vec3 energy = u_lights[i].radiance * f_att;
+    terms.diffuse += energy * (u_material.kd * n_dot_l) * u_material.color;
+    terms.specular += energy * (u_material.ks * spec) * u_material.specular_color;
+  }
+  return terms;
+}
+
+/// The term the view shows (the final colour for the views that are not a term).
+vec3 select_term(Terms t) {
+  if (u_view == VIEW_AMBIENT) return t.ambient;
+  if (u_view == VIEW_DIFFUSE) return t.diffuse;
+  if (u_view == VIEW_SPECULAR) return t.specular;
+  return total(t);
+}
+// #endregion model
+
+uniform bool u_srgb;
+
+in vec3 v_p_world;
+in vec3 v_normal;
+in vec3 v_front;              // Gouraud: the vertex colours lit with n ...
+in vec3 v_back;               // ... and with −n
+flat in vec3 v_centroid;      // flat: the triangle's centroid ...
+flat in vec3 v_face_normal;   // ... and geometric face normal (world space)
+out vec4 frag_color;
+
+/// The sRGB transfer function (IEC 61966-2-1), as target.rs's srgb_encode.
+float srgb_encode(float c) {
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+void main() {
+  if (u_view == VIEW_DEPTH) {
+    frag_color = vec4(vec3(gl_FragCoord.z), 1.0);
+    return;
+  }
+  // Two-sided lighting: a back-facing fragment uses −n.
+  float side = gl_FrontFacing ? 1.0 : -1.0;
+  vec3 normal = u_shading == FLAT ? v_face_normal * side : normalize_or_zero(v_normal) * side;
+  vec3 c;
+  if (u_view == VIEW_NORMAL) {
+    c = normal * 0.5 + 0.5;
+  } else if (u_view == VIEW_UNLIT) {
+    c = u_material.color;
+  } else if (u_shading == FLAT) {
+    c = select_term(shade(v_centroid, normal, u_eye));
+  } else if (u_shading == GOURAUD) {
+    c = gl_FrontFacing ? v_front : v_back;
+  } else {
+    c = select_term(shade(v_p_world, normal, u_eye));
+  }
+  c = clamp(c, 0.0, 1.0);
+  if (u_srgb) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
+  frag_color = vec4(c, 1.0);
+}
