@@ -6,7 +6,14 @@ use super::assets::asset;
 use super::state::State;
 use std::io::Read;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use tiny_http::{Header, Method, Request, Response};
+
+/// A request's body, not yet read.
+pub struct Incoming<'a> {
+    /// Where the body's bytes come from.
+    pub body: &'a mut dyn Read,
+    /// Its `Content-Length` (0 when absent).
+    pub content_length: usize,
+}
 
 /// The largest mesh upload accepted (64 MiB).
 pub const UPLOAD_LIMIT: usize = 64 << 20;
@@ -75,84 +82,63 @@ pub fn query_value(query: &str, key: &str) -> Option<String> {
         .and_then(|(_, v)| percent_decode(&v.replace('+', " ")))
 }
 
-/// Reads the body, refusing (413) one over `limit` by its `Content-Length` or by what arrives.
-fn read_body(request: &mut Request, limit: usize) -> Result<Vec<u8>, Reply> {
-    let too_large = || {
-        Reply::text(
+/// Reads the body, refusing (413) one whose `Content-Length` is over `limit` without reading
+/// it, and never reading past `Content-Length`.
+fn read_body(incoming: &mut Incoming, limit: usize) -> Result<Vec<u8>, Reply> {
+    if incoming.content_length > limit {
+        return Err(Reply::text(
             413,
-            format!("error: the upload is over {} MiB", limit >> 20),
-        )
-    };
-    if request.body_length().is_some_and(|n| n > limit) {
-        return Err(too_large());
+            format!(
+                "error: the request body is over the limit of {} MiB",
+                limit >> 20
+            ),
+        ));
     }
-    let mut body = Vec::new();
-    request
-        .as_reader()
-        .take(limit as u64 + 1)
+    let mut body = Vec::with_capacity(incoming.content_length);
+    incoming
+        .body
+        .take(incoming.content_length as u64)
         .read_to_end(&mut body)
         .map_err(|e| Reply::text(400, format!("error: cannot read the request: {e}")))?;
-    if body.len() > limit {
-        return Err(too_large());
+    if body.len() < incoming.content_length {
+        return Err(Reply::text(400, "error: the request body ended early"));
     }
     Ok(body)
 }
 
 /// Routes one request to its handler.
-fn route(state: &State, request: &mut Request) -> Reply {
-    let url = request.url().to_string();
-    let (raw_path, query) = url.split_once('?').unwrap_or((&url, ""));
+fn route(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Reply {
+    let (raw_path, query) = url.split_once('?').unwrap_or((url, ""));
     let Some(path) = percent_decode(raw_path) else {
         return Reply::not_found();
     };
-    let post = |request: &mut Request, limit, f: &dyn Fn(Vec<u8>) -> Reply| match read_body(
-        request, limit,
-    ) {
+    let mut post = |limit, f: &dyn Fn(Vec<u8>) -> Reply| match read_body(incoming, limit) {
         Ok(body) => f(body),
         Err(reply) => reply,
     };
-    match (request.method(), path.as_str()) {
-        (Method::Get, "/api/scene") => api::scene(state),
-        (Method::Get, p) if p.starts_with("/api/primitive/") => {
+    match (method, path.as_str()) {
+        ("GET", "/api/scene") => api::scene(state),
+        ("GET", p) if p.starts_with("/api/primitive/") => {
             api::primitive(&p["/api/primitive/".len()..], query)
         }
-        (Method::Get, p) if p.starts_with("/api/mesh/") => {
-            api::mesh(state, &p["/api/mesh/".len()..])
+        ("GET", p) if p.starts_with("/api/mesh/") => api::mesh(state, &p["/api/mesh/".len()..]),
+        ("POST", p) if p.starts_with("/api/upload/") => {
+            let name = &p["/api/upload/".len()..];
+            post(UPLOAD_LIMIT, &|body| api::upload(state, name, &body))
         }
-        (Method::Post, p) if p.starts_with("/api/upload/") => {
-            let name = p["/api/upload/".len()..].to_string();
-            post(request, UPLOAD_LIMIT, &|body| {
-                api::upload(state, &name, &body)
-            })
-        }
-        (Method::Post, "/api/render") => post(request, SCENE_LIMIT, &|body| {
-            api::render(state, query, &body)
-        }),
-        (Method::Post, "/api/toml") => post(request, SCENE_LIMIT, &|body| api::toml(&body)),
-        (Method::Get, p) => asset(p).map_or_else(Reply::not_found, |(ct, bytes)| {
+        ("POST", "/api/render") => post(SCENE_LIMIT, &|body| api::render(state, query, &body)),
+        ("POST", "/api/toml") => post(SCENE_LIMIT, &|body| api::toml(&body)),
+        ("GET", p) => asset(p).map_or_else(Reply::not_found, |(ct, bytes)| {
             Reply::ok(ct, bytes.to_vec())
         }),
         _ => Reply::not_found(),
     }
 }
 
-fn header(name: &str, value: &str) -> Header {
-    Header::from_bytes(name.as_bytes(), value.as_bytes()).expect("a valid ASCII header")
-}
-
 /// Answers one request; a panic in a handler becomes a 500, never a dead server.
-pub fn handle(state: &State, mut request: Request) {
-    let reply = catch_unwind(AssertUnwindSafe(|| route(state, &mut request)))
-        .unwrap_or_else(|_| Reply::text(500, "error: internal error"));
-    let mut response = Response::from_data(reply.body)
-        .with_status_code(reply.status)
-        .with_header(header("Content-Type", reply.content_type))
-        .with_header(header("Cache-Control", "no-store"))
-        .with_header(header("X-Content-Type-Options", "nosniff"));
-    if reply.status == 413 {
-        response = response.with_header(header("Connection", "close"));
-    }
-    let _ = request.respond(response);
+pub fn handle(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Reply {
+    catch_unwind(AssertUnwindSafe(|| route(state, method, url, incoming)))
+        .unwrap_or_else(|_| Reply::text(500, "error: internal error"))
 }
 
 #[cfg(test)]

@@ -2,23 +2,22 @@
 //! page embedded from `viewer/` (WebGL2, a port of `shading/phong.rs`) and an API backed by the
 //! library: the scene as JSON, vertex data, CPU reference renders and TOML export.
 //!
-//! Requests are answered by a pool of worker threads, so a slow CPU render never blocks the
+//! Requests are answered by a pool of worker threads (`server`), so a slow CPU render never blocks the
 //! page; at most two renders run at once (the rest wait briefly, then get 503).
 
 mod api;
 mod assets;
 mod http;
+mod server;
 mod state;
 mod vertex;
 
 use clap::Args;
 use phong::scene::{MeshCache, Scene, mesh_scene};
 use state::State;
+use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Worker threads answering requests.
-const WORKERS: usize = 8;
 
 /// Options of `phong view`.
 #[derive(Args)]
@@ -83,32 +82,16 @@ fn open(input: Option<&Path>) -> Result<(Scene, PathBuf, MeshCache), String> {
 pub fn run(args: &ViewArgs) -> Result<(), String> {
     let (scene, dir, cache) = open(args.input.as_deref())?;
     let addr = format!("{}:{}", args.host, args.port);
-    let server =
-        tiny_http::Server::http(&addr).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
-    let bound = server
-        .server_addr()
-        .to_ip()
-        .ok_or_else(|| format!("cannot listen on {addr}: not an IP address"))?;
+    let listener = TcpListener::bind(&addr).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
+    let bound = listener
+        .local_addr()
+        .map_err(|e| format!("cannot listen on {addr}: {e}"))?;
     if !bound.ip().is_loopback() {
         eprintln!(
             "warning: serving on {bound}, reachable from other machines; the viewer has no authentication"
         );
     }
     println!("phong view: http://{bound}/  (Ctrl-C to stop)");
-    let state = Arc::new(State::new(scene, dir, cache));
-    let server = Arc::new(server);
-    let workers: Vec<_> = (0..WORKERS)
-        .map(|_| {
-            let (server, state) = (Arc::clone(&server), Arc::clone(&state));
-            std::thread::spawn(move || {
-                while let Ok(request) = server.recv() {
-                    http::handle(&state, request);
-                }
-            })
-        })
-        .collect();
-    for worker in workers {
-        let _ = worker.join();
-    }
+    server::serve(listener, Arc::new(State::new(scene, dir, cache)));
     Ok(())
 }
