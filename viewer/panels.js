@@ -9,15 +9,15 @@ const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
 const names = (list) => list.map((v) => [v, v]);
 
 function viewPanel(app, p, { SHADINGS, VIEWS }, changed) {
-  const ui = app.ui;
+  const ui = () => app.ui;
   const r = () => app.scene.render;
   select(p, { id: 'shading', label: 'shading', options: names(SHADINGS), get: () => r().shading, set: (v) => (r().shading = v), changed });
-  select(p, { id: 'view', label: 'image', options: names(VIEWS), get: () => ui.view, set: (v) => (ui.view = v), changed });
+  select(p, { id: 'view', label: 'image', options: names(VIEWS), get: () => ui().view, set: (v) => (ui().view = v), changed });
   select(p, { id: 'specular', label: 'specular', options: [['phong', 'Phong (V·R)'], ['blinn', 'Blinn-Phong (n·H)']],
     get: () => r().specular, set: (v) => (r().specular = v), changed });
-  checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui.split, set: (v) => (ui.split = v), changed });
-  checkbox(p, { id: 'wire', label: 'wireframe', get: () => ui.wire, set: (v) => (ui.wire = v), changed });
-  checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui.rotate, set: (v) => (ui.rotate = v), changed });
+  checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui().split, set: (v) => (ui().split = v), changed });
+  checkbox(p, { id: 'wire', label: 'wireframe', get: () => ui().wire, set: (v) => (ui().wire = v), changed });
+  checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui().rotate, set: (v) => (ui().rotate = v), changed });
   number(p, { id: 'width', label: 'width', min: 16, max: 4096, step: 1, get: () => r().width, set: (v) => (r().width = Math.round(v)), changed });
   number(p, { id: 'height', label: 'height', min: 16, max: 4096, step: 1, get: () => r().height, set: (v) => (r().height = Math.round(v)), changed });
   color(p, { id: 'background', label: 'background', get: () => r().background, set: (v) => (r().background = v), changed });
