@@ -1,0 +1,216 @@
+// The page end to end in headless Chromium (WebGL2 on SwiftShader): loads cleanly, every control
+// changes the image, lights and modes, shader editing, CPU reference, TOML export reproduced by
+// `phong render` byte for byte, mesh upload, slider-to-frame latency, README screenshots.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, readFileSync, mkdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { startServer, launch, openPage, settle, hashFor, smallDefaultScene, ROOT, PHONG } from './harness.js';
+
+let server;
+let chrome;
+let page;
+let errors;
+
+before(async () => {
+  server = await startServer();
+  chrome = await launch();
+  const scene = await smallDefaultScene(server.url, 320, 180);
+  ({ page, errors } = await openPage(chrome.browser, server.url, hashFor(scene)));
+  await page.evaluate(() => {
+    const app = window.phongViewer;
+    app.base = JSON.stringify({ scene: app.scene, ui: app.ui });
+    /** A cheap digest of the canvas pixels and its size. */
+    app.digest = () => {
+      const img = app.readImage();
+      let h = 2166136261;
+      for (let i = 0; i < img.data.length; i++) h = Math.imul(h ^ img.data[i], 16777619);
+      return `${img.width}x${img.height}:${h >>> 0}`;
+    };
+    /** Puts back the state the tests started from. */
+    app.restore = () => {
+      const s = JSON.parse(app.base);
+      app.scene = s.scene;
+      app.ui = s.ui;
+      app.refresh();
+      app.changed();
+    };
+    /** Sets a control the way a person would (its input or change event). */
+    app.setControl = (id, value) => {
+      const el = document.getElementById(id);
+      if (!el) throw new Error(`no control #${id}`);
+      if (el.type === 'checkbox') {
+        el.checked = value;
+        el.dispatchEvent(new Event('change'));
+      } else if (el.type === 'button' || el.tagName === 'BUTTON') {
+        el.click();
+      } else {
+        el.value = value;
+        el.dispatchEvent(new Event(el.tagName === 'SELECT' || el.type === 'number' ? 'change' : 'input'));
+      }
+    };
+  });
+});
+
+after(async () => {
+  await chrome?.close();
+  server?.stop();
+});
+
+async function digestAfter(steps) {
+  for (const [id, value] of steps) await page.evaluate(([i, v]) => window.phongViewer.setControl(i, v), [id, value]);
+  await settle(page);
+  return page.evaluate(() => window.phongViewer.digest());
+}
+
+test('the page loads with no console errors and draws', async () => {
+  assert.deepEqual(errors, []);
+  const info = await page.evaluate(() => ({ frames: window.phongViewer.frames, err: window.phongViewer.shaderError }));
+  assert.ok(info.frames > 0);
+  assert.equal(info.err, null);
+});
+
+// [setup steps, control, new value]: every control, each from a state where it matters.
+const CONTROLS = [
+  [[], 'shading', 'flat'], [[], 'shading', 'gouraud'],
+  [[], 'view', 'ambient'], [[], 'view', 'diffuse'], [[], 'view', 'specular'], [[], 'view', 'unlit'],
+  [[], 'view', 'normal'], [[], 'view', 'depth'], [[], 'specular', 'blinn'],
+  [[], 'split', true], [[], 'wire', true], [[], 'width', '240'], [[], 'height', '200'],
+  [[], 'background', '#ff0000'], [[], 'fov', '60'], [[], 'near', '6'], [[], 'far', '8'],
+  [[], 'model', 'primitive:torus'], [[], 'ka', '0'], [[], 'kd', '0'], [[], 'ks', '0'], [[], 'shininess', '100'],
+  [[], 'ambient-color', '#00ff00'], [[], 'diffuse-color', '#00ff00'], [[], 'specular-color', '#00ff00'],
+  [[['object', '2']], 'kd', '0'],
+  [[], 'ambient-light', '#0000ff'], [[], 'ambient-intensity', '1'],
+  [[], 'light0-type', 'directional'], [[], 'light0-type', 'spot'], [[], 'light0-color', '#00ff00'],
+  [[], 'light0-intensity', '3'], [[], 'light0-pos-x', '2'], [[], 'light0-pos-y', '1'], [[], 'light0-pos-z', '-3'],
+  [[], 'light0-att', 'none'], [[], 'light0-att', 'inverse_square'], [[], 'light0-radius', '5'],
+  [[['light0-att', 'quadratic']], 'light0-kc', '0.2'], [[['light0-att', 'quadratic']], 'light0-kl', '0.5'],
+  [[['light0-att', 'quadratic']], 'light0-kq', '0.3'],
+  [[['light0-type', 'directional']], 'light0-dir-x', '0.8'], [[['light0-type', 'directional']], 'light0-dir-z', '-0.5'],
+  [[['light0-type', 'spot']], 'light0-dir-x', '0.5'], [[['light0-type', 'spot']], 'light0-outer', '10'],
+  [[['light0-type', 'spot'], ['light0-outer', '60']], 'light0-inner', '2'],
+  [[], 'light0-remove', null], [[], 'light-add', null],
+];
+
+test('every control changes the image', async () => {
+  const unchanged = [];
+  for (const [setup, id, value] of CONTROLS) {
+    await page.evaluate(() => window.phongViewer.restore());
+    const before = await digestAfter(setup);
+    const afterChange = await digestAfter([[id, value]]);
+    if (before === afterChange) unchanged.push(`${id}=${value}`);
+  }
+  await page.evaluate(() => window.phongViewer.restore());
+  assert.deepEqual(unchanged, [], 'controls that did not change the image');
+});
+
+test('auto-rotate turns the view between frames', async () => {
+  const a = await digestAfter([]);
+  await page.evaluate(() => window.phongViewer.setControl('rotate', true));
+  await page.waitForFunction((f) => window.phongViewer.frames > f + 3, await page.evaluate(() => window.phongViewer.frames));
+  await page.evaluate(() => window.phongViewer.setControl('rotate', false));
+  assert.notEqual(await digestAfter([]), a);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('adding a light and switching modes work', async () => {
+  await digestAfter([['light-add', null]]);
+  const n = await page.evaluate(() => window.phongViewer.scene.lights.length);
+  assert.equal(n, 3);
+  assert.ok(await page.$('#light2-plot'));
+  const seen = new Set();
+  for (const s of ['flat', 'gouraud', 'phong']) seen.add(await digestAfter([['shading', s]]));
+  assert.equal(seen.size, 3);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('edited GLSL recompiles live and compile errors are shown', async () => {
+  const base = await digestAfter([]);
+  const edit = async (f) => {
+    await page.evaluate((src) => {
+      const t = document.getElementById('frag-src');
+      t.value = src;
+      t.dispatchEvent(new Event('input'));
+    }, f);
+    await page.waitForTimeout(400);
+    await settle(page);
+  };
+  const frag = await page.evaluate(() => document.getElementById('frag-src').value);
+  await edit(frag.replace('return t.ambient + t.diffuse + t.specular;', 'return t.diffuse;'));
+  assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
+  await edit(frag.replace('float n_dot_l', 'flot n_dot_l'));
+  assert.match(await page.textContent('#shader-errors'), /phong\.(frag|vert)/);
+  await edit(frag);
+  assert.equal(await page.textContent('#shader-errors'), '');
+  assert.equal(await page.evaluate(() => window.phongViewer.digest()), base);
+});
+
+test('the CPU reference shows an image and a PSNR; exported TOML renders to the same bytes', async () => {
+  await page.click('#cpu-reference');
+  await page.waitForFunction(() => window.phongViewer.lastReference, null, { timeout: 60000 });
+  const psnr = await page.textContent('#psnr');
+  assert.match(psnr, /dB|identical/);
+  assert.ok(await page.isVisible('#ref-cpu'));
+  const png = Buffer.from(await page.evaluate(() => Array.from(window.phongViewer.lastReference.png)));
+  const toml = await page.evaluate(() => window.phongViewer.exportToml());
+  const dir = mkdtempSync(join(tmpdir(), 'phong-view-'));
+  writeFileSync(join(dir, 'scene.toml'), toml);
+  execFileSync(PHONG, ['render', 'scene.toml', '-o', 'out.png'], { cwd: dir });
+  assert.ok(readFileSync(join(dir, 'out.png')).equals(png), 'phong render of the exported TOML differs from the page\'s CPU reference');
+  console.log(`CPU reference PSNR (default scene, 320x180, phong, final): ${psnr}`);
+});
+
+test('a mesh file opened in the page is drawn and rendered on the CPU', async () => {
+  await page.setInputFiles('#open-mesh', join(ROOT, 'assets', 'meshes', 'teapot.obj'));
+  await page.waitForFunction(() => /opened teapot\.obj/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  await settle(page);
+  const models = await page.$$eval('#model option', (os) => os.map((o) => o.value));
+  assert.ok(models.includes('mesh:teapot.obj'));
+  const r = await page.evaluate(async () => (await window.phongViewer.reference()).psnr);
+  assert.ok(r >= 35, `teapot PSNR ${r}`);
+  console.log(`uploaded teapot.obj: PSNR ${r.toFixed(2)} dB`);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('slider to frame latency on SwiftShader', async () => {
+  const ms = await page.evaluate(async () => {
+    const app = window.phongViewer;
+    const gl = app.renderer.gl;
+    const times = [];
+    for (let i = 0; i < 10; i++) {
+      await app.settle();
+      const f = app.frames;
+      const t0 = performance.now();
+      app.setControl('ka', String((i % 10) / 10));
+      while (app.frames === f) await new Promise((r) => requestAnimationFrame(r));
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+      times.push(performance.now() - t0);
+    }
+    times.sort((a, b) => a - b);
+    return { median: times[5], max: times[9] };
+  });
+  console.log(`slider -> frame latency (320x180, default scene, SwiftShader): median ${ms.median.toFixed(1)} ms, max ${ms.max.toFixed(1)} ms`);
+  assert.ok(ms.median < 2000);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('screenshots for the README', async () => {
+  const dir = join(ROOT, 'docs', 'images');
+  mkdirSync(dir, { recursive: true });
+  const scene = await smallDefaultScene(server.url, 640, 360);
+  await page.close();
+  ({ page } = await openPage(chrome.browser, server.url, hashFor(scene)));
+  await page.setViewportSize({ width: 1100, height: 760 });
+  await settle(page);
+  await page.screenshot({ path: join(dir, 'viewer.png') });
+  await page.evaluate(() => { window.phongViewer.ui.split = true; window.phongViewer.ui.wire = true; window.phongViewer.refresh(); window.phongViewer.changed(); });
+  await settle(page);
+  await (await page.$('#gl')).screenshot({ path: join(dir, 'viewer-split.png') });
+  await page.evaluate(() => { window.phongViewer.ui.split = false; window.phongViewer.ui.wire = false; window.phongViewer.refresh(); window.phongViewer.changed(); });
+  await settle(page);
+  await page.evaluate(() => window.phongViewer.reference());
+  await (await page.$('#reference')).screenshot({ path: join(dir, 'viewer-reference.png') });
+});
