@@ -3,8 +3,13 @@
 
 #![allow(clippy::print_stdout, clippy::print_stderr)]
 
+mod bench_cmd;
+mod convert_cmd;
+mod dump_cmd;
+mod info_cmd;
 mod output;
 mod render_cmd;
+mod scene_args;
 mod view;
 
 use clap::{Parser, Subcommand};
@@ -23,13 +28,21 @@ enum Command {
     /// Render a scene file (or the built-in default scene, or one mesh) to PNG.
     Render(render_cmd::RenderArgs),
     /// Print a scene as TOML.
-    Scene(SceneArgs),
+    Scene(PrintSceneArgs),
+    /// Print a mesh's vertex and triangle counts, bounds, and whether it is closed and manifold.
+    Info(info_cmd::InfoArgs),
+    /// Convert a mesh between OBJ, PLY, STL, glTF and GLB (by extension).
+    Convert(convert_cmd::ConvertArgs),
+    /// Time N frames of a scene: median and spread per frame and per stage.
+    Bench(bench_cmd::BenchArgs),
+    /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
+    DumpWorld(dump_cmd::DumpArgs),
     /// Explore the lighting interactively in the browser (WebGL2), with CPU reference renders.
     View(view::ViewArgs),
 }
 
 #[derive(clap::Args)]
-struct SceneArgs {
+struct PrintSceneArgs {
     /// Print the built-in default scene (rendering it gives the same bytes as `phong render`).
     #[arg(long)]
     default: bool,
@@ -38,7 +51,7 @@ struct SceneArgs {
     json: bool,
 }
 
-fn scene_cmd(args: &SceneArgs) -> Result<(), String> {
+fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
     if !args.default {
         return Err("nothing to print: use `phong scene --default`".into());
     }
@@ -56,6 +69,10 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render_cmd::run(args),
         Command::Scene(args) => scene_cmd(args),
+        Command::Bench(args) => bench_cmd::run(args),
+        Command::Info(args) => info_cmd::run(args),
+        Command::Convert(args) => convert_cmd::run(args),
+        Command::DumpWorld(args) => dump_cmd::run(args),
         Command::View(args) => view::run(args),
     };
     match result {

@@ -6,11 +6,16 @@
 //! exactly once (tiles in parallel); resolve (tiles copied into the frame). Gouraud vertex
 //! colours and flat triangle colours are computed before rasterisation.
 
+use crate::pipeline::TILE;
 use crate::pipeline::bin::{Bins, bin_triangles};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
-use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
+use crate::pipeline::interp::Planes;
+use crate::pipeline::raster::{NO_TRIANGLE, TileTarget, raster_tile};
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::pipeline::vertex::transform_to_clip;
+use crate::shading::batch::{
+    FoldedMaterial, LANES, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
+};
 use crate::shading::{Material, ShadePoint, Shading, Terms, shade};
 use crate::target::{Aov, Frame};
 use crate::world::World;
@@ -87,15 +92,33 @@ impl fmt::Display for RenderError {
 
 impl std::error::Error for RenderError {}
 
-/// Renders one frame of `world`.
+/// A rayon pool of `threads` workers (at least 1), to render several frames in without
+/// rebuilding it: `pool.install(|| render(world, &RenderOptions::default()))`.
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| RenderError::Threads(e.to_string()))
+}
+
+/// Renders one frame of `world`; with `options.threads` set, in a pool of that many threads,
+/// else in the current rayon pool.
 pub fn render(world: &World, options: &RenderOptions) -> Result<(Frame, RenderStats), RenderError> {
+    let mut frame = Frame::default();
+    let stats = render_into(world, options, &mut frame)?;
+    Ok((frame, stats))
+}
+
+/// [`render`] into an existing frame, reusing its buffers (resized as needed): what a program
+/// rendering many frames calls, so the frame's memory is not allocated and faulted in again.
+pub fn render_into(
+    world: &World,
+    options: &RenderOptions,
+    frame: &mut Frame,
+) -> Result<RenderStats, RenderError> {
     match options.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-            .map_err(|e| RenderError::Threads(e.to_string()))
-            .map(|pool| pool.install(|| render_frame(world, options))),
-        None => Ok(render_frame(world, options)),
+        Some(n) => thread_pool(n).map(|pool| pool.install(|| render_frame(world, options, frame))),
+        None => Ok(render_frame(world, options, frame)),
     }
 }
 
@@ -110,6 +133,8 @@ struct Sample {
 /// Per-vertex (Gouraud) or per-triangle (flat) lighting computed ahead of rasterisation.
 enum Prelit {
     None,
+    /// Position and normal planes per screen triangle, for per-pixel Phong.
+    Planes(Vec<PhongTri>),
     /// Front and back lighting per vertex.
     Vertices(Vec<[Sample; 2]>),
     /// One sample per screen triangle.
@@ -123,7 +148,7 @@ fn timed<T>(slot: &mut Duration, f: impl FnOnce() -> T) -> T {
     out
 }
 
-fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) {
+fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> RenderStats {
     let mut stats = RenderStats {
         triangles_in: world.triangles.len() + world.degenerate_triangles,
         triangles_degenerate: world.degenerate_triangles,
@@ -140,15 +165,26 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
         times.vertex += start.elapsed();
     }
     let (tris, clipped) = timed(&mut times.setup, || setup_all(world, &pos_clip));
-    if world.shading == Shading::Flat {
-        let start = Instant::now();
-        prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
-        times.setup += start.elapsed();
+    let start = Instant::now();
+    match world.shading {
+        Shading::Flat => {
+            prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
+        }
+        Shading::Phong => {
+            prelit = Prelit::Planes(
+                tris.par_iter()
+                    .with_min_len(256)
+                    .map(|t| PhongTri::new(world, t))
+                    .collect(),
+            );
+        }
+        Shading::Gouraud => {}
     }
+    times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
-    let total_work = bins.lists.len() * 2;
+    let total_work = bins.tiles_y * 2;
     let done = AtomicUsize::new(0);
     let tick = || {
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -156,21 +192,28 @@ fn render_frame(world: &World, options: &RenderOptions) -> (Frame, RenderStats) 
             progress(d, total_work);
         }
     };
-    let vis = timed(&mut times.raster, || raster_all(world, &tris, &bins, &tick));
-    stats.fragments_rasterized = vis.iter().map(|b| b.fragments).sum();
+    let (width, height) = (world.viewport.width, world.viewport.height);
+    timed(&mut times.resolve, || {
+        frame.reset(width, height, world.background, options.layers)
+    });
+    stats.fragments_rasterized = timed(&mut times.raster, || {
+        raster_all(world, &tris, &bins, frame, &tick)
+    });
     let ctx = ShadeCtx {
         world,
         tris: &tris,
         prelit: &prelit,
         layers: options.layers,
+        folded: world
+            .materials
+            .iter()
+            .map(|m| FoldedMaterial::new(m, world.ambient))
+            .collect(),
+        lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
     };
-    let tiles = timed(&mut times.shading, || shade_all(&ctx, &bins, &vis, &tick));
-    stats.fragments_shaded = tiles.iter().map(|t| t.shaded).sum();
-    let frame = timed(&mut times.resolve, || {
-        resolve(world, &bins, vis, tiles, options.layers)
-    });
+    stats.fragments_shaded = timed(&mut times.shading, || shade_all(&ctx, frame, &tick));
     stats.times = times;
-    (frame, stats)
+    stats
 }
 
 /// Clips and sets up every triangle; returns the screen triangles in submission order and how
@@ -212,23 +255,45 @@ fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
     (chunks.into_iter().flat_map(|c| c.0).collect(), clipped)
 }
 
-/// Rasterises every tile (in parallel) into its visibility buffer.
+/// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
+const BAND: usize = TILE;
+
+/// Rasterises every band of tiles (in parallel) into the frame's depth and visibility buffers;
+/// returns the fragments that passed the depth test.
 fn raster_all(
     world: &World,
     tris: &[ScreenTri],
     bins: &Bins,
+    frame: &mut Frame,
     tick: &(dyn Fn() + Sync),
-) -> Vec<TileBuffers> {
-    (0..bins.lists.len())
-        .into_par_iter()
-        .map(|i| {
-            let rect = bins.tile_rect(i, world.viewport);
-            let mut buf = TileBuffers::new((rect[2] - rect[0]) * (rect[3] - rect[1]));
-            raster_tile(rect, tris, &bins.lists[i], &mut buf);
+) -> u64 {
+    let width = world.viewport.width as usize;
+    frame
+        .depth
+        .par_chunks_mut(width * BAND)
+        .zip(frame.ids.par_chunks_mut(width * BAND))
+        .enumerate()
+        .map(|(ty, (depth, ids))| {
+            let mut target = TileTarget {
+                depth,
+                ids,
+                stride: width,
+                y0: ty * BAND,
+                fragments: 0,
+            };
+            for tx in 0..bins.tiles_x {
+                let i = ty * bins.tiles_x + tx;
+                raster_tile(
+                    bins.tile_rect(i, world.viewport),
+                    tris,
+                    &bins.lists[i],
+                    &mut target,
+                );
+            }
             tick();
-            buf
+            target.fragments
         })
-        .collect()
+        .sum()
 }
 
 /// The shared inputs of the shading pass.
@@ -237,48 +302,98 @@ struct ShadeCtx<'a> {
     tris: &'a [ScreenTri],
     prelit: &'a Prelit,
     layers: &'a [Aov],
+    folded: Vec<FoldedMaterial>,
+    lighting: LightingCtx,
 }
 
-/// A shaded tile: the final colour and the requested layers, tile-local row-major.
-struct ShadedTile {
-    color: Vec<Vec3>,
-    layers: Vec<Vec<Vec3>>,
-    shaded: u64,
+/// One band of the frame's colour targets: the final colour and the requested layers, and the
+/// band's visibility buffer; row-major with the frame's width, starting at row `y0`.
+struct BandOut<'a> {
+    color: &'a mut [Vec3],
+    layers: Vec<&'a mut [Vec3]>,
+    ids: &'a [u32],
+    width: usize,
+    y0: usize,
 }
 
-fn shade_all(
-    ctx: &ShadeCtx,
-    bins: &Bins,
-    vis: &[TileBuffers],
-    tick: &(dyn Fn() + Sync),
-) -> Vec<ShadedTile> {
-    (0..bins.lists.len())
-        .into_par_iter()
-        .map(|i| {
-            let tile = shade_tile(ctx, bins.tile_rect(i, ctx.world.viewport), &vis[i]);
-            tick();
-            tile
+/// Shades every band (in parallel); returns the pixels shaded.
+fn shade_all(ctx: &ShadeCtx, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> u64 {
+    let width = frame.width as usize;
+    let chunk = width * BAND;
+    let mut layer_bands: Vec<std::slice::ChunksMut<'_, Vec3>> = frame
+        .layers
+        .iter_mut()
+        .map(|(_, buf)| buf.chunks_mut(chunk))
+        .collect();
+    let bands: Vec<BandOut> = frame
+        .color
+        .chunks_mut(chunk)
+        .zip(frame.ids.chunks(chunk))
+        .enumerate()
+        .map(|(b, (color, ids))| BandOut {
+            color,
+            layers: layer_bands.iter_mut().filter_map(Iterator::next).collect(),
+            ids,
+            width,
+            y0: b * BAND,
         })
-        .collect()
+        .collect();
+    bands
+        .into_par_iter()
+        .map(|mut band| {
+            let shaded = crate::simd::with_best_simd(ShadeBand(ctx, &mut band));
+            tick();
+            shaded
+        })
+        .sum()
 }
 
-fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile {
-    let bg = ctx.world.background;
-    let len = vis.ids.len();
-    let mut tile = ShadedTile {
-        color: vec![bg; len],
-        layers: vec![vec![bg; len]; ctx.layers.len()],
-        shaded: 0,
-    };
-    let stride = rect[2] - rect[0];
-    for (i, &id) in vis.ids.iter().enumerate() {
+/// The shading of one band, as a [`crate::simd::Kernel`].
+struct ShadeBand<'a, 'b>(&'a ShadeCtx<'a>, &'a mut BandOut<'b>);
+
+impl crate::simd::Kernel for ShadeBand<'_, '_> {
+    type Output = u64;
+    #[inline(always)]
+    fn run(self) -> u64 {
+        shade_band(self.0, self.1)
+    }
+}
+
+/// Shades every covered pixel of `band` (the background is already in place).
+#[inline(always)]
+fn shade_band(ctx: &ShadeCtx, band: &mut BandOut) -> u64 {
+    let mut packet = Packet::default();
+    let mut shaded = 0;
+    let width = band.width;
+    let pixels =
+        (0..band.ids.len() / width).flat_map(|row| (0..width).map(move |x| (x as i32, row as i32)));
+    for (i, (x, row)) in pixels.enumerate() {
+        let id = band.ids[i];
         if id == NO_TRIANGLE {
             continue;
         }
-        let (x, y) = (rect[0] + i % stride, rect[1] + i / stride);
-        let s = shade_pixel(ctx, id, x as i32, y as i32);
-        tile.color[i] = s.terms.total();
-        for (layer, aov) in tile.layers.iter_mut().zip(ctx.layers) {
+        let y = band.y0 as i32 + row;
+        shaded += 1;
+        if let Prelit::Planes(_) = ctx.prelit {
+            packet.push(id, i, x, y);
+            if packet.count == LANES {
+                packet.flush(ctx, band);
+            }
+        } else {
+            let s = shade_pixel(ctx, id, x, y);
+            band.store(ctx.layers, i, &s);
+        }
+    }
+    packet.flush(ctx, band);
+    shaded
+}
+
+impl BandOut<'_> {
+    /// Writes one shaded pixel into the band's colour and layers.
+    #[inline(always)]
+    fn store(&mut self, layers: &[Aov], i: usize, s: &Sample) {
+        self.color[i] = s.terms.total();
+        for (layer, aov) in self.layers.iter_mut().zip(layers) {
             layer[i] = match aov {
                 Aov::Ambient => s.terms.ambient,
                 Aov::Diffuse => s.terms.diffuse,
@@ -288,9 +403,146 @@ fn shade_tile(ctx: &ShadeCtx, rect: [usize; 4], vis: &TileBuffers) -> ShadedTile
                 Aov::Final | Aov::Depth => s.terms.total(),
             };
         }
-        tile.shaded += 1;
     }
-    tile
+}
+
+/// Up to [`LANES`] Phong-shaded pixels gathered for one pass of the batch kernel.
+#[derive(Default)]
+struct Packet {
+    count: usize,
+    index: [usize; LANES],
+    material: [u32; LANES],
+    id: [u32; LANES],
+    xy: [[i32; 2]; LANES],
+    p: Lane3,
+    n: Lane3,
+    sign: [f32; LANES],
+    m: MaterialLanes,
+}
+
+/// What per-pixel Phong needs of a screen triangle: planes of world position and normal
+/// (see [`Planes`]), its facing and its material.
+struct PhongTri {
+    planes: Planes<6>,
+    sign: f32,
+    material: u32,
+}
+
+impl PhongTri {
+    fn new(w: &World, t: &ScreenTri) -> Self {
+        let vi = w.triangles[t.source as usize].map(|v| v as usize);
+        let attrs = t.bary.map(|b| {
+            let p = w.positions[vi[0]] * b.x + w.positions[vi[1]] * b.y + w.positions[vi[2]] * b.z;
+            let n = w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z;
+            [p.x, p.y, p.z, n.x, n.y, n.z]
+        });
+        PhongTri {
+            planes: Planes::new(t, attrs),
+            sign: if t.back_facing { -1.0 } else { 1.0 },
+            material: w.triangle_material[t.source as usize],
+        }
+    }
+}
+
+impl Packet {
+    /// Adds pixel `i` of the tile, at (x, y), covered by screen triangle `id`.
+    #[inline(always)]
+    fn push(&mut self, id: u32, i: usize, x: i32, y: i32) {
+        let k = self.count;
+        self.id[k] = id;
+        self.xy[k] = [x, y];
+        self.index[k] = i;
+        self.count += 1;
+    }
+
+    /// Whether every lane is the same triangle on consecutive pixels of one row.
+    #[inline(always)]
+    fn is_span(&self) -> bool {
+        let (id, [x, y]) = (self.id[0], self.xy[0]);
+        (1..self.count).all(|k| self.id[k] == id && self.xy[k] == [x + k as i32, y])
+    }
+
+    /// [`Packet::interpolate`] for a span: the planes are shared, so every lane's arithmetic
+    /// is the same and vectorises.
+    #[inline(always)]
+    fn interpolate_span(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
+        let t = &tris[self.id[0] as usize];
+        let pl = &t.planes;
+        let dy = (self.xy[0][1] - pl.origin[1]) as f32;
+        let x0 = self.xy[0][0] - pl.origin[0];
+        let m = &folded[t.material as usize];
+        for k in 0..LANES {
+            let dx = (x0 + k as i32) as f32;
+            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
+            for c in 0..3 {
+                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
+                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+            }
+            self.sign[k] = t.sign;
+            self.material[k] = t.material;
+            self.m.set(k, m);
+        }
+    }
+
+    /// Evaluates each lane's planes: position, unnormalised normal, facing and material.
+    #[inline(always)]
+    fn interpolate(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
+        if self.is_span() {
+            return self.interpolate_span(tris, folded);
+        }
+        for k in 0..self.count {
+            let t = &tris[self.id[k] as usize];
+            let pl = &t.planes;
+            let dx = (self.xy[k][0] - pl.origin[0]) as f32;
+            let dy = (self.xy[k][1] - pl.origin[1]) as f32;
+            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
+            for c in 0..3 {
+                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
+                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+            }
+            self.sign[k] = t.sign;
+            self.material[k] = t.material;
+            self.m.set(k, &folded[t.material as usize]);
+        }
+    }
+
+    /// Shades the gathered pixels and stores them in `tile`.
+    #[inline(always)]
+    fn flush(&mut self, ctx: &ShadeCtx, tile: &mut BandOut) {
+        if self.count == 0 {
+            return;
+        }
+        let Prelit::Planes(tris) = ctx.prelit else {
+            unreachable!("packets are only built for per-pixel Phong")
+        };
+        self.interpolate(tris, &ctx.folded);
+        normalize_lanes(&mut self.n, &self.sign);
+        let lit = light_lanes(&ctx.lighting, &self.p, &self.n, &self.m);
+        for k in 0..self.count {
+            let material = self.material[k] as usize;
+            let s = Sample {
+                terms: lane_terms(&lit, k, ctx.folded[material].ambient),
+                unlit: ctx.world.materials[material].color,
+                normal: glam::Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+            };
+            tile.store(ctx.layers, self.index[k], &s);
+        }
+        self.count = 0;
+    }
+}
+
+/// `n ← sign · n / |n|` per lane (the zero vector stays zero, as `normalize_or_zero`).
+#[inline(always)]
+fn normalize_lanes(n: &mut Lane3, sign: &[f32; LANES]) {
+    for i in 0..LANES {
+        let len = (n[0][i] * n[0][i] + n[1][i] * n[1][i] + n[2][i] * n[2][i]).sqrt();
+        let inv = if len > 0.0 { sign[i] / len } else { 0.0 };
+        for component in n.iter_mut() {
+            component[i] *= inv;
+        }
+    }
 }
 
 /// Shades the centre of pixel (x, y) covered by screen triangle `id`.
@@ -366,37 +618,4 @@ fn flat_sample(w: &World, t: &ScreenTri) -> Sample {
     let normal = if t.back_facing { -face } else { face };
     let material = &w.materials[w.triangle_material[t.source as usize] as usize];
     evaluate(w, material, centroid, normal)
-}
-
-/// Copies the tiles into one frame.
-fn resolve(
-    world: &World,
-    bins: &Bins,
-    vis: Vec<TileBuffers>,
-    tiles: Vec<ShadedTile>,
-    layers: &[Aov],
-) -> Frame {
-    let (width, height) = (world.viewport.width, world.viewport.height);
-    let len = width as usize * height as usize;
-    let mut frame = Frame {
-        width,
-        height,
-        color: vec![Vec3::ZERO; len],
-        depth: vec![1.0; len],
-        layers: layers.iter().map(|&a| (a, vec![Vec3::ZERO; len])).collect(),
-    };
-    for (i, (v, t)) in vis.into_iter().zip(tiles).enumerate() {
-        let [x0, y0, x1, y1] = bins.tile_rect(i, world.viewport);
-        let stride = x1 - x0;
-        for y in y0..y1 {
-            let src = (y - y0) * stride..(y - y0 + 1) * stride;
-            let dst = y * width as usize + x0..y * width as usize + x1;
-            frame.color[dst.clone()].copy_from_slice(&t.color[src.clone()]);
-            frame.depth[dst.clone()].copy_from_slice(&v.depth[src.clone()]);
-            for (layer, tl) in frame.layers.iter_mut().zip(&t.layers) {
-                layer.1[dst.clone()].copy_from_slice(&tl[src.clone()]);
-            }
-        }
-    }
-    frame
 }

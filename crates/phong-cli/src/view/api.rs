@@ -5,7 +5,7 @@
 use super::http::{Reply, query_value};
 use super::state::{State, lock};
 use super::vertex;
-use phong::mesh::Mesh;
+use phong::mesh::{Mesh, MeshFormat, load_mesh_bytes};
 use phong::scene::{Primitive, Scene, primitive_mesh};
 use phong::{Aov, RenderOptions};
 use std::path::Path;
@@ -59,25 +59,14 @@ pub fn mesh(state: &State, name: &str) -> Reply {
     }
 }
 
-/// Parses an uploaded mesh file by its name's extension. Until the library's byte loaders
-/// land, the bytes go through a temporary file and `phong::mesh::load_mesh`.
+/// Parses an uploaded mesh file with the library's loaders, by its name's extension.
 fn parse_mesh(bytes: &[u8], name: &str) -> Result<Mesh, String> {
-    let ext = Path::new(name)
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    let tmp = std::env::temp_dir().join(format!(
-        "phong-view-{}-{:?}.{ext}",
-        std::process::id(),
-        std::thread::current().id()
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| format!("{name}: cannot store the upload: {e}"))?;
-    let result = phong::mesh::load_mesh(&tmp);
-    let _ = std::fs::remove_file(&tmp);
-    let tmp_name = tmp.display().to_string();
-    result
-        .map(|l| l.mesh)
-        .map_err(|e| e.to_string().replace(&tmp_name, name))
+    let format = MeshFormat::from_path(Path::new(name)).ok_or_else(|| {
+        format!("{name}: unknown mesh format: expected .obj, .ply, .stl, .gltf or .glb")
+    })?;
+    load_mesh_bytes(bytes, format, Path::new(name))
+        .map(|loaded| loaded.mesh)
+        .map_err(|e| e.to_string())
 }
 
 /// `POST /api/upload/<name>`: parses the mesh file in the body and answers its vertex data;

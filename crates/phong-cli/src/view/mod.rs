@@ -59,23 +59,21 @@ fn open(input: Option<&Path>) -> Result<(Scene, PathBuf, MeshCache), String> {
         ));
     }
     let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
-    let first = *loaded
-        .mesh
-        .positions
-        .first()
-        .ok_or_else(|| format!("{}: the mesh has no vertices", path.display()))?;
-    let (min, max) = loaded
-        .mesh
-        .positions
-        .iter()
-        .fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    if loaded.mesh.positions.is_empty() {
+        return Err(format!("{}: the mesh has no vertices", path.display()));
+    }
+    let info = phong::mesh::mesh_info(&loaded.mesh);
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let mut cache = MeshCache::new();
     cache.insert(dir.join(&name), loaded.mesh);
-    Ok((mesh_scene(&name, min, max), dir, cache))
+    Ok((
+        mesh_scene(&name, info.bounds_min, info.bounds_max),
+        dir,
+        cache,
+    ))
 }
 
 /// Runs the server until the process is stopped.
