@@ -1,0 +1,228 @@
+//! `phong view` end to end over plain HTTP: the built binary on a free loopback port, the page
+//! and the API, and the safety rules: path traversal in every encoding and symlinks out get
+//! 404, malformed scenes and meshes get 400 with the CLI's message, oversized bodies get 413,
+//! at most two renders run at once (503 for the rest), and the server survives all of it.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+/// A running `phong view`, killed when dropped.
+struct Server {
+    child: Child,
+    addr: String,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn start(dir: &Path, args: &[&str]) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_phong"))
+        .arg("view")
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("run phong view");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let start = line.find("http://").expect("the URL is printed") + "http://".len();
+    let addr = line[start..].split('/').next().unwrap().to_string();
+    Server { child, addr }
+}
+
+/// A raw request (the target is sent exactly as written); returns status and body.
+fn request(server: &Server, head: &str, body: &[u8]) -> (u16, Vec<u8>) {
+    let mut s = TcpStream::connect(&server.addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
+    s.write_all(head.as_bytes()).unwrap();
+    let _ = s.write_all(body);
+    let mut out = Vec::new();
+    let _ = s.read_to_end(&mut out);
+    let text = String::from_utf8_lossy(&out);
+    let status = text.split(' ').nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
+    let split = out.windows(4).position(|w| w == b"\r\n\r\n").map_or(out.len(), |p| p + 4);
+    (status, out[split..].to_vec())
+}
+
+fn get(server: &Server, target: &str) -> (u16, Vec<u8>) {
+    request(server, &format!("GET {target} HTTP/1.1\r\nHost: x\r\n\r\n"), b"")
+}
+
+fn post(server: &Server, target: &str, body: &[u8]) -> (u16, Vec<u8>) {
+    let head = format!(
+        "POST {target} HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n",
+        body.len()
+    );
+    request(server, &head, body)
+}
+
+fn assets() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/meshes")
+}
+
+/// The stderr of `phong ARGS` run in `dir`, trimmed.
+fn cli_error(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_phong"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    String::from_utf8_lossy(&out.stderr).trim().to_string()
+}
+
+#[test]
+fn serves_page_scene_and_vertex_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    let (status, page) = get(&server, "/");
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&page).contains("phong view"));
+    assert_eq!(get(&server, "/phong.frag").0, 200);
+    let (status, scene) = get(&server, "/api/scene");
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&scene).contains("\"objects\""));
+    let (status, sphere) = get(&server, "/api/primitive/sphere?resolution=8");
+    assert_eq!(status, 200);
+    assert_eq!(&sphere[..4], b"PHM1");
+    let (status, toml) = post(&server, "/api/toml", &scene);
+    assert_eq!(status, 200);
+    assert!(String::from_utf8_lossy(&toml).contains("[render]"));
+}
+
+#[test]
+fn traversal_in_every_encoding_and_symlinks_out_get_404() {
+    let dir = tempfile::tempdir().unwrap();
+    let outside = tempfile::tempdir().unwrap();
+    std::fs::copy(assets().join("teapot.obj"), dir.path().join("teapot.obj")).unwrap();
+    std::fs::copy(assets().join("teapot.obj"), outside.path().join("secret.obj")).unwrap();
+    std::os::unix::fs::symlink(outside.path().join("secret.obj"), dir.path().join("link.obj"))
+        .unwrap();
+    let scene = "[[objects]]\nmesh = \"teapot.obj\"\n[[objects]]\nmesh = \"link.obj\"\n";
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    let server = start(dir.path(), &["scene.toml"]);
+    let (status, mesh) = get(&server, "/api/mesh/teapot.obj");
+    assert_eq!(status, 200);
+    assert_eq!(&mesh[..4], b"PHM1");
+    let bad = [
+        "/../Cargo.toml",
+        "/%2e%2e/Cargo.toml",
+        "/%2E%2E%2FCargo.toml",
+        "/..%2f..%2fetc%2fpasswd",
+        "/%252e%252e/Cargo.toml",
+        "/viewer/../Cargo.toml",
+        "/..\\Cargo.toml",
+        "/%5c..%5cCargo.toml",
+        "//etc/passwd",
+        "/etc/passwd",
+        "/main.js%00",
+        "/main.js/",
+        "/scene.toml",
+        "/teapot.obj",
+        "/api/mesh/link.obj",
+        "/api/mesh/..%2fteapot.obj",
+        "/api/mesh/%2fetc%2fpasswd",
+        "/api/mesh//etc/passwd",
+        "/api/mesh/..%5cteapot.obj",
+        "/api/mesh/./teapot.obj",
+        "/api/mesh/scene.toml",
+        "/api/primitive/../../Cargo.toml",
+    ];
+    for target in bad {
+        assert_eq!(get(&server, target).0, 404, "{target}");
+    }
+    assert_eq!(get(&server, "/").0, 200, "still serving");
+}
+
+#[test]
+fn bad_scenes_and_meshes_get_400_with_the_cli_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    for scene in [
+        "{\"render\": {\"width\": 0}}",
+        "{\"render\": ",
+        "{\"lights\": [{\"type\": \"laser\"}]}",
+    ] {
+        std::fs::write(dir.path().join("scene.json"), scene).unwrap();
+        let expected = cli_error(dir.path(), &["render", "scene.json"]);
+        for target in ["/api/render", "/api/toml"] {
+            let (status, body) = post(&server, target, scene.as_bytes());
+            assert_eq!(status, 400, "{scene}");
+            assert_eq!(String::from_utf8_lossy(&body).trim(), expected);
+        }
+    }
+    let garbage = b"v 1 2\nf 1 2 x\n";
+    std::fs::write(dir.path().join("bad.obj"), garbage).unwrap();
+    let expected = cli_error(dir.path(), &["render", "--mesh", "bad.obj"]);
+    let (status, body) = post(&server, "/api/upload/bad.obj", garbage);
+    assert_eq!(status, 400);
+    assert_eq!(String::from_utf8_lossy(&body).trim(), expected);
+    assert_eq!(post(&server, "/api/upload/x.txt", b"hello").0, 400);
+    assert_eq!(post(&server, "/api/upload/..%2fx.obj", garbage).0, 400);
+    let unknown = "{\"objects\": [{\"mesh\": \"/etc/passwd\"}]}";
+    assert_eq!(post(&server, "/api/render", unknown.as_bytes()).0, 400);
+    assert_eq!(post(&server, "/api/render?aov=nope", b"{}").0, 400);
+    assert_eq!(get(&server, "/").0, 200, "still serving");
+}
+
+#[test]
+fn uploads_are_drawn_and_rendered() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    let bytes = std::fs::read(assets().join("teapot.ply")).unwrap();
+    let (status, mesh) = post(&server, "/api/upload/teapot.ply", &bytes);
+    assert_eq!(status, 200);
+    assert_eq!(&mesh[..4], b"PHM1");
+    assert_eq!(get(&server, "/api/mesh/teapot.ply").0, 200);
+    let scene = "{\"render\": {\"width\": 64, \"height\": 48}, \"objects\": [{\"mesh\": \"teapot.ply\", \"scale\": 0.1}]}";
+    let (status, png) = post(&server, "/api/render?aov=diffuse", scene.as_bytes());
+    assert_eq!(status, 200);
+    assert_eq!(&png[1..4], b"PNG");
+}
+
+#[test]
+fn oversized_bodies_get_413_without_being_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    let head = format!(
+        "POST /api/upload/big.obj HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n",
+        (64 << 20) + 1
+    );
+    // The body is never sent: the reply must come from the Content-Length alone.
+    let (status, body) = request(&server, &head, b"");
+    assert_eq!(status, 413);
+    assert!(String::from_utf8_lossy(&body).contains("64 MiB"));
+    let head = "POST /api/render HTTP/1.1\r\nHost: x\r\nContent-Length: 5000000\r\n\r\n";
+    assert_eq!(request(&server, head, b"{").0, 413);
+    let chunked = "POST /api/render HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+    assert_eq!(request(&server, chunked, b"0\r\n\r\n").0, 411);
+    assert_eq!(request(&server, "NONSENSE\r\n\r\n", b"").0, 400);
+    assert_eq!(get(&server, "/").0, 200, "still serving");
+}
+
+#[test]
+fn at_most_two_renders_run_at_once_and_the_rest_get_503() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    let scene = "{\"render\": {\"width\": 4096, \"height\": 4096}, \"objects\": [{\"primitive\": \"sphere\"}]}";
+    let statuses: Vec<u16> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..8)
+            .map(|_| s.spawn(|| post(&server, "/api/render", scene.as_bytes()).0))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert!(statuses.iter().all(|&s| s == 200 || s == 503), "{statuses:?}");
+    assert!(statuses.contains(&200), "{statuses:?}");
+    assert!(statuses.contains(&503), "{statuses:?}");
+    assert_eq!(get(&server, "/").0, 200, "still serving while busy");
+}
