@@ -7,3 +7,5 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
+# The viewer in headless Chromium (installs chromium and the npm packages when missing).
+bash scripts/browser_test.sh

@@ -79,7 +79,7 @@ const CONTROLS = [
   [[], 'view', 'ambient'], [[], 'view', 'diffuse'], [[], 'view', 'specular'], [[], 'view', 'unlit'],
   [[], 'view', 'normal'], [[], 'view', 'depth'], [[], 'specular', 'blinn'],
   [[], 'split', true], [[], 'wire', true], [[], 'width', '240'], [[], 'height', '200'],
-  [[], 'background', '#ff0000'], [[], 'fov', '60'], [[], 'near', '6'], [[], 'far', '8'],
+  [[['fov', '120']], 'background', '#ff0000'], [[], 'fov', '60'], [[], 'near', '6'], [[], 'far', '8'],
   [[], 'model', 'primitive:torus'], [[], 'ka', '0'], [[], 'kd', '0'], [[], 'ks', '0'], [[], 'shininess', '100'],
   [[], 'ambient-color', '#00ff00'], [[], 'diffuse-color', '#00ff00'], [[], 'specular-color', '#00ff00'],
   [[['object', '2']], 'kd', '0'],
@@ -206,10 +206,23 @@ test('screenshots for the README', async () => {
   await page.setViewportSize({ width: 1100, height: 760 });
   await settle(page);
   await page.screenshot({ path: join(dir, 'viewer.png') });
-  await page.evaluate(() => { window.phongViewer.ui.split = true; window.phongViewer.ui.wire = true; window.phongViewer.refresh(); window.phongViewer.changed(); });
+  // flat | Gouraud | Phong on a coarse sphere (12 segments), with the wireframe over it.
+  await page.evaluate(() => {
+    const app = window.phongViewer;
+    app.scene.objects[1].resolution = 12;
+    Object.assign(app.ui, { split: true, wire: true });
+    app.refresh();
+    app.changed();
+  });
   await settle(page);
   await (await page.$('#gl')).screenshot({ path: join(dir, 'viewer-split.png') });
-  await page.evaluate(() => { window.phongViewer.ui.split = false; window.phongViewer.ui.wire = false; window.phongViewer.refresh(); window.phongViewer.changed(); });
+  await page.evaluate(() => {
+    const app = window.phongViewer;
+    delete app.scene.objects[1].resolution;
+    Object.assign(app.ui, { split: false, wire: false });
+    app.refresh();
+    app.changed();
+  });
   await settle(page);
   await page.evaluate(() => window.phongViewer.reference());
   await (await page.$('#reference')).screenshot({ path: join(dir, 'viewer-reference.png') });

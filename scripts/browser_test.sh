@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The viewer's browser tests: `phong view` in headless Chromium (WebGL2 on SwiftShader), driven
+# by playwright-core under node's test runner (tests/browser/). Installs what is missing first:
+# Debian's chromium (only when /usr/bin/chromium is absent) and the npm packages (only when
+# tests/browser/node_modules is absent); builds the release binary. Prints the WebGL-vs-CPU
+# PSNR table and the slider-to-frame latency. Takes about two minutes on two cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if [ ! -x /usr/bin/chromium ]; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+fi
+if [ ! -d tests/browser/node_modules ]; then
+  (cd tests/browser && npm ci --no-audit --no-fund)
+fi
+cargo build --release --locked -p phong-cli
+cd tests/browser
+node --test --test-concurrency=1 page.test.js parity.test.js
