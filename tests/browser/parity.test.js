@@ -38,6 +38,20 @@ async function parity(name, args) {
         rows.push({ name, shading, term, psnr });
       }
     }
+    // The options the table does not cover, on Phong shading.
+    for (const [label, render] of [['srgb', { encoding: 'srgb' }], ['blinn', { specular: 'blinn' }]]) {
+      for (const term of ['final', 'specular']) {
+        const psnr = await page.evaluate(async ([r, t]) => {
+          const app = window.phongViewer;
+          Object.assign(app.scene.render, { shading: 'phong', encoding: 'linear', specular: 'phong' }, r);
+          app.ui.view = t;
+          app.changed();
+          await app.settle();
+          return (await app.reference()).psnr;
+        }, [render, term]);
+        rows.push({ name: `${name} (${label})`, shading: 'phong', term, psnr });
+      }
+    }
     assert.deepEqual(errors, []);
   } finally {
     await chrome.close();
@@ -49,8 +63,11 @@ after(() => {
   const fmt = (v) => (Number.isFinite(v) ? v.toFixed(2) : 'inf');
   const lines = ['WebGL vs CPU PSNR (dB), 320x240:', `| scene | shading | ${TERMS.join(' | ')} |`, `|---|---|${TERMS.map(() => '---:').join('|')}|`];
   for (const name of [...new Set(rows.map((r) => r.name))]) {
-    for (const s of SHADINGS) {
-      const cells = TERMS.map((t) => fmt(rows.find((r) => r.name === name && r.shading === s && r.term === t)?.psnr));
+    for (const s of SHADINGS.filter((sh) => rows.some((r) => r.name === name && r.shading === sh))) {
+      const cells = TERMS.map((t) => {
+        const row = rows.find((r) => r.name === name && r.shading === s && r.term === t);
+        return row ? fmt(row.psnr) : '';
+      });
       lines.push(`| ${name} | ${s} | ${cells.join(' | ')} |`);
     }
   }
@@ -58,7 +75,7 @@ after(() => {
 });
 
 function assertAll(name) {
-  const low = rows.filter((r) => r.name === name && !(r.psnr >= MIN_PSNR));
+  const low = rows.filter((r) => r.name.startsWith(name) && !(r.psnr >= MIN_PSNR));
   assert.deepEqual(low.map((r) => `${r.shading}/${r.term}: ${r.psnr.toFixed(2)}`), [], `below ${MIN_PSNR} dB`);
 }
 
