@@ -49,13 +49,24 @@ fn request(server: &Server, head: &str, body: &[u8]) -> (u16, Vec<u8>) {
     let mut out = Vec::new();
     let _ = s.read_to_end(&mut out);
     let text = String::from_utf8_lossy(&out);
-    let status = text.split(' ').nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
-    let split = out.windows(4).position(|w| w == b"\r\n\r\n").map_or(out.len(), |p| p + 4);
+    let status = text
+        .split(' ')
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
+    let split = out
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .map_or(out.len(), |p| p + 4);
     (status, out[split..].to_vec())
 }
 
 fn get(server: &Server, target: &str) -> (u16, Vec<u8>) {
-    request(server, &format!("GET {target} HTTP/1.1\r\nHost: x\r\n\r\n"), b"")
+    request(
+        server,
+        &format!("GET {target} HTTP/1.1\r\nHost: x\r\n\r\n"),
+        b"",
+    )
 }
 
 fn post(server: &Server, target: &str, body: &[u8]) -> (u16, Vec<u8>) {
@@ -105,9 +116,16 @@ fn traversal_in_every_encoding_and_symlinks_out_get_404() {
     let dir = tempfile::tempdir().unwrap();
     let outside = tempfile::tempdir().unwrap();
     std::fs::copy(assets().join("teapot.obj"), dir.path().join("teapot.obj")).unwrap();
-    std::fs::copy(assets().join("teapot.obj"), outside.path().join("secret.obj")).unwrap();
-    std::os::unix::fs::symlink(outside.path().join("secret.obj"), dir.path().join("link.obj"))
-        .unwrap();
+    std::fs::copy(
+        assets().join("teapot.obj"),
+        outside.path().join("secret.obj"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(
+        outside.path().join("secret.obj"),
+        dir.path().join("link.obj"),
+    )
+    .unwrap();
     let scene = "[[objects]]\nmesh = \"teapot.obj\"\n[[objects]]\nmesh = \"link.obj\"\n";
     std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
     let server = start(dir.path(), &["scene.toml"]);
@@ -221,7 +239,10 @@ fn at_most_two_renders_run_at_once_and_the_rest_get_503() {
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert!(statuses.iter().all(|&s| s == 200 || s == 503), "{statuses:?}");
+    assert!(
+        statuses.iter().all(|&s| s == 200 || s == 503),
+        "{statuses:?}"
+    );
     assert!(statuses.contains(&200), "{statuses:?}");
     assert!(statuses.contains(&503), "{statuses:?}");
     assert_eq!(get(&server, "/").0, 200, "still serving while busy");
