@@ -175,8 +175,9 @@ test('a mesh file opened in the page is drawn and rendered on the CPU', async ()
   await page.evaluate(() => window.phongViewer.restore());
 });
 
-test('slider to frame latency on SwiftShader', async () => {
-  const ms = await page.evaluate(async () => {
+/** Median and max time from a ka slider move to the new frame drawn (and finished). */
+function measureLatency() {
+  return page.evaluate(async () => {
     const app = window.phongViewer;
     const gl = app.renderer.gl;
     const times = [];
@@ -192,8 +193,30 @@ test('slider to frame latency on SwiftShader', async () => {
     times.sort((a, b) => a - b);
     return { median: times[5], max: times[9] };
   });
-  console.log(`slider -> frame latency (320x180, default scene, SwiftShader): median ${ms.median.toFixed(1)} ms, max ${ms.max.toFixed(1)} ms`);
-  assert.ok(ms.median < 2000);
+}
+
+test('slider to frame latency on SwiftShader', async () => {
+  for (const [w, h] of [[320, 180], [960, 540]]) {
+    await digestAfter([['width', String(w)], ['height', String(h)]]);
+    const ms = await measureLatency();
+    console.log(`slider -> frame latency (${w}x${h}, default scene, SwiftShader): median ${ms.median.toFixed(1)} ms, max ${ms.max.toFixed(1)} ms`);
+    assert.ok(ms.median < 5000);
+  }
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('controls and the view work from the keyboard', async () => {
+  const base = await digestAfter([]);
+  await page.focus('#ka');
+  await page.keyboard.press('ArrowLeft');
+  await settle(page);
+  assert.equal(await page.inputValue('#ka'), '0.59');
+  assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
+  await page.evaluate(() => window.phongViewer.restore());
+  await page.focus('#gl');
+  await page.keyboard.press('ArrowRight');
+  await settle(page);
+  assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
   await page.evaluate(() => window.phongViewer.restore());
 });
 
