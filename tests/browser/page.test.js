@@ -195,6 +195,25 @@ function measureLatency() {
   });
 }
 
+test('a mesh dropped on the image is opened; save PNG downloads the view', async () => {
+  await page.evaluate(() => {
+    const obj = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n';
+    const dt = new DataTransfer();
+    dt.items.add(new File([obj], 'tetra.obj'));
+    document.getElementById('gl').dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  });
+  await page.waitForFunction(() => /opened tetra\.obj: 4 triangles/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  await settle(page);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save-png')]);
+  const dir = mkdtempSync(join(tmpdir(), 'phong-view-'));
+  const file = join(dir, download.suggestedFilename());
+  await download.saveAs(file);
+  const png = readFileSync(file);
+  assert.equal(png.subarray(1, 4).toString(), 'PNG');
+  assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], [320, 180]);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
 test('slider to frame latency on SwiftShader', async () => {
   for (const [w, h] of [[320, 180], [960, 540]]) {
     await digestAfter([['width', String(w)], ['height', String(h)]]);
