@@ -27,8 +27,8 @@ pub struct ViewArgs {
     #[arg(value_name = "SCENE.toml | MESH")]
     input: Option<PathBuf>,
     /// Port to listen on [default: a free one].
-    #[arg(long, default_value_t = 0)]
-    port: u16,
+    #[arg(long)]
+    port: Option<u16>,
     /// Address to bind. Anything but loopback exposes the server to the network.
     #[arg(long, default_value = "127.0.0.1")]
     host: String,
@@ -79,7 +79,12 @@ fn open(input: Option<&Path>) -> Result<(Scene, PathBuf, MeshCache), String> {
 /// Runs the server until the process is stopped.
 pub fn run(args: &ViewArgs) -> Result<(), String> {
     let (scene, dir, cache) = open(args.input.as_deref())?;
-    let addr = format!("{}:{}", args.host, args.port);
+    let host = if args.host.contains(':') && !args.host.starts_with('[') {
+        format!("[{}]", args.host)
+    } else {
+        args.host.clone()
+    };
+    let addr = format!("{host}:{}", args.port.unwrap_or(0));
     let listener = TcpListener::bind(&addr).map_err(|e| format!("cannot listen on {addr}: {e}"))?;
     let bound = listener
         .local_addr()
