@@ -10,6 +10,7 @@ mod info_cmd;
 mod output;
 mod render_cmd;
 mod scene_args;
+mod simplify_cmd;
 mod view;
 
 use clap::{Parser, Subcommand};
@@ -33,6 +34,8 @@ enum Command {
     Info(info_cmd::InfoArgs),
     /// Convert a mesh between OBJ, PLY, STL, glTF and GLB (by extension).
     Convert(convert_cmd::ConvertArgs),
+    /// Reduce a mesh's triangle count (Garland–Heckbert quadric edge collapse).
+    Simplify(simplify_cmd::SimplifyArgs),
     /// Time N frames of a scene: median and spread per frame and per stage.
     Bench(bench_cmd::BenchArgs),
     /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
@@ -44,18 +47,28 @@ enum Command {
 #[derive(clap::Args)]
 struct PrintSceneArgs {
     /// Print the built-in default scene (rendering it gives the same bytes as `phong render`).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "mesh")]
     default: bool,
+    /// Print the automatic scene of `phong render --mesh FILE` (camera framing the mesh, light rig).
+    #[arg(long, value_name = "FILE")]
+    mesh: Option<std::path::PathBuf>,
     /// Print it as JSON instead of TOML.
     #[arg(long)]
     json: bool,
 }
 
 fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
-    if !args.default {
-        return Err("nothing to print: use `phong scene --default`".into());
-    }
-    let scene = phong::scene::Scene::default_scene();
+    let scene = match (&args.mesh, args.default) {
+        (Some(path), _) => {
+            let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
+            let info = phong::mesh::mesh_info(&loaded.mesh);
+            phong::scene::mesh_scene(&path.to_string_lossy(), info.bounds_min, info.bounds_max)
+        }
+        (None, true) => phong::scene::Scene::default_scene(),
+        (None, false) => {
+            return Err("nothing to print: use `phong scene --default` or `--mesh FILE`".into());
+        }
+    };
     if args.json {
         println!("{}", scene.to_json_string());
     } else {
@@ -72,6 +85,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench_cmd::run(args),
         Command::Info(args) => info_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
+        Command::Simplify(args) => simplify_cmd::run(args),
         Command::DumpWorld(args) => dump_cmd::run(args),
         Command::View(args) => view::run(args),
     };
