@@ -23,11 +23,21 @@ export async function fetchScene() {
   return (await check(await fetch('/api/scene'))).json();
 }
 
-/** Vertex data of a scene object's mesh or primitive. */
+/** The `simplify` query parameter for an object's `simplify` key (a ratio or {triangles}). */
+export function simplifyParam(s) {
+  if (s === undefined || s === null) return '';
+  return typeof s === 'number' ? String(s) : `triangles:${s.triangles}`;
+}
+
+/** Vertex data of a scene object's mesh or primitive (reduced as its `simplify` key asks). */
 export async function fetchObjectMesh(o) {
+  const q = new URLSearchParams();
+  if (o.resolution && !o.mesh) q.set('resolution', o.resolution);
+  if (o.simplify !== undefined) q.set('simplify', simplifyParam(o.simplify));
+  const query = q.toString() ? `?${q}` : '';
   const url = o.mesh
-    ? `/api/mesh/${encodeURIComponent(o.mesh)}`
-    : `/api/primitive/${o.primitive}${o.resolution ? `?resolution=${o.resolution}` : ''}`;
+    ? `/api/mesh/${encodeURIComponent(o.mesh)}${query}`
+    : `/api/primitive/${o.primitive}${query}`;
   return parseVertexData(await (await check(await fetch(url))).arrayBuffer());
 }
 

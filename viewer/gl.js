@@ -210,11 +210,13 @@ function setLight(r, name, l) {
   gl.uniform3fv(r.loc(`${name}.radiance`), l.color.map((c) => c * l.intensity));
 }
 
-/** The key of an object's mesh in the renderer (`primitive:sphere:64` or `mesh:NAME`). */
+/** The key of an object's mesh in the renderer (`primitive:sphere:64`, `mesh:NAME`, with
+ * `|simplify` when the object is reduced). */
 export function meshKey(o) {
-  if (o.mesh) return `mesh:${o.mesh}`;
+  const reduced = o.simplify === undefined ? '' : `|${JSON.stringify(o.simplify)}`;
+  if (o.mesh) return `mesh:${o.mesh}${reduced}`;
   const res = o.primitive === 'cube' ? '' : o.resolution ?? (o.primitive === 'plane' ? 1 : 64);
-  return `primitive:${o.primitive}:${res}`;
+  return `primitive:${o.primitive}:${res}${reduced}`;
 }
 
 function setMaterial(r, mat) {

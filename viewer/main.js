@@ -145,6 +145,7 @@ app.openMesh = async (file) => {
     const o = app.scene.objects[app.ui.object];
     delete o.primitive;
     delete o.resolution;
+    delete o.simplify;
     o.mesh = name;
     frameObject(app, o, mesh);
     status(`opened ${name}: ${mesh.indices.length / 3} triangles`);

@@ -195,6 +195,21 @@ function measureLatency() {
   });
 }
 
+test('an object with simplify is drawn with the triangles the CPU draws', async () => {
+  const r = await page.evaluate(async () => {
+    const app = window.phongViewer;
+    app.scene.objects[1].simplify = 0.1;
+    app.changed();
+    await app.settle();
+    const [key, mesh] = [...app.renderer.meshes].find(([k]) => k.endsWith('|0.1'));
+    return { key, triangles: mesh.count / 3, psnr: (await app.reference()).psnr };
+  });
+  // The default sphere has about 4000 triangles; a tenth is kept.
+  assert.ok(r.triangles <= 420, `${r.key}: ${r.triangles} triangles`);
+  assert.ok(r.psnr >= 35, `PSNR ${r.psnr}`);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
 test('a mesh dropped on the image is opened; save PNG downloads the view', async () => {
   await page.evaluate(() => {
     const obj = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n';

@@ -106,6 +106,14 @@ fn serves_page_scene_and_vertex_data() {
     let (status, sphere) = get(&server, "/api/primitive/sphere?resolution=8");
     assert_eq!(status, 200);
     assert_eq!(&sphere[..4], b"PHM1");
+    let triangles = |data: &[u8]| u32::from_le_bytes(data[8..12].try_into().unwrap());
+    let (status, reduced) = get(&server, "/api/primitive/sphere?resolution=8&simplify=0.5");
+    assert_eq!(status, 200);
+    assert!(triangles(&reduced) < triangles(&sphere));
+    let (status, reduced) = get(&server, "/api/primitive/sphere?simplify=triangles:100");
+    assert_eq!(status, 200);
+    assert!(triangles(&reduced) <= 100);
+    assert_eq!(get(&server, "/api/primitive/sphere?simplify=2").0, 400);
     let (status, toml) = post(&server, "/api/toml", &scene);
     assert_eq!(status, 200);
     assert!(String::from_utf8_lossy(&toml).contains("[render]"));

@@ -6,7 +6,7 @@ use super::http::{Reply, query_value};
 use super::state::{State, lock};
 use super::vertex;
 use phong::mesh::{Mesh, MeshFormat, load_mesh_bytes};
-use phong::scene::{Primitive, Scene, primitive_mesh};
+use phong::scene::{Primitive, Scene, SimplifyDef, primitive_mesh, simplified};
 use phong::{Aov, RenderOptions};
 use std::path::Path;
 
@@ -24,7 +24,7 @@ pub fn scene(state: &State) -> Reply {
     )
 }
 
-/// `GET /api/primitive/<name>?resolution=N`: a built-in shape's vertex data.
+/// `GET /api/primitive/<name>?resolution=N&simplify=...`: a built-in shape's vertex data.
 pub fn primitive(name: &str, query: &str) -> Reply {
     let shape = match name {
         "sphere" => Primitive::Sphere,
@@ -46,14 +46,45 @@ pub fn primitive(name: &str, query: &str) -> Reply {
         },
     };
     let resolution = resolution.filter(|_| shape != Primitive::Cube);
-    Reply::ok(BINARY, vertex::encode(&primitive_mesh(shape, resolution)))
+    vertex_reply(&primitive_mesh(shape, resolution), query)
 }
 
-/// `GET /api/mesh/<name>`: the vertex data of a scene mesh or an uploaded one; 404 for
-/// anything else.
-pub fn mesh(state: &State, name: &str) -> Reply {
+/// `?simplify=R` (a ratio in (0, 1]) or `?simplify=triangles:N`, as an object's `simplify` key.
+fn simplify_spec(query: &str) -> Result<Option<SimplifyDef>, String> {
+    let Some(value) = query_value(query, "simplify") else {
+        return Ok(None);
+    };
+    let spec = match value.strip_prefix("triangles:") {
+        Some(n) => n
+            .parse::<usize>()
+            .ok()
+            .filter(|&n| n >= 1)
+            .map(|triangles| SimplifyDef::Target { triangles }),
+        None => value
+            .parse::<f64>()
+            .ok()
+            .filter(|r| *r > 0.0 && *r <= 1.0)
+            .map(SimplifyDef::Ratio),
+    };
+    spec.map(Some).ok_or_else(|| {
+        format!("error: simplify must be a ratio in (0, 1] or triangles:N, got {value}")
+    })
+}
+
+/// The vertex data of `mesh`, reduced first when the query asks for it.
+fn vertex_reply(mesh: &Mesh, query: &str) -> Reply {
+    match simplify_spec(query) {
+        Ok(None) => Reply::ok(BINARY, vertex::encode(mesh)),
+        Ok(Some(spec)) => Reply::ok(BINARY, vertex::encode(&simplified(mesh, spec))),
+        Err(message) => Reply::text(400, message),
+    }
+}
+
+/// `GET /api/mesh/<name>?simplify=...`: the vertex data of a scene mesh or an uploaded one;
+/// 404 for anything else.
+pub fn mesh(state: &State, name: &str, query: &str) -> Reply {
     match state.mesh(name) {
-        Ok(Some(mesh)) => Reply::ok(BINARY, vertex::encode(&mesh)),
+        Ok(Some(mesh)) => vertex_reply(&mesh, query),
         Ok(None) => Reply::not_found(),
         Err(message) => Reply::text(400, format!("error: {message}")),
     }

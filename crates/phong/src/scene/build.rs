@@ -72,8 +72,9 @@ impl Scene {
     }
 }
 
-/// `mesh` reduced as `spec` asks (its normals are recomputed from the reduced surface).
-fn simplified(mesh: &Mesh, spec: SimplifyDef) -> Mesh {
+/// `mesh` reduced as `spec` asks (its normals are recomputed from the reduced surface), as an
+/// object's `simplify` key draws it (the viewer asks for the same triangles).
+pub fn simplified(mesh: &Mesh, spec: SimplifyDef) -> Mesh {
     let before = mesh.indices.len();
     let target = match spec {
         SimplifyDef::Ratio(r) => ((before as f64 * r).round() as usize).max(1),

@@ -11,7 +11,7 @@ mod framing;
 mod locate;
 mod validate;
 
-pub use build::{MeshCache, primitive_mesh};
+pub use build::{MeshCache, primitive_mesh, simplified};
 pub use format::*;
 pub use framing::mesh_scene;
 pub use validate::{Invalid, MAX_IMAGE_SIDE};
