@@ -11,6 +11,7 @@ mod output;
 mod render_cmd;
 mod scene_args;
 mod simplify_cmd;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -39,6 +40,8 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Write the world a scene builds (triangles, materials, lights, camera) for external renderers.
     DumpWorld(dump_cmd::DumpArgs),
+    /// Explore the lighting interactively in the browser (WebGL2), with CPU reference renders.
+    View(view::ViewArgs),
 }
 
 #[derive(clap::Args)]
@@ -84,6 +87,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => convert_cmd::run(args),
         Command::Simplify(args) => simplify_cmd::run(args),
         Command::DumpWorld(args) => dump_cmd::run(args),
+        Command::View(args) => view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
