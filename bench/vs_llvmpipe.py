@@ -63,10 +63,15 @@ def read_world(path):
 
 
 def shader_sources():
+    """The viewer's shaders, with phong.frag's model region pasted into phong.vert as gl.js does."""
+    import re
     vert = (ROOT / "viewer" / "phong.vert")
     frag = (ROOT / "viewer" / "phong.frag")
     if vert.exists() and frag.exists():
-        return vert.read_text(), frag.read_text(), "viewer"
+        f = frag.read_text()
+        model = re.search(r"// #region model\n([\s\S]*?)// #endregion model", f).group(1)
+        v = vert.read_text().replace('#include "phong.frag" model', model)
+        return v, f, "viewer"
     return FALLBACK_VERT, FALLBACK_FRAG, "bench-fallback"
 
 
@@ -135,13 +140,22 @@ def gl_worker(world_path, frames, image_out):
     proj = perspective_rh_gl(math.radians(cam["fov_y"]), w / h, cam["near"], cam["far"])
     clip = (proj @ view).astype(np.float32)
     set_uniform(prog, "u_clip_from_world", tuple(clip.T.flatten()))
+    set_uniform(prog, "u_world_from_object", tuple(np.identity(4, np.float32).flatten()))
+    set_uniform(prog, "u_normal_from_object", tuple(np.identity(3, np.float32).flatten()))
     set_uniform(prog, "u_eye", tuple(cam["position"]))
     set_uniform(prog, "u_ambient", tuple(head["ambient"]))
+    set_uniform(prog, "u_specular", 1 if head["specular"] == "blinn" else 0)
+    set_uniform(prog, "u_view", 0)
+    set_uniform(prog, "u_shading", {"flat": 0, "gouraud": 1, "phong": 2}[head["shading"]])
+    set_uniform(prog, "u_srgb", head["encoding"] == "srgb")
+    if head["shading"] == "flat":
+        sys.exit("the llvmpipe harness draws phong or gouraud scenes (flat needs per-face data)")
     lights = head["lights"]
     set_uniform(prog, "u_light_count", len(lights))
     models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}
     types = {"point": 0, "directional": 1, "spot": 2}
     pad = lambda xs, n, z: list(xs) + [z] * (n - len(xs))
+    # The bench fallback's array uniforms (ignored by the viewer's shaders, which have none).
     set_uniform(prog, "u_light_type", pad([types[l["type"]] for l in lights], 8, 0))
     set_uniform(prog, "u_light_pos", pad([tuple(l.get("position", [0, 0, 0])) for l in lights], 8, (0, 0, 0)))
     set_uniform(prog, "u_light_dir", pad([tuple(l.get("direction", [0, -1, 0])) for l in lights], 8, (0, 0, 0)))
@@ -151,9 +165,29 @@ def gl_worker(world_path, frames, image_out):
     set_uniform(prog, "u_att", pad([(a.get("radius", 1.0), a.get("constant", 1.0), a.get("linear", 0.0),
                                      a.get("quadratic", 0.0)) for a in att], 8, (1, 1, 0, 0)))
     set_uniform(prog, "u_cone", pad([(l.get("cos_inner", 1.0), l.get("cos_outer", 0.0)) for l in lights], 8, (1, 0)))
+    # The viewer's struct uniforms.
+    for i, (l, a) in enumerate(zip(lights, att)):
+        u = f"u_lights[{i}]."
+        set_uniform(prog, u + "kind", types[l["type"]])
+        set_uniform(prog, u + "position", tuple(l.get("position", [0, 0, 0])))
+        set_uniform(prog, u + "direction", tuple(l.get("direction", [0, -1, 0])))
+        set_uniform(prog, u + "cos_inner", float(l.get("cos_inner", 1.0)))
+        set_uniform(prog, u + "cos_outer", float(l.get("cos_outer", 0.0)))
+        set_uniform(prog, u + "attenuation", models[a["model"]])
+        set_uniform(prog, u + "radius", float(a.get("radius", 1.0)))
+        set_uniform(prog, u + "constant", float(a.get("constant", 1.0)))
+        set_uniform(prog, u + "linear", float(a.get("linear", 0.0)))
+        set_uniform(prog, u + "quadratic", float(a.get("quadratic", 0.0)))
+        set_uniform(prog, u + "radiance", tuple(l["radiance"]))
+    # Positions and normals are already in world space; the flat-only attributes get placeholders.
     vbo = ctx.buffer(np.hstack([pos, nrm]).astype("f4").tobytes())
     ibo = ctx.buffer(idx.astype("u4").tobytes())
-    vao = ctx.vertex_array(prog, [(vbo, "3f 3f", "a_position", "a_normal")], ibo)
+    names = [n for n in ("a_position", "a_normal", "a_centroid", "a_face_normal") if n in prog]
+    if "a_centroid" in prog:
+        layout = [(vbo, "3f 3f", "a_position", "a_normal"), (vbo, "3f 3f", *[n for n in names if n in ("a_centroid", "a_face_normal")])]
+    else:
+        layout = [(vbo, "3f 3f", "a_position", "a_normal")]
+    vao = ctx.vertex_array(prog, layout, ibo)
     fbo = ctx.framebuffer(ctx.renderbuffer((w, h), 4), ctx.depth_renderbuffer((w, h)))
     fbo.use()
     ctx.enable(moderngl.DEPTH_TEST)
@@ -165,8 +199,10 @@ def gl_worker(world_path, frames, image_out):
             m = obj["material"]
             for k in ("color", "ambient_color", "specular_color"):
                 set_uniform(prog, "u_" + k, tuple(m[k]))
+                set_uniform(prog, "u_material." + k, tuple(m[k]))
             for k in ("ka", "kd", "ks", "shininess"):
                 set_uniform(prog, "u_" + k, float(m[k]))
+                set_uniform(prog, "u_material." + k, float(m[k]))
             vao.render(moderngl.TRIANGLES, vertices=obj["triangles"] * 3, first=obj["first_triangle"] * 3)
         ctx.finish()
 

@@ -307,5 +307,8 @@ fn exponential_instancing_is_refused() {
 fn regression_position_naming_a_missing_accessor_is_an_error() {
     let text = text_of(&quad()).replace(r#""POSITION":0"#, r#""POSITION":9"#);
     let err = load_err(&text);
-    assert!(err.message.contains("POSITION refers to accessor 9"), "{err}");
+    assert!(
+        err.message.contains("POSITION refers to accessor 9"),
+        "{err}"
+    );
 }
