@@ -239,7 +239,9 @@ fn oversized_bodies_get_413_without_being_read() {
 #[test]
 fn at_most_two_renders_run_at_once_and_the_rest_get_503() {
     let dir = tempfile::tempdir().unwrap();
-    let server = start(dir.path(), &[]);
+    // No waiting for a slot: with eight renders at once, six must be turned away (each 4096²
+    // render takes far longer than the requests take to arrive), however fast the renderer is.
+    let server = start(dir.path(), &["--render-wait-ms", "0"]);
     let scene = "{\"render\": {\"width\": 4096, \"height\": 4096}, \"objects\": [{\"primitive\": \"sphere\"}]}";
     let statuses: Vec<u16> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..8)

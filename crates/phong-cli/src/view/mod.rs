@@ -32,6 +32,10 @@ pub struct ViewArgs {
     /// Address to bind. Anything but loopback exposes the server to the network.
     #[arg(long, default_value = "127.0.0.1")]
     host: String,
+    /// How long a CPU render waits for one of the two render slots before the server answers
+    /// 503, in milliseconds.
+    #[arg(long, value_name = "MS", default_value_t = 3000)]
+    render_wait_ms: u64,
 }
 
 /// Whether `path` names a mesh file (by extension) rather than a scene.
@@ -95,6 +99,8 @@ pub fn run(args: &ViewArgs) -> Result<(), String> {
         );
     }
     println!("phong view: http://{bound}/  (Ctrl-C to stop)");
-    server::serve(listener, Arc::new(State::new(scene, dir, cache)));
+    let mut state = State::new(scene, dir, cache);
+    state.slot_wait = std::time::Duration::from_millis(args.render_wait_ms);
+    server::serve(listener, Arc::new(state));
     Ok(())
 }

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 /// CPU renders allowed at once.
 pub const RENDER_SLOTS: usize = 2;
-/// How long a render waits for a free slot before the server answers 503.
+/// How long a render waits for a free slot before the server answers 503, by default.
 pub const SLOT_WAIT: Duration = Duration::from_secs(3);
 
 /// The server's shared state.
@@ -23,6 +23,8 @@ pub struct State {
     pub cache: Mutex<MeshCache>,
     /// The names of uploaded meshes (file names only).
     pub uploads: Mutex<BTreeSet<String>>,
+    /// How long a render waits for a free slot before the server answers 503.
+    pub slot_wait: Duration,
     slots: Mutex<usize>,
     freed: Condvar,
 }
@@ -46,14 +48,15 @@ impl State {
             base_dir,
             cache: Mutex::new(cache),
             uploads: Mutex::new(BTreeSet::new()),
+            slot_wait: SLOT_WAIT,
             slots: Mutex::new(0),
             freed: Condvar::new(),
         }
     }
 
-    /// Waits up to [`SLOT_WAIT`] for one of the [`RENDER_SLOTS`]; `None` when all stay busy.
+    /// Waits up to `slot_wait` for one of the [`RENDER_SLOTS`]; `None` when all stay busy.
     pub fn render_slot(&self) -> Option<Slot<'_>> {
-        let deadline = Instant::now() + SLOT_WAIT;
+        let deadline = Instant::now() + self.slot_wait;
         let mut busy = self.slots.lock().unwrap_or_else(|e| e.into_inner());
         while *busy >= RENDER_SLOTS {
             let left = deadline.checked_duration_since(Instant::now())?;
