@@ -59,6 +59,11 @@ function materialPanel(app, p, changed) {
       const meshes = new Set([...app.scene.objects.filter((x) => x.mesh).map((x) => x.mesh), ...app.uploads]);
       return [...PRIMITIVES.map((s) => [`primitive:${s}`, s]), ...[...meshes].map((n) => [`mesh:${n}`, n])];
     } });
+  // Mesh simplification: the share of the object's triangles kept (the server re-simplifies
+  // the mesh with the library's quadric edge collapse, as `simplify = R` does in a scene).
+  slider(p, { id: 'simplify', label: 'triangles %', min: 1, max: 100, step: 1,
+    get: () => (typeof o().simplify === 'number' ? Math.round(o().simplify * 100) : 100),
+    set: (v) => { if (v >= 100) delete o().simplify; else o().simplify = v / 100; }, changed });
   for (const k of ['ka', 'kd', 'ks']) {
     slider(p, { id: k, label: k, min: 0, max: 1, step: 0.01, get: () => m()[k], set: (v) => (m()[k] = v), changed });
   }

@@ -80,7 +80,7 @@ const CONTROLS = [
   [[], 'view', 'normal'], [[], 'view', 'depth'], [[], 'specular', 'blinn'],
   [[], 'split', true], [[], 'wire', true], [[], 'width', '240'], [[], 'height', '200'],
   [[['fov', '120']], 'background', '#ff0000'], [[], 'fov', '60'], [[], 'near', '6'], [[], 'far', '8'],
-  [[], 'model', 'primitive:torus'], [[], 'ka', '0'], [[], 'kd', '0'], [[], 'ks', '0'], [[], 'shininess', '100'],
+  [[], 'model', 'primitive:torus'], [[], 'simplify', '5'], [[], 'ka', '0'], [[], 'kd', '0'], [[], 'ks', '0'], [[], 'shininess', '100'],
   [[], 'ambient-color', '#00ff00'], [[], 'diffuse-color', '#00ff00'], [[], 'specular-color', '#00ff00'],
   [[['object', '2']], 'kd', '0'],
   [[], 'ambient-light', '#0000ff'], [[], 'ambient-intensity', '1'],
