@@ -100,82 +100,14 @@ fn measure(args: &[String]) -> Result<String, String> {
     .to_string())
 }
 
-/// Reads the binary little-endian PLY subset described in the module docs.
+/// Reads a mesh with the library's loaders.
 fn read_ply(path: &Path) -> Result<Mesh, String> {
-    let err = |m: &str| format!("{}: {m}", path.display());
-    let bytes = std::fs::read(path).map_err(|e| err(&e.to_string()))?;
-    let end = bytes
-        .windows(11)
-        .position(|w| w == b"end_header\n")
-        .ok_or_else(|| err("no end_header"))?
-        + 11;
-    let header = std::str::from_utf8(&bytes[..end]).map_err(|_| err("header not text"))?;
-    let (mut nv, mut nf, mut vprops, mut in_vertex) = (0usize, 0usize, 0usize, false);
-    for line in header.lines() {
-        let w: Vec<&str> = line.split_whitespace().collect();
-        match w.as_slice() {
-            ["format", f, ..] if *f != "binary_little_endian" => return Err(err("not binary LE")),
-            ["element", "vertex", n] => {
-                (nv, in_vertex) = (n.parse().map_err(|_| err("count"))?, true)
-            }
-            ["element", "face", n] => {
-                (nf, in_vertex) = (n.parse().map_err(|_| err("count"))?, false)
-            }
-            ["property", "float", _] if in_vertex => vprops += 1,
-            ["property", t, _] if in_vertex => return Err(err(&format!("vertex property {t}"))),
-            _ => {}
-        }
-    }
-    let need = end + 4 * vprops * nv + 13 * nf;
-    if vprops < 3 || bytes.len() < need {
-        return Err(err("truncated or missing x y z"));
-    }
-    let f32_at = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
-    let stride = 4 * vprops;
-    let positions = (0..nv)
-        .map(|i| {
-            let o = end + stride * i;
-            phong::glam::Vec3::new(f32_at(o), f32_at(o + 4), f32_at(o + 8))
-        })
-        .collect();
-    let mut o = end + stride * nv;
-    let mut indices = Vec::with_capacity(nf);
-    for _ in 0..nf {
-        if bytes[o] != 3 {
-            return Err(err("faces must be triangles"));
-        }
-        let i =
-            |k: usize| u32::from_le_bytes(bytes[o + 1 + 4 * k..o + 5 + 4 * k].try_into().unwrap());
-        indices.push([i(0), i(1), i(2)]);
-        o += 13;
-    }
-    Ok(Mesh {
-        positions,
-        normals: Vec::new(),
-        indices,
-    })
+    phong::mesh::load_mesh(path)
+        .map(|m| m.mesh)
+        .map_err(|e| e.to_string())
 }
 
-/// Writes `mesh` in the same PLY subset.
+/// Writes a mesh with the library's writers (atomically).
 fn write_ply(path: &Path, mesh: &Mesh) -> Result<(), String> {
-    let mut out = format!(
-        "ply\nformat binary_little_endian 1.0\nelement vertex {}\nproperty float x\n\
-         property float y\nproperty float z\nelement face {}\n\
-         property list uchar int vertex_indices\nend_header\n",
-        mesh.positions.len(),
-        mesh.indices.len()
-    )
-    .into_bytes();
-    for p in &mesh.positions {
-        for c in p.to_array() {
-            out.extend_from_slice(&c.to_le_bytes());
-        }
-    }
-    for t in &mesh.indices {
-        out.push(3);
-        for i in t {
-            out.extend_from_slice(&i.to_le_bytes());
-        }
-    }
-    std::fs::write(path, out).map_err(|e| format!("{}: {e}", path.display()))
+    phong::mesh::save_mesh(path, mesh).map_err(|e| e.to_string())
 }

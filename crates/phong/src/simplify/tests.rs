@@ -23,47 +23,11 @@ fn meshes_dir() -> Option<PathBuf> {
     None
 }
 
-/// Reads a binary little-endian PLY with `float x, y, z` vertices and `uchar int` index lists.
+/// Reads a mesh with the library's loaders.
 fn read_ply(path: &Path) -> Mesh {
-    let bytes = std::fs::read(path).expect("read ply");
-    let end = bytes
-        .windows(11)
-        .position(|w| w == b"end_header\n")
-        .expect("header")
-        + 11;
-    let header = std::str::from_utf8(&bytes[..end]).expect("ascii header");
-    let count = |name: &str| -> usize {
-        let line = header
-            .lines()
-            .find(|l| l.starts_with(&format!("element {name} ")));
-        line.and_then(|l| l.split_whitespace().nth(2)?.parse().ok())
-            .expect("count")
-    };
-    let (nv, nf) = (count("vertex"), count("face"));
-    let f32_at = |o: usize| f32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
-    let positions = (0..nv)
-        .map(|i| {
-            Vec3::new(
-                f32_at(end + 12 * i),
-                f32_at(end + 12 * i + 4),
-                f32_at(end + 12 * i + 8),
-            )
-        })
-        .collect();
-    let mut o = end + 12 * nv;
-    let mut indices = Vec::with_capacity(nf);
-    for _ in 0..nf {
-        assert_eq!(bytes[o], 3, "triangles only");
-        let i =
-            |k: usize| u32::from_le_bytes(bytes[o + 1 + 4 * k..o + 5 + 4 * k].try_into().unwrap());
-        indices.push([i(0), i(1), i(2)]);
-        o += 13;
-    }
-    Mesh {
-        positions,
-        normals: Vec::new(),
-        indices,
-    }
+    crate::mesh::load_mesh(path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .mesh
 }
 
 /// `mesh` welded by position (the shapes repeat vertices along their seams, with rounding
