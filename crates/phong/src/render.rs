@@ -252,7 +252,13 @@ fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
         })
         .collect();
     let clipped = chunks.iter().map(|c| c.1).sum();
-    (chunks.into_iter().flat_map(|c| c.0).collect(), clipped)
+    // Concatenate into one allocation of the final size (a flat_map collect would grow and
+    // copy the whole array several times).
+    let mut tris = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
+    for (chunk, _) in chunks {
+        tris.extend(chunk);
+    }
+    (tris, clipped)
 }
 
 /// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
