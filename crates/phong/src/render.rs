@@ -511,17 +511,23 @@ impl Packet {
         let x0 = self.xy[0][0] - pl.origin[0];
         let m = &folded[t.material as usize];
         for k in 0..LANES {
-            let dx = (x0 + k as i32) as f32;
-            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
-            for c in 0..3 {
-                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
-                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
-                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
-            }
-            self.sign[k] = t.sign;
-            self.material[k] = t.material;
-            self.m.set(k, m);
+            self.set_lane(k, t, m, (x0 + k as i32) as f32, dy);
         }
+    }
+
+    /// Lane `k` at offset (dx, dy) from the origin of `t`'s planes.
+    #[inline(always)]
+    fn set_lane(&mut self, k: usize, t: &PhongTri, m: &FoldedMaterial, dx: f32, dy: f32) {
+        let pl = &t.planes;
+        let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
+        for c in 0..3 {
+            let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+            self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
+            self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+        }
+        self.sign[k] = t.sign;
+        self.material[k] = t.material;
+        self.m.set(k, m);
     }
 
     /// Evaluates each lane's planes: position, unnormalised normal, facing and material.
@@ -532,18 +538,9 @@ impl Packet {
         }
         for k in 0..self.count {
             let t = &tris[self.id[k] as usize];
-            let pl = &t.planes;
-            let dx = (self.xy[k][0] - pl.origin[0]) as f32;
-            let dy = (self.xy[k][1] - pl.origin[1]) as f32;
-            let inv = 1.0 / (pl.q[0] + pl.q[1] * dx + pl.q[2] * dy);
-            for c in 0..3 {
-                let (a, b) = (&pl.a[c], &pl.a[c + 3]);
-                self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
-                self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
-            }
-            self.sign[k] = t.sign;
-            self.material[k] = t.material;
-            self.m.set(k, &folded[t.material as usize]);
+            let dx = (self.xy[k][0] - t.planes.origin[0]) as f32;
+            let dy = (self.xy[k][1] - t.planes.origin[1]) as f32;
+            self.set_lane(k, t, &folded[t.material as usize], dx, dy);
         }
     }
 
