@@ -1,24 +1,11 @@
 //! Load-time benchmark of the 1.2 M-triangle `bunny_1m.ply` (skipped when it is absent).
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
+mod common;
+use common::shared_meshes_dir;
 use criterion::{Criterion, criterion_group, criterion_main};
 use phong::mesh::{MeshFormat, load_mesh, load_mesh_bytes};
-
-/// `$PHONG_MESHES`, else the first `shared/meshes` above this crate.
-fn shared_meshes_dir() -> Option<PathBuf> {
-    if let Some(dir) = std::env::var_os("PHONG_MESHES").map(PathBuf::from) {
-        if dir.is_dir() {
-            return Some(dir);
-        }
-    }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .map(|a| a.join("shared").join("meshes"))
-        .find(|d| d.is_dir())
-}
 
 /// Loads `bunny_1m.ply` from disk and from memory, and times reading its bytes alone.
 fn load_bunny_1m(c: &mut Criterion) {

@@ -3,22 +3,12 @@
 //! (bunny.ply framed; skipped when the shared meshes are absent). Speed targets live here and in
 //! `bench/vs_llvmpipe.py`, never in timed unit tests.
 
+mod common;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use phong::scene::Scene;
 use phong::{Frame, RenderOptions, World};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
-
-/// `$PHONG_MESHES`, else the first `shared/meshes` above this crate.
-fn shared_meshes() -> Option<PathBuf> {
-    if let Some(dir) = std::env::var_os("PHONG_MESHES").map(PathBuf::from) {
-        return dir.is_dir().then_some(dir);
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .ancestors()
-        .map(|a| a.join("shared/meshes"))
-        .find(|d| d.is_dir())
-}
+use std::path::Path;
 
 fn world(toml: &str, base: &Path) -> World {
     Scene::from_toml_str(toml, Path::new("bench.toml"))
@@ -67,7 +57,7 @@ fn triangle_rate(c: &mut Criterion) {
 
 /// A real mesh: bench/scenes/bunny_framed.toml (75K triangles, 4 lights, 12% of 1080p).
 fn real_mesh(c: &mut Criterion) {
-    if shared_meshes().is_none() {
+    if common::shared_meshes_dir().is_none() {
         eprintln!("skipped: the shared meshes (bunny.ply) are not found (set PHONG_MESHES)");
         return;
     }
