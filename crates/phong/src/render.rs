@@ -1,16 +1,17 @@
 //! `render(&World, &RenderOptions) -> (Frame, RenderStats)`: one frame, start to end.
 //!
 //! Stages (each timed in [`StageTimes`]): vertex transform; clipping and triangle setup (in
-//! parallel chunks, concatenated in submission order); binning into tiles; per-tile
-//! rasterisation into a visibility buffer (tiles in parallel); shading of every visible pixel
-//! exactly once (tiles in parallel); resolve (tiles copied into the frame). Gouraud vertex
-//! colours and flat triangle colours are computed before rasterisation.
+//! parallel chunks, concatenated in submission order); binning into tiles; then, per 64×64 tile
+//! (bands of tiles in parallel), rasterisation into the tile's own depth and visibility buffers
+//! (small enough to stay in cache) followed at once by the shading of every visible pixel
+//! exactly once, written straight into the frame. Gouraud vertex colours and flat triangle
+//! colours are computed before rasterisation.
 
 use crate::pipeline::TILE;
 use crate::pipeline::bin::{Bins, bin_triangles};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
 use crate::pipeline::interp::Planes;
-use crate::pipeline::raster::{NO_TRIANGLE, TileTarget, raster_tile};
+use crate::pipeline::raster::{NO_TRIANGLE, TILE_PIXELS, raster_tile};
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::pipeline::vertex::transform_to_clip;
 use crate::shading::batch::{
@@ -33,7 +34,8 @@ const SETUP_CHUNK: usize = 2048;
 pub struct RenderOptions<'a> {
     /// Worker threads; `None` uses rayon's global pool. The output does not depend on it.
     pub threads: Option<usize>,
-    /// Per-term colour images to keep besides the final one (`Depth` is always kept).
+    /// Images to keep besides the 8-bit final one: linear colour layers (`Final` for its linear
+    /// values) and `Depth`.
     pub layers: &'a [Aov],
     /// Called with (work done, work total) as tiles finish.
     pub progress: Option<&'a (dyn Fn(usize, usize) + Sync)>,
@@ -48,11 +50,12 @@ pub struct StageTimes {
     pub setup: Duration,
     /// Binning into tiles.
     pub binning: Duration,
-    /// Coverage and depth test per tile.
+    /// Coverage and depth test per tile (fused with shading: the pass's wall time split in
+    /// proportion to the CPU time of each).
     pub raster: Duration,
-    /// Shading of the visible pixels.
+    /// Shading of the visible pixels and writing every pixel of the frame (see `raster`).
     pub shading: Duration,
-    /// Copying tiles into the frame.
+    /// Preparing the frame's buffers (allocated only when the size or the layers change).
     pub resolve: Duration,
 }
 
@@ -132,9 +135,8 @@ struct Sample {
 
 /// Per-vertex (Gouraud) or per-triangle (flat) lighting computed ahead of rasterisation.
 enum Prelit {
-    None,
-    /// Position and normal planes per screen triangle, for per-pixel Phong.
-    Planes(Vec<PhongTri>),
+    /// Per-pixel Phong: nothing ahead; each tile builds planes for the triangles it shows.
+    PerPixel,
     /// Front and back lighting per vertex.
     Vertices(Vec<[Sample; 2]>),
     /// One sample per screen triangle.
@@ -158,25 +160,23 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     let pos_clip = timed(&mut times.vertex, || {
         transform_to_clip(&world.positions, world.clip_from_world())
     });
-    let mut prelit = Prelit::None;
+    let mut prelit = Prelit::PerPixel;
     if world.shading == Shading::Gouraud {
         let start = Instant::now();
         prelit = Prelit::Vertices(light_vertices(world));
         times.vertex += start.elapsed();
     }
     let (tris, clipped) = timed(&mut times.setup, || setup_all(world, &pos_clip));
+    drop(pos_clip);
     let start = Instant::now();
-    match world.shading {
-        Shading::Flat => {
-            prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
-        }
-        Shading::Phong | Shading::Gouraud => {}
+    if world.shading == Shading::Flat {
+        prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
     }
     times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
-    let total_work = bins.tiles_y * 2;
+    let total_work = bins.tiles_y;
     let done = AtomicUsize::new(0);
     let tick = || {
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -186,32 +186,33 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     };
     let (width, height) = (world.viewport.width, world.viewport.height);
     timed(&mut times.resolve, || {
-        frame.reset(width, height, world.background, options.layers)
+        frame.reset(width, height, world.encoding, options.layers)
     });
-    stats.fragments_rasterized = timed(&mut times.raster, || {
-        raster_all(world, &tris, &bins, frame, &tick)
-    });
-    if world.shading == Shading::Phong {
-        // Planes only for the triangles that won a pixel: most of a dense mesh's don't.
-        prelit = timed(&mut times.shading, || {
-            Prelit::Planes(phong_planes(world, &tris, &frame.ids))
-        });
-    }
-    let planes_time = times.shading;
+    let folded: Vec<FoldedMaterial> = world
+        .materials
+        .iter()
+        .map(|m| FoldedMaterial::new(m, world.ambient))
+        .collect();
+    let background = world.background.to_array();
     let ctx = ShadeCtx {
         world,
         tris: &tris,
         prelit: &prelit,
-        layers: options.layers,
-        folded: world
-            .materials
-            .iter()
-            .map(|m| FoldedMaterial::new(m, world.ambient))
-            .collect(),
+        folded,
         lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
+        fast_store: frame.layers.is_empty() && world.encoding == crate::Encoding::Linear,
+        background_rgb: background.map(|c| crate::target::quantize(c, world.encoding)),
     };
-    stats.fragments_shaded = timed(&mut times.shading, || shade_all(&ctx, frame, &tick));
-    times.shading += planes_time;
+    let start = Instant::now();
+    let work = draw_all(&ctx, &bins, frame, &tick);
+    // Rasterisation and shading run fused, tile by tile; the pass's wall time is split between
+    // them in proportion to the CPU time each took.
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = (work.raster + work.shading).as_secs_f64().max(1e-12);
+    times.raster = Duration::from_secs_f64(wall * work.raster.as_secs_f64() / cpu);
+    times.shading = Duration::from_secs_f64(wall * work.shading.as_secs_f64() / cpu);
+    stats.fragments_rasterized = work.fragments;
+    stats.fragments_shaded = work.shaded;
     stats.times = times;
     stats
 }
@@ -261,85 +262,74 @@ fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
     (tris, clipped)
 }
 
-/// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
-const BAND: usize = TILE;
-
-/// Rasterises every band of tiles (in parallel) into the frame's depth and visibility buffers;
-/// returns the fragments that passed the depth test.
-fn raster_all(
-    world: &World,
-    tris: &[ScreenTri],
-    bins: &Bins,
-    frame: &mut Frame,
-    tick: &(dyn Fn() + Sync),
-) -> u64 {
-    let width = world.viewport.width as usize;
-    frame
-        .depth
-        .par_chunks_mut(width * BAND)
-        .zip(frame.ids.par_chunks_mut(width * BAND))
-        .enumerate()
-        .map(|(ty, (depth, ids))| {
-            let mut target = TileTarget {
-                depth,
-                ids,
-                stride: width,
-                y0: ty * BAND,
-                fragments: 0,
-            };
-            for tx in 0..bins.tiles_x {
-                let i = ty * bins.tiles_x + tx;
-                raster_tile(
-                    bins.tile_rect(i, world.viewport),
-                    tris,
-                    &bins.lists[i],
-                    &mut target,
-                );
-            }
-            tick();
-            target.fragments
-        })
-        .sum()
-}
-
-/// The shared inputs of the shading pass.
+/// The shared inputs of the raster and shading pass.
 struct ShadeCtx<'a> {
     world: &'a World,
     tris: &'a [ScreenTri],
     prelit: &'a Prelit,
-    layers: &'a [Aov],
     folded: Vec<FoldedMaterial>,
     lighting: LightingCtx,
+    /// Only the 8-bit linear final image is written: packets quantise all lanes at once.
+    fast_store: bool,
+    /// The background's 8-bit code in the frame's encoding.
+    background_rgb: [u8; 3],
 }
 
-/// One band of the frame's colour targets: the final colour and the requested layers, and the
-/// band's visibility buffer; row-major with the frame's width, starting at row `y0`.
+/// What drawing a band (or the frame) did and cost.
+#[derive(Default)]
+struct Work {
+    fragments: u64,
+    shaded: u64,
+    raster: Duration,
+    shading: Duration,
+}
+
+impl Work {
+    fn add(mut self, o: Work) -> Work {
+        self.fragments += o.fragments;
+        self.shaded += o.shaded;
+        self.raster += o.raster;
+        self.shading += o.shading;
+        self
+    }
+}
+
+/// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
+const BAND: usize = TILE;
+
+/// One band of the frame's outputs, row-major with the frame's width, starting at row `y0`.
 struct BandOut<'a> {
-    color: &'a mut [Vec3],
-    layers: Vec<&'a mut [Vec3]>,
-    ids: &'a [u32],
+    rgb: &'a mut [u8],
+    /// Empty unless depth was requested.
+    depth: &'a mut [f32],
+    /// The requested linear colour layers and which image each is.
+    layers: Vec<(Aov, &'a mut [Vec3])>,
     width: usize,
     y0: usize,
 }
 
-/// Shades every band (in parallel); returns the pixels shaded.
-fn shade_all(ctx: &ShadeCtx, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> u64 {
+/// Rasterises and shades every band (in parallel), each tile on its own: coverage and depth
+/// into the tile's scratch buffers, then each visible pixel shaded once into the frame.
+fn draw_all(ctx: &ShadeCtx, bins: &Bins, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> Work {
     let width = frame.width as usize;
     let chunk = width * BAND;
-    let mut layer_bands: Vec<std::slice::ChunksMut<'_, Vec3>> = frame
+    let mut layer_bands: Vec<(Aov, std::slice::ChunksMut<'_, Vec3>)> = frame
         .layers
         .iter_mut()
-        .map(|(_, buf)| buf.chunks_mut(chunk))
+        .map(|(aov, buf)| (*aov, buf.chunks_mut(chunk)))
         .collect();
+    let mut depth_bands = frame.depth.chunks_mut(chunk);
     let bands: Vec<BandOut> = frame
-        .color
-        .chunks_mut(chunk)
-        .zip(frame.ids.chunks(chunk))
+        .rgb
+        .chunks_mut(3 * chunk)
         .enumerate()
-        .map(|(b, (color, ids))| BandOut {
-            color,
-            layers: layer_bands.iter_mut().filter_map(Iterator::next).collect(),
-            ids,
+        .map(|(b, rgb)| BandOut {
+            rgb,
+            depth: depth_bands.next().unwrap_or_default(),
+            layers: layer_bands
+                .iter_mut()
+                .filter_map(|(aov, it)| it.next().map(|buf| (*aov, buf)))
+                .collect(),
             width,
             y0: b * BAND,
         })
@@ -347,66 +337,159 @@ fn shade_all(ctx: &ShadeCtx, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> u64
     bands
         .into_par_iter()
         .map(|mut band| {
-            let shaded = crate::simd::with_best_simd(ShadeBand(ctx, &mut band));
+            let work = crate::simd::with_best_simd(DrawBand(ctx, bins, &mut band));
             tick();
-            shaded
+            work
         })
-        .sum()
+        .reduce(Work::default, Work::add)
 }
 
-/// The shading of one band, as a [`crate::simd::Kernel`].
-struct ShadeBand<'a, 'b>(&'a ShadeCtx<'a>, &'a mut BandOut<'b>);
+/// Per-thread scratch of one tile.
+struct TileScratch {
+    depth: Box<[f32; TILE_PIXELS]>,
+    ids: Box<[u32; TILE_PIXELS]>,
+    /// For per-pixel Phong: the plane slot of each list entry shown in the tile.
+    slot: Vec<u32>,
+    planes: Vec<PhongTri>,
+}
 
-impl crate::simd::Kernel for ShadeBand<'_, '_> {
-    type Output = u64;
+/// The drawing of one band, as a [`crate::simd::Kernel`].
+struct DrawBand<'a, 'b>(&'a ShadeCtx<'a>, &'a Bins, &'a mut BandOut<'b>);
+
+impl crate::simd::Kernel for DrawBand<'_, '_> {
+    type Output = Work;
     #[inline(always)]
-    fn run(self) -> u64 {
-        shade_band(self.0, self.1)
+    fn run(self) -> Work {
+        let DrawBand(ctx, bins, band) = self;
+        let mut scratch = TileScratch {
+            depth: Box::new([1.0; TILE_PIXELS]),
+            ids: Box::new([NO_TRIANGLE; TILE_PIXELS]),
+            slot: Vec::new(),
+            planes: Vec::new(),
+        };
+        let mut work = Work::default();
+        let ty = band.y0 / BAND;
+        for tx in 0..bins.tiles_x {
+            let i = ty * bins.tiles_x + tx;
+            let rect = bins.tile_rect(i, ctx.world.viewport);
+            let list = &bins.lists[i];
+            let t0 = Instant::now();
+            if !list.is_empty() {
+                scratch.depth.fill(1.0);
+                scratch.ids.fill(NO_TRIANGLE);
+                work.fragments +=
+                    raster_tile(rect, ctx.tris, list, &mut scratch.depth, &mut scratch.ids);
+            }
+            let t1 = Instant::now();
+            work.shaded += shade_tile(ctx, rect, list, &mut scratch, band);
+            work.raster += t1 - t0;
+            work.shading += t1.elapsed();
+        }
+        work
     }
 }
 
-/// Shades every covered pixel of `band` (the background is already in place).
+/// Writes the background into the tile's pixels of `band`, then shades every pixel a triangle
+/// of `list` won; returns the pixels shaded.
 #[inline(always)]
-fn shade_band(ctx: &ShadeCtx, band: &mut BandOut) -> u64 {
+fn shade_tile(
+    ctx: &ShadeCtx,
+    rect: [usize; 4],
+    list: &[u32],
+    s: &mut TileScratch,
+    band: &mut BandOut,
+) -> u64 {
+    let [x0, y0, x1, y1] = rect;
+    band.fill_background(ctx, rect);
+    if list.is_empty() {
+        return 0;
+    }
+    let per_pixel = matches!(ctx.prelit, Prelit::PerPixel);
+    if per_pixel {
+        // Planes only for the triangles that won a pixel here: most of a dense mesh's don't.
+        s.slot.clear();
+        s.slot.resize(list.len(), NO_TRIANGLE);
+        s.planes.clear();
+        for y in 0..y1 - y0 {
+            for id in &mut s.ids[y * TILE..y * TILE + (x1 - x0)] {
+                if *id != NO_TRIANGLE {
+                    let slot = &mut s.slot[*id as usize];
+                    if *slot == NO_TRIANGLE {
+                        *slot = s.planes.len() as u32;
+                        let t = &ctx.tris[list[*id as usize] as usize];
+                        s.planes.push(PhongTri::new(ctx.world, t));
+                    }
+                    *id = *slot;
+                }
+            }
+        }
+    }
     let mut packet = Packet::default();
     let mut shaded = 0;
-    let width = band.width;
-    let pixels =
-        (0..band.ids.len() / width).flat_map(|row| (0..width).map(move |x| (x as i32, row as i32)));
-    for (i, (x, row)) in pixels.enumerate() {
-        let id = band.ids[i];
-        if id == NO_TRIANGLE {
-            continue;
-        }
-        let y = band.y0 as i32 + row;
-        shaded += 1;
-        if let Prelit::Planes(_) = ctx.prelit {
-            packet.push(id, i, x, y);
-            if packet.count == LANES {
-                packet.flush(ctx, band);
+    for y in y0..y1 {
+        let line = (y - y0) * TILE;
+        let out_row = (y - band.y0) * band.width;
+        for x in x0..x1 {
+            let id = s.ids[line + x - x0];
+            if id == NO_TRIANGLE {
+                continue;
             }
-        } else {
-            let s = shade_pixel(ctx, id, x, y);
-            band.store(ctx.layers, i, &s);
+            let out = out_row + x;
+            if !band.depth.is_empty() {
+                band.depth[out] = s.depth[line + x - x0];
+            }
+            shaded += 1;
+            if per_pixel {
+                packet.push(id, out, x as i32, y as i32);
+                if packet.count == LANES {
+                    packet.flush(ctx, &s.planes, band);
+                }
+            } else {
+                let sample = shade_pixel(ctx, list[id as usize], x as i32, y as i32);
+                band.store(ctx, out, &sample);
+            }
         }
     }
-    packet.flush(ctx, band);
+    packet.flush(ctx, &s.planes, band);
     shaded
 }
 
 impl BandOut<'_> {
-    /// Writes one shaded pixel into the band's colour and layers.
+    /// The background everywhere in the tile `rect` (depth: the far value).
     #[inline(always)]
-    fn store(&mut self, layers: &[Aov], i: usize, s: &Sample) {
-        self.color[i] = s.terms.total();
-        for (layer, aov) in self.layers.iter_mut().zip(layers) {
+    fn fill_background(&mut self, ctx: &ShadeCtx, rect: [usize; 4]) {
+        let [x0, y0, x1, y1] = rect;
+        let bg = ctx.world.background;
+        for y in y0..y1 {
+            let row = (y - self.y0) * self.width;
+            for px in self.rgb[3 * (row + x0)..3 * (row + x1)].chunks_exact_mut(3) {
+                px.copy_from_slice(&ctx.background_rgb);
+            }
+            if !self.depth.is_empty() {
+                self.depth[row + x0..row + x1].fill(1.0);
+            }
+            for (_, layer) in &mut self.layers {
+                layer[row + x0..row + x1].fill(bg);
+            }
+        }
+    }
+
+    /// Writes one shaded pixel into the band's final image and layers.
+    #[inline(always)]
+    fn store(&mut self, ctx: &ShadeCtx, i: usize, s: &Sample) {
+        let total = s.terms.total();
+        let encoding = ctx.world.encoding;
+        for c in 0..3 {
+            self.rgb[3 * i + c] = crate::target::quantize(total[c], encoding);
+        }
+        for (aov, layer) in self.layers.iter_mut() {
             layer[i] = match aov {
                 Aov::Ambient => s.terms.ambient,
                 Aov::Diffuse => s.terms.diffuse,
                 Aov::Specular => s.terms.specular,
                 Aov::Unlit => s.unlit,
                 Aov::Normal => s.normal * 0.5 + 0.5,
-                Aov::Final | Aov::Depth => s.terms.total(),
+                Aov::Final | Aov::Depth => total,
             };
         }
     }
@@ -422,30 +505,9 @@ struct Packet {
     xy: [[i32; 2]; LANES],
     p: Lane3,
     n: Lane3,
+    ambient: Lane3,
     sign: [f32; LANES],
     m: MaterialLanes,
-}
-
-/// [`PhongTri`]s for the screen triangles that appear in the visibility buffer `ids` (the
-/// others get an empty placeholder that no pixel refers to).
-fn phong_planes(world: &World, tris: &[ScreenTri], ids: &[u32]) -> Vec<PhongTri> {
-    let mut visible = vec![false; tris.len()];
-    for &id in ids {
-        if id != NO_TRIANGLE {
-            visible[id as usize] = true;
-        }
-    }
-    tris.par_iter()
-        .zip(&visible)
-        .with_min_len(1024)
-        .map(|(t, &seen)| {
-            if seen {
-                PhongTri::new(world, t)
-            } else {
-                PhongTri::UNUSED
-            }
-        })
-        .collect()
 }
 
 /// What per-pixel Phong needs of a screen triangle: planes of world position and normal
@@ -457,17 +519,6 @@ struct PhongTri {
 }
 
 impl PhongTri {
-    /// The entry of a triangle no pixel shows.
-    const UNUSED: PhongTri = PhongTri {
-        planes: Planes {
-            origin: [0; 2],
-            q: [0.0; 3],
-            a: [[0.0; 3]; 6],
-        },
-        sign: 1.0,
-        material: 0,
-    };
-
     fn new(w: &World, t: &ScreenTri) -> Self {
         let vi = w.triangles[t.source as usize].map(|v| v as usize);
         let attrs = t.bary.map(|b| {
@@ -484,7 +535,7 @@ impl PhongTri {
 }
 
 impl Packet {
-    /// Adds pixel `i` of the tile, at (x, y), covered by screen triangle `id`.
+    /// Adds output pixel `i`, at (x, y), covered by plane slot `id`.
     #[inline(always)]
     fn push(&mut self, id: u32, i: usize, x: i32, y: i32) {
         let k = self.count;
@@ -524,6 +575,7 @@ impl Packet {
             let (a, b) = (&pl.a[c], &pl.a[c + 3]);
             self.p[c][k] = (a[0] + a[1] * dx + a[2] * dy) * inv;
             self.n[c][k] = (b[0] + b[1] * dx + b[2] * dy) * inv;
+            self.ambient[c][k] = m.ambient[c];
         }
         self.sign[k] = t.sign;
         self.material[k] = t.material;
@@ -544,26 +596,37 @@ impl Packet {
         }
     }
 
-    /// Shades the gathered pixels and stores them in `tile`.
+    /// Shades the gathered pixels and stores them in `band`.
     #[inline(always)]
-    fn flush(&mut self, ctx: &ShadeCtx, tile: &mut BandOut) {
+    fn flush(&mut self, ctx: &ShadeCtx, tris: &[PhongTri], band: &mut BandOut) {
         if self.count == 0 {
             return;
         }
-        let Prelit::Planes(tris) = ctx.prelit else {
-            unreachable!("packets are only built for per-pixel Phong")
-        };
         self.interpolate(tris, &ctx.folded);
         normalize_lanes(&mut self.n, &self.sign);
         let lit = light_lanes(&ctx.lighting, &self.p, &self.n, &self.m);
-        for k in 0..self.count {
-            let material = self.material[k] as usize;
-            let s = Sample {
-                terms: lane_terms(&lit, k, ctx.folded[material].ambient),
-                unlit: ctx.world.materials[material].color,
-                normal: glam::Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
-            };
-            tile.store(ctx.layers, self.index[k], &s);
+        if ctx.fast_store {
+            // Terms::total's order: ambient + diffuse + specular.
+            let codes: [[u8; LANES]; 3] = std::array::from_fn(|c| {
+                let total: [f32; LANES] = std::array::from_fn(|k| {
+                    self.ambient[c][k] + lit.diffuse[c][k] + lit.specular[c][k]
+                });
+                crate::target::quantize_linear_lanes(&total)
+            });
+            for (k, &index) in self.index[..self.count].iter().enumerate() {
+                let i = 3 * index;
+                band.rgb[i..i + 3].copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
+            }
+        } else {
+            for k in 0..self.count {
+                let material = self.material[k] as usize;
+                let s = Sample {
+                    terms: lane_terms(&lit, k, ctx.folded[material].ambient),
+                    unlit: ctx.world.materials[material].color,
+                    normal: glam::Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+                };
+                band.store(ctx, self.index[k], &s);
+            }
         }
         self.count = 0;
     }
@@ -581,7 +644,7 @@ fn normalize_lanes(n: &mut Lane3, sign: &[f32; LANES]) {
     }
 }
 
-/// Shades the centre of pixel (x, y) covered by screen triangle `id`.
+/// Shades the centre of pixel (x, y) covered by screen triangle `id` (flat and Gouraud).
 fn shade_pixel(ctx: &ShadeCtx, id: u32, x: i32, y: i32) -> Sample {
     let t = &ctx.tris[id as usize];
     if let Prelit::Triangles(samples) = ctx.prelit {

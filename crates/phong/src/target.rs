@@ -98,21 +98,46 @@ pub fn quantize(v: f32, encoding: Encoding) -> u8 {
     (e * 255.0).round() as u8
 }
 
-/// A rendered frame: linear colour buffers (unclamped) and the depth buffer, row 0 at the top.
+/// Linear values of 8 pixels to 8-bit codes, exactly as [`quantize`] with [`Encoding::Linear`]
+/// but without a call or a float → int conversion per lane, so it vectorises.
+#[inline(always)]
+pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
+    const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
+    std::array::from_fn(|i| {
+        // max/min map NaN to 0 and clamp, as quantize's explicit NaN test and clamp do
+        // (`clamp` would keep the NaN).
+        #[allow(clippy::manual_clamp)]
+        let x = v[i].max(0.0).min(1.0) * 255.0;
+        // round() (half away from zero) of x ≥ 0 is floor(x + 0.5), except where x + 0.5
+        // rounded up to an integer (x = 0.49999997): undo that step.
+        let t = x + 0.5;
+        let mut r = t.floor();
+        if r == t && t - 0.5 > x {
+            r -= 1.0;
+        }
+        ((r + MAGIC).to_bits() - MAGIC.to_bits()) as u8
+    })
+}
+
+/// A rendered frame, row 0 at the top: the final image as 8-bit RGB, and the images that were
+/// requested besides it (linear, unclamped colour; window depth).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// The final colour; the background where nothing was drawn.
-    pub color: Vec<Vec3>,
-    /// Window-space depth, 1.0 (far) where nothing was drawn.
+    /// The final image, 3 bytes per pixel in [`Frame::encoding`]; the background where nothing
+    /// was drawn.
+    pub rgb: Vec<u8>,
+    /// How [`Frame::rgb`] was encoded (the world's encoding).
+    pub encoding: Encoding,
+    /// Window-space depth, 1.0 (far) where nothing was drawn; empty unless [`Aov::Depth`] was
+    /// requested.
     pub depth: Vec<f32>,
-    /// Requested per-term colour images (`Ambient`, `Diffuse`, `Specular`, `Unlit`, `Normal`).
+    /// Requested linear colour images (`Final`, `Ambient`, `Diffuse`, `Specular`, `Unlit`,
+    /// `Normal`), in the order requested.
     pub layers: Vec<(Aov, Vec<Vec3>)>,
-    /// The visibility buffer: the screen triangle drawn at each pixel (renderer scratch).
-    pub(crate) ids: Vec<u32>,
 }
 
 /// Why an image could not be produced from a frame.
@@ -120,6 +145,8 @@ pub struct Frame {
 pub enum ImageError {
     /// The frame does not hold this image (it was not requested when rendering).
     Missing(Aov),
+    /// The final image was rendered in another encoding (and its linear values were not kept).
+    Encoding(Encoding),
     /// The PNG encoder refused the image.
     Png(String),
 }
@@ -128,6 +155,10 @@ impl fmt::Display for ImageError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ImageError::Missing(aov) => write!(f, "the '{aov}' image was not rendered"),
+            ImageError::Encoding(e) => write!(
+                f,
+                "the final image was rendered {e:?}-encoded; request the 'final' layer to re-encode it"
+            ),
             ImageError::Png(msg) => write!(f, "PNG encoding failed: {msg}"),
         }
     }
@@ -136,39 +167,45 @@ impl fmt::Display for ImageError {
 impl std::error::Error for ImageError {}
 
 impl Frame {
-    /// Clears the frame for a `width × height` render with `layers`: colours to `background`,
-    /// depth to the far value, no triangle anywhere. Buffers are reused when large enough.
-    pub(crate) fn reset(&mut self, width: u32, height: u32, background: Vec3, layers: &[Aov]) {
+    /// Prepares the frame for a `width × height` render in `encoding` with `layers`. Buffers
+    /// are reused when their size is right; the renderer then writes every pixel of each.
+    pub(crate) fn reset(&mut self, width: u32, height: u32, encoding: Encoding, layers: &[Aov]) {
         let len = width as usize * height as usize;
         self.width = width;
         self.height = height;
-        let fill = |buf: &mut Vec<Vec3>| {
-            buf.clear();
-            buf.resize(len, background);
-        };
-        fill(&mut self.color);
-        self.depth.clear();
-        self.depth.resize(len, 1.0);
-        self.ids.clear();
-        self.ids.resize(len, crate::pipeline::raster::NO_TRIANGLE);
-        self.layers.retain(|(a, _)| layers.contains(a));
+        self.encoding = encoding;
+        if self.rgb.len() != 3 * len {
+            // Zeroed pages from the allocator: the first write faults them in, in parallel.
+            self.rgb = vec![0; 3 * len];
+        }
+        if !layers.contains(&Aov::Depth) {
+            self.depth = Vec::new();
+        } else if self.depth.len() != len {
+            self.depth = vec![1.0; len];
+        }
+        let mut colour: Vec<Aov> = Vec::new();
         for &aov in layers {
+            if aov != Aov::Depth && !colour.contains(&aov) {
+                colour.push(aov);
+            }
+        }
+        self.layers.retain(|(a, _)| colour.contains(a));
+        for &aov in &colour {
             if !self.layers.iter().any(|(a, _)| *a == aov) {
                 self.layers.push((aov, Vec::new()));
             }
         }
         self.layers
-            .sort_by_key(|(a, _)| layers.iter().position(|l| l == a));
+            .sort_by_key(|(a, _)| colour.iter().position(|l| l == a));
         for (_, buf) in &mut self.layers {
-            fill(buf);
+            if buf.len() != len {
+                *buf = vec![Vec3::ZERO; len];
+            }
         }
     }
 
-    /// The colour buffer of `aov` (`Final` or a requested colour term).
+    /// The linear colour buffer of `aov`, if it was requested.
     pub fn layer(&self, aov: Aov) -> Option<&[Vec3]> {
-        if aov == Aov::Final {
-            return Some(&self.color);
-        }
         self.layers
             .iter()
             .find(|(a, _)| *a == aov)
@@ -177,11 +214,15 @@ impl Frame {
 
     /// 8-bit RGB bytes of a colour image, row-major from the top.
     pub fn rgb8(&self, aov: Aov, encoding: Encoding) -> Result<Vec<u8>, ImageError> {
-        let buf = self.layer(aov).ok_or(ImageError::Missing(aov))?;
-        Ok(buf
-            .iter()
-            .flat_map(|c| c.to_array().map(|v| quantize(v, encoding)))
-            .collect())
+        match self.layer(aov) {
+            Some(buf) => Ok(buf
+                .iter()
+                .flat_map(|c| c.to_array().map(|v| quantize(v, encoding)))
+                .collect()),
+            None if aov == Aov::Final && encoding == self.encoding => Ok(self.rgb.clone()),
+            None if aov == Aov::Final => Err(ImageError::Encoding(self.encoding)),
+            None => Err(ImageError::Missing(aov)),
+        }
     }
 
     /// 16-bit depth codes `round(65535·z)`, far = 65535.
@@ -199,6 +240,9 @@ impl Frame {
         let data = if aov == Aov::Depth {
             enc.set_color(png::ColorType::Grayscale);
             enc.set_depth(png::BitDepth::Sixteen);
+            if self.depth.len() != self.width as usize * self.height as usize {
+                return Err(ImageError::Missing(Aov::Depth));
+            }
             self.depth16()
                 .iter()
                 .flat_map(|d| d.to_be_bytes())
@@ -230,6 +274,42 @@ mod tests {
         assert_eq!(quantize(-1.0, Encoding::Linear), 0);
         assert_eq!(quantize(7.0, Encoding::Linear), 255);
         assert_eq!(quantize(f32::NAN, Encoding::Linear), 0);
+    }
+
+    #[test]
+    fn lane_quantizer_matches_quantize() {
+        let mut values = vec![
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            0.49999997 / 255.0,
+            0.5 / 255.0,
+            1.5 / 255.0,
+            254.5 / 255.0,
+        ];
+        // Every code's rounding boundary and its float neighbours, and a sweep.
+        for k in 0..=255u32 {
+            let b = (k as f32 + 0.5) / 255.0;
+            values.extend([
+                b,
+                f32::from_bits(b.to_bits() - 1),
+                f32::from_bits(b.to_bits() + 1),
+            ]);
+        }
+        values.extend((0..200_000).map(|i| i as f32 / 190_000.0 - 0.02));
+        for chunk in values.chunks(8) {
+            let mut lanes = [0.0; 8];
+            lanes[..chunk.len()].copy_from_slice(chunk);
+            let got = quantize_linear_lanes(&lanes);
+            for (i, &v) in lanes.iter().enumerate() {
+                assert_eq!(got[i], quantize(v, Encoding::Linear), "{v:e}");
+            }
+        }
     }
 
     #[test]

@@ -187,7 +187,7 @@ pub fn render(state: &State, query: &str, body: &[u8]) -> Reply {
         Err(e) => return Reply::text(400, format!("error: {e}")),
     };
     let layers: &[Aov] = match aov {
-        Aov::Final | Aov::Depth => &[],
+        Aov::Final => &[],
         _ => std::slice::from_ref(&aov),
     };
     let options = RenderOptions {

@@ -31,8 +31,9 @@ pub struct ScreenTri {
     pub source: u32,
     /// Fixed-point window positions, ordered so that edge functions are positive inside.
     pub v: [IVec2; 3],
-    /// Window-space depth (`0.5·z_ndc + 0.5`) at each vertex.
-    pub z: [f32; 3],
+    /// Window-space depth (`0.5·z_ndc + 0.5`) as a plane `[z, ∂z/∂x, ∂z/∂y]` in whole pixels
+    /// from the centre of pixel `(bbox[0], bbox[1])`: depth is linear in screen space.
+    pub z_plane: [f32; 3],
     /// `1 / w_clip` at each vertex (for perspective-correct interpolation).
     pub inv_w: [f32; 3],
     /// Barycentric coordinates of each vertex in the source triangle.
@@ -112,10 +113,10 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
         bary.swap(1, 2);
     }
     let bbox = pixel_bounds(&v, vp)?;
-    let tri = ScreenTri {
+    let mut tri = ScreenTri {
         source,
         v,
-        z,
+        z_plane: [0.0; 3],
         inv_w,
         bary,
         area: signed.abs(),
@@ -126,7 +127,28 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
     // drop it here rather than bin and rasterise it (most of a dense mesh's triangles).
     let small = (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1) <= 4;
     let covers_any = || (bbox[1]..=bbox[3]).any(|y| (bbox[0]..=bbox[2]).any(|x| tri.covers(x, y)));
-    (!small || covers_any()).then_some(tri)
+    if small && !covers_any() {
+        return None;
+    }
+    tri.z_plane = depth_plane(&tri, z);
+    Some(tri)
+}
+
+/// The plane of window depth over `t` (see [`ScreenTri::z_plane`]), from the exact edge
+/// functions at the origin pixel and their per-pixel steps, in f64.
+fn depth_plane(t: &ScreenTri, z: [f32; 3]) -> [f32; 3] {
+    let e = t.edges_at(ScreenTri::pixel_centre(t.bbox[0], t.bbox[1]));
+    let [a, b, c] = t.v;
+    let inv_area = 1.0 / t.area as f64;
+    let dz = [(z[1] - z[0]) as f64, (z[2] - z[0]) as f64];
+    // E_20 and E_01 weight vertices 1 and 2; one pixel right / down steps them as in raster.rs.
+    let sx = [-(a.y - c.y) as f64, -(b.y - a.y) as f64].map(|s| s * SUBPIXEL_ONE as f64);
+    let sy = [(a.x - c.x) as f64, (b.x - a.x) as f64].map(|s| s * SUBPIXEL_ONE as f64);
+    [
+        (z[0] as f64 + (e[1] as f64 * dz[0] + e[2] as f64 * dz[1]) * inv_area) as f32,
+        ((sx[0] * dz[0] + sx[1] * dz[1]) * inv_area) as f32,
+        ((sy[0] * dz[0] + sy[1] * dz[1]) * inv_area) as f32,
+    ]
 }
 
 impl ScreenTri {

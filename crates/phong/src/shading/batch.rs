@@ -95,8 +95,12 @@ pub fn pow_unit(x: f32, s: f32) -> f32 {
     let series = 1.0 + t2 * (1.0 / 3.0 + t2 * (0.2 + t2 * (1.0 / 7.0 + t2 * (1.0 / 9.0))));
     let ln_x = 2.0 * t * series + e as f32 * LN2_HI + e as f32 * LN2_LO;
     let y = (s * ln_x).max(-87.0);
-    // y ≤ 0, so truncating y·log2(e) − ½ rounds to nearest (and vectorises, unlike round()).
-    let k = ((y * std::f32::consts::LOG2_E - 0.5) as i32) as f32;
+    // k = round(y·log2 e) without a float → int conversion (Rust's saturating `as` does not
+    // vectorise): adding 1.5·2²³ rounds to an integer that lands in the low mantissa bits.
+    const MAGIC: f32 = 12_582_912.0;
+    let shifted = y * std::f32::consts::LOG2_E + MAGIC;
+    let k = shifted - MAGIC;
+    let k_int = (shifted.to_bits() as i32).wrapping_sub(MAGIC.to_bits() as i32);
     let f = (y - k * LN2_HI) - k * LN2_LO;
     let p = 1.0
         + f * (1.0
@@ -104,7 +108,7 @@ pub fn pow_unit(x: f32, s: f32) -> f32 {
                 + f * (1.0 / 6.0
                     + f * (1.0 / 24.0
                         + f * (1.0 / 120.0 + f * (1.0 / 720.0 + f * (1.0 / 5040.0)))))));
-    let scale = f32::from_bits(((k as i32 + 127).max(0) as u32) << 23);
+    let scale = f32::from_bits(((k_int + 127).max(0) as u32) << 23);
     let r = if x <= 0.0 || y <= -87.0 {
         0.0
     } else {

@@ -9,14 +9,14 @@ pub fn scene(toml: &str) -> Scene {
     Scene::from_toml_str(toml, Path::new("test.toml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Renders `scene` with every per-term layer and the given thread count.
+/// Renders `scene` with every per-term image (depth included) and the given thread count.
 pub fn render_with(scene: &Scene, threads: Option<usize>) -> (Frame, RenderStats) {
     let world = scene
         .to_world(Path::new("."))
         .unwrap_or_else(|e| panic!("{e}"));
     let options = RenderOptions {
         threads,
-        layers: &Aov::TERMS[..5],
+        layers: &Aov::TERMS,
         progress: None,
     };
     phong::render(&world, &options).unwrap()
