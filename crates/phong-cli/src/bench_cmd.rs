@@ -45,9 +45,11 @@ fn spread(mut ms: Vec<f64>) -> Spread {
 type StageOf = fn(&StageTimes) -> Duration;
 
 /// The stages reported, by name.
-const STAGES: [(&str, StageOf); 5] = [
+const STAGES: [(&str, StageOf); 7] = [
     ("vertex", |t| t.vertex),
     ("setup_binning", |t| t.setup + t.binning),
+    ("setup", |t| t.setup),
+    ("binning", |t| t.binning),
     ("raster", |t| t.raster),
     ("shading", |t| t.shading),
     ("resolve", |t| t.resolve),

@@ -8,12 +8,12 @@
 //! colours are computed before rasterisation.
 
 use crate::pipeline::TILE;
-use crate::pipeline::bin::{Bins, bin_triangles};
-use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
+use crate::pipeline::bin::{Bins, bin_into};
+use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle, outcode};
 use crate::pipeline::interp::Planes;
-use crate::pipeline::raster::{NO_TRIANGLE, TILE_PIXELS, raster_tile};
-use crate::pipeline::setup::{ScreenTri, setup_triangle};
-use crate::pipeline::vertex::transform_to_clip;
+use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
+use crate::pipeline::setup::{ScreenTri, WindowVertex, setup_triangle, setup_window, to_window};
+use crate::pipeline::vertex::transform_into;
 use crate::shading::batch::{
     FoldedMaterial, LANES, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
 };
@@ -70,7 +70,8 @@ pub struct RenderStats {
     pub triangles_clipped: usize,
     /// Triangles after clipping that reached the rasteriser.
     pub triangles_after_clip: usize,
-    /// Fragments that passed the depth test (overdraw included).
+    /// Fragments that passed the depth test (overdraw included; this count depends on the
+    /// order triangles are drawn in, the image does not).
     pub fragments_rasterized: u64,
     /// Pixels shaded (each visible pixel once).
     pub fragments_shaded: u64,
@@ -125,6 +126,36 @@ pub fn render_into(
     }
 }
 
+/// The per-frame working arrays, kept in the [`Frame`] so that rendering into it again reuses
+/// their memory instead of allocating (and page-faulting) tens of megabytes per frame. Not part
+/// of the image: frames compare equal and clone without it.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    pos_clip: Vec<Vec4>,
+    vertices: Vec<(u16, WindowVertex)>,
+    chunks: Vec<Vec<ScreenTri>>,
+    tris: Vec<ScreenTri>,
+    bins: Bins,
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Self {
+        Scratch::default()
+    }
+}
+
+impl PartialEq for Scratch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("Scratch")
+    }
+}
+
 /// One shaded pixel: the model's terms and the extra images' values.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sample {
@@ -157,8 +188,13 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         ..RenderStats::default()
     };
     let mut times = StageTimes::default();
-    let pos_clip = timed(&mut times.vertex, || {
-        transform_to_clip(&world.positions, world.clip_from_world())
+    let mut scratch = std::mem::take(&mut frame.scratch);
+    timed(&mut times.vertex, || {
+        transform_into(
+            &world.positions,
+            world.clip_from_world(),
+            &mut scratch.pos_clip,
+        )
     });
     let mut prelit = Prelit::PerPixel;
     if world.shading == Shading::Gouraud {
@@ -166,8 +202,8 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         prelit = Prelit::Vertices(light_vertices(world));
         times.vertex += start.elapsed();
     }
-    let (tris, clipped) = timed(&mut times.setup, || setup_all(world, &pos_clip));
-    drop(pos_clip);
+    let clipped = timed(&mut times.setup, || setup_all(world, &mut scratch));
+    let tris = &scratch.tris;
     let start = Instant::now();
     if world.shading == Shading::Flat {
         prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
@@ -175,7 +211,10 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
-    let bins = timed(&mut times.binning, || bin_triangles(&tris, world.viewport));
+    timed(&mut times.binning, || {
+        bin_into(tris, world.viewport, &mut scratch.bins)
+    });
+    let bins = &scratch.bins;
     let total_work = bins.tiles_y;
     let done = AtomicUsize::new(0);
     let tick = || {
@@ -196,15 +235,17 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     let background = world.background.to_array();
     let ctx = ShadeCtx {
         world,
-        tris: &tris,
+        tris,
         prelit: &prelit,
         folded,
         lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
         fast_store: frame.layers.is_empty() && world.encoding == crate::Encoding::Linear,
-        background_rgb: background.map(|c| crate::target::quantize(c, world.encoding)),
+        background_row: background
+            .map(|c| crate::target::quantize(c, world.encoding))
+            .repeat(TILE),
     };
     let start = Instant::now();
-    let work = draw_all(&ctx, &bins, frame, &tick);
+    let work = draw_all(&ctx, bins, frame, &tick);
     // Rasterisation and shading run fused, tile by tile; the pass's wall time is split between
     // them in proportion to the CPU time each took.
     let wall = start.elapsed().as_secs_f64();
@@ -214,22 +255,56 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     stats.fragments_rasterized = work.fragments;
     stats.fragments_shaded = work.shaded;
     stats.times = times;
+    drop(ctx);
+    frame.scratch = scratch;
     stats
 }
 
 /// Clips and sets up every triangle; returns the screen triangles in submission order and how
-/// many source triangles needed cutting.
-fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
+/// many source triangles needed cutting. Vertices are classified against the clip planes and
+/// projected once each; only triangles that cross a plane go through the clipper.
+fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
     let vp = world.viewport;
-    let chunks: Vec<(Vec<ScreenTri>, usize)> = world
-        .triangles
-        .par_chunks(SETUP_CHUNK)
+    let Scratch {
+        pos_clip,
+        vertices,
+        chunks,
+        tris,
+        ..
+    } = scratch;
+    vertices.clear();
+    vertices.par_extend(
+        pos_clip
+            .par_iter()
+            .with_min_len(4096)
+            .map(|&p| (outcode(p), to_window(p, vp))),
+    );
+    let (pos_clip, vertices) = (&*pos_clip, &*vertices);
+    chunks.resize_with(world.triangles.len().div_ceil(SETUP_CHUNK), Vec::new);
+    let clipped = chunks
+        .par_iter_mut()
+        .zip(world.triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
-        .map(|(chunk, tris)| {
-            let mut out = Vec::with_capacity(tris.len());
+        .map(|(chunk, (out, tris))| {
+            out.clear();
             let mut clipped = 0;
             for (k, tri) in tris.iter().enumerate() {
                 let source = (chunk * SETUP_CHUNK + k) as u32;
+                let rank = world.triangle_rank.get(source as usize).copied();
+                let ranked = |mut t: ScreenTri| {
+                    t.rank = rank.unwrap_or(source);
+                    t
+                };
+                let v = tri.map(|i| vertices[i as usize]);
+                let c = v.map(|v| v.0);
+                if c[0] & c[1] & c[2] & 0xff != 0 {
+                    continue; // all three outside one plane
+                }
+                if (c[0] | c[1] | c[2]) >> 8 == 0 {
+                    let w = v.map(|v| v.1);
+                    out.extend(setup_window(source, w, Vec3::AXES, vp).map(ranked));
+                    continue;
+                }
                 let p = tri.map(|i| pos_clip[i as usize]);
                 match clip_triangle(p) {
                     Clipped::Outside => {}
@@ -238,28 +313,26 @@ fn setup_all(world: &World, pos_clip: &[Vec4]) -> (Vec<ScreenTri>, usize) {
                             pos_clip: p[i],
                             bary: Vec3::AXES[i],
                         });
-                        out.extend(setup_triangle(source, verts, vp));
+                        out.extend(setup_triangle(source, verts, vp).map(ranked));
                     }
                     Clipped::Polygon(poly) => {
                         clipped += 1;
                         for i in 1..poly.len() - 1 {
                             let verts = [poly[0], poly[i], poly[i + 1]];
-                            out.extend(setup_triangle(source, verts, vp));
+                            out.extend(setup_triangle(source, verts, vp).map(ranked));
                         }
                     }
                 }
             }
-            (out, clipped)
+            clipped
         })
-        .collect();
-    let clipped = chunks.iter().map(|c| c.1).sum();
-    // Concatenate into one allocation of the final size (a flat_map collect would grow and
-    // copy the whole array several times).
-    let mut tris = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
-    for (chunk, _) in chunks {
-        tris.extend(chunk);
+        .sum();
+    tris.clear();
+    tris.reserve(chunks.iter().map(Vec::len).sum());
+    for chunk in chunks.iter() {
+        tris.extend_from_slice(chunk);
     }
-    (tris, clipped)
+    clipped
 }
 
 /// The shared inputs of the raster and shading pass.
@@ -271,8 +344,8 @@ struct ShadeCtx<'a> {
     lighting: LightingCtx,
     /// Only the 8-bit linear final image is written: packets quantise all lanes at once.
     fast_store: bool,
-    /// The background's 8-bit code in the frame's encoding.
-    background_rgb: [u8; 3],
+    /// A tile row of the background's 8-bit codes in the frame's encoding.
+    background_row: Vec<u8>,
 }
 
 /// What drawing a band (or the frame) did and cost.
@@ -346,8 +419,7 @@ fn draw_all(ctx: &ShadeCtx, bins: &Bins, frame: &mut Frame, tick: &(dyn Fn() + S
 
 /// Per-thread scratch of one tile.
 struct TileScratch {
-    depth: Box<[f32; TILE_PIXELS]>,
-    ids: Box<[u32; TILE_PIXELS]>,
+    buffers: TileBuffers,
     /// For per-pixel Phong: the plane slot of each list entry shown in the tile.
     slot: Vec<u32>,
     planes: Vec<PhongTri>,
@@ -362,8 +434,7 @@ impl crate::simd::Kernel for DrawBand<'_, '_> {
     fn run(self) -> Work {
         let DrawBand(ctx, bins, band) = self;
         let mut scratch = TileScratch {
-            depth: Box::new([1.0; TILE_PIXELS]),
-            ids: Box::new([NO_TRIANGLE; TILE_PIXELS]),
+            buffers: TileBuffers::default(),
             slot: Vec::new(),
             planes: Vec::new(),
         };
@@ -375,10 +446,8 @@ impl crate::simd::Kernel for DrawBand<'_, '_> {
             let list = &bins.lists[i];
             let t0 = Instant::now();
             if !list.is_empty() {
-                scratch.depth.fill(1.0);
-                scratch.ids.fill(NO_TRIANGLE);
-                work.fragments +=
-                    raster_tile(rect, ctx.tris, list, &mut scratch.depth, &mut scratch.ids);
+                scratch.buffers.clear();
+                work.fragments += raster_tile(rect, ctx.tris, list, &mut scratch.buffers);
             }
             let t1 = Instant::now();
             work.shaded += shade_tile(ctx, rect, list, &mut scratch, band);
@@ -411,7 +480,7 @@ fn shade_tile(
         s.slot.resize(list.len(), NO_TRIANGLE);
         s.planes.clear();
         for y in 0..y1 - y0 {
-            for id in &mut s.ids[y * TILE..y * TILE + (x1 - x0)] {
+            for id in &mut s.buffers.ids[y * TILE..y * TILE + (x1 - x0)] {
                 if *id != NO_TRIANGLE {
                     let slot = &mut s.slot[*id as usize];
                     if *slot == NO_TRIANGLE {
@@ -430,13 +499,13 @@ fn shade_tile(
         let line = (y - y0) * TILE;
         let out_row = (y - band.y0) * band.width;
         for x in x0..x1 {
-            let id = s.ids[line + x - x0];
+            let id = s.buffers.ids[line + x - x0];
             if id == NO_TRIANGLE {
                 continue;
             }
             let out = out_row + x;
             if !band.depth.is_empty() {
-                band.depth[out] = s.depth[line + x - x0];
+                band.depth[out] = s.buffers.depth[line + x - x0];
             }
             shaded += 1;
             if per_pixel {
@@ -460,11 +529,10 @@ impl BandOut<'_> {
     fn fill_background(&mut self, ctx: &ShadeCtx, rect: [usize; 4]) {
         let [x0, y0, x1, y1] = rect;
         let bg = ctx.world.background;
+        let n = 3 * (x1 - x0);
         for y in y0..y1 {
             let row = (y - self.y0) * self.width;
-            for px in self.rgb[3 * (row + x0)..3 * (row + x1)].chunks_exact_mut(3) {
-                px.copy_from_slice(&ctx.background_rgb);
-            }
+            self.rgb[3 * (row + x0)..3 * (row + x1)].copy_from_slice(&ctx.background_row[..n]);
             if !self.depth.is_empty() {
                 self.depth[row + x0..row + x1].fill(1.0);
             }

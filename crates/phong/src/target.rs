@@ -138,6 +138,8 @@ pub struct Frame {
     /// Requested linear colour images (`Final`, `Ambient`, `Diffuse`, `Specular`, `Unlit`,
     /// `Normal`), in the order requested.
     pub layers: Vec<(Aov, Vec<Vec3>)>,
+    /// The renderer's working memory, kept for the next frame rendered into this one.
+    pub(crate) scratch: crate::render::Scratch,
 }
 
 /// Why an image could not be produced from a frame.

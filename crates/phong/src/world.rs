@@ -8,6 +8,7 @@ use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
 use crate::target::Encoding;
 use glam::{Mat3, Mat4, Vec3};
+use rayon::prelude::*;
 
 /// A perspective camera (SPEC §3): look-at view, OpenGL perspective projection.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,6 +70,10 @@ pub struct World {
     pub triangles: Vec<[u32; 3]>,
     /// The material of each triangle.
     pub triangle_material: Vec<u32>,
+    /// Each triangle's place in submission order (objects in order, each mesh's triangles in
+    /// file order). `triangles` itself is in a memory-friendly order; the depth test breaks
+    /// exact depth ties by this rank, so the image is the one drawn in submission order.
+    pub triangle_rank: Vec<u32>,
     /// Zero-area triangles skipped while adding meshes.
     pub degenerate_triangles: usize,
 }
@@ -91,6 +96,7 @@ impl World {
             vertex_material: Vec::new(),
             triangles: Vec::new(),
             triangle_material: Vec::new(),
+            triangle_rank: Vec::new(),
             degenerate_triangles: 0,
         }
     }
@@ -116,10 +122,26 @@ impl World {
             computed = crate::mesh::normals::area_weighted_normals(&mesh.positions, &mesh.indices);
             &computed
         };
-        // Vertices in the order the triangles first use them, so every stage that walks the
-        // triangles reads vertex data nearly sequentially (the image does not change: each
-        // triangle keeps its place and its vertices' values). Unused vertices are dropped.
-        let (order, remap) = first_use_order(&mesh.indices, mesh.positions.len());
+        // Triangles along a Morton curve through the mesh's bounding box, then vertices in the
+        // order those triangles first use them: every stage that walks the triangles, and every
+        // tile's triangle list, then reads nearby memory (meshes such as subdivided scans list
+        // neighbours hundreds of thousands of entries apart). The image does not change: each
+        // triangle keeps its vertices' values and its submission rank breaks depth ties.
+        let rank_base = self.triangle_rank.len() as u32 + self.degenerate_triangles as u32;
+        let kept: Vec<(u32, [u32; 3])> = mesh
+            .indices
+            .iter()
+            .enumerate()
+            .filter(|(_, tri)| {
+                let p = tri.map(|i| world_from_object.transform_point3(mesh.positions[i as usize]));
+                face_normal_weighted(p) != Vec3::ZERO
+            })
+            .map(|(k, tri)| (k as u32, *tri))
+            .collect();
+        self.degenerate_triangles += mesh.indices.len() - kept.len();
+        let sorted = morton_order(&mesh.positions, &kept);
+        let tris: Vec<[u32; 3]> = sorted.iter().map(|&k| kept[k as usize].1).collect();
+        let (order, remap) = first_use_order(&tris, mesh.positions.len());
         for &old in &order {
             let (p, n) = (mesh.positions[old as usize], normals[old as usize]);
             self.positions.push(world_from_object.transform_point3(p));
@@ -127,17 +149,43 @@ impl World {
                 .push((normal_from_object * n).normalize_or_zero());
             self.vertex_material.push(id);
         }
-        for tri in &mesh.indices {
-            let global = tri.map(|i| remap[i as usize] + base);
-            let p = global.map(|i| self.positions[i as usize]);
-            if face_normal_weighted(p) == Vec3::ZERO {
-                self.degenerate_triangles += 1;
-                continue;
-            }
-            self.triangles.push(global);
+        for (&k, tri) in sorted.iter().zip(&tris) {
+            self.triangles.push(tri.map(|i| remap[i as usize] + base));
             self.triangle_material.push(id);
+            self.triangle_rank.push(rank_base + kept[k as usize].0);
         }
     }
+}
+
+/// Positions in `kept` (triangles with their file index) sorted by the Morton code of each
+/// centroid in the mesh's bounding box, ties by file index.
+fn morton_order(positions: &[Vec3], kept: &[(u32, [u32; 3])]) -> Vec<u32> {
+    let (lo, hi) = positions
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
+            (lo.min(p), hi.max(p))
+        });
+    let scale = 1023.0 / (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
+    // 10 bits per axis, spread to every third bit.
+    let spread = |v: u32| {
+        let mut x = v as u64 & 0x3ff;
+        x = (x | (x << 16)) & 0x0300_00ff;
+        x = (x | (x << 8)) & 0x0300_f00f;
+        x = (x | (x << 4)) & 0x030c_30c3;
+        (x | (x << 2)) & 0x0924_9249
+    };
+    let mut keys: Vec<u64> = kept
+        .iter()
+        .enumerate()
+        .map(|(k, (_, tri))| {
+            let c = tri.iter().map(|&i| positions[i as usize]).sum::<Vec3>() / 3.0;
+            let q = ((c - lo) * scale).clamp(Vec3::ZERO, Vec3::splat(1023.0));
+            let code = spread(q.x as u32) | spread(q.y as u32) << 1 | spread(q.z as u32) << 2;
+            code << 32 | k as u64
+        })
+        .collect();
+    keys.par_sort_unstable();
+    keys.iter().map(|&key| key as u32).collect()
 }
 
 /// The vertices of `indices` in order of first use, and each old index's new index.

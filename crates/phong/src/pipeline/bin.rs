@@ -33,20 +33,28 @@ impl Bins {
 
 /// Bins `tris` into the tiles of `vp`.
 pub fn bin_triangles(tris: &[ScreenTri], vp: Viewport) -> Bins {
-    let tiles_x = (vp.width as usize).div_ceil(TILE);
-    let tiles_y = (vp.height as usize).div_ceil(TILE);
-    let mut lists = vec![Vec::new(); tiles_x * tiles_y];
+    let mut bins = Bins::default();
+    bin_into(tris, vp, &mut bins);
+    bins
+}
+
+/// [`bin_triangles`] into `bins`, reusing its lists' memory (a renderer drawing many frames
+/// then allocates nothing here).
+pub fn bin_into(tris: &[ScreenTri], vp: Viewport, bins: &mut Bins) {
+    bins.tiles_x = (vp.width as usize).div_ceil(TILE);
+    bins.tiles_y = (vp.height as usize).div_ceil(TILE);
+    let tiles_x = bins.tiles_x;
+    bins.lists.resize_with(tiles_x * bins.tiles_y, Vec::new);
+    bins.lists.truncate(tiles_x * bins.tiles_y);
+    for list in &mut bins.lists {
+        list.clear();
+    }
     for (i, t) in tris.iter().enumerate() {
         let [x0, y0, x1, y1] = t.bbox.map(|c| c as usize / TILE);
         for ty in y0..=y1 {
             for tx in x0..=x1 {
-                lists[ty * tiles_x + tx].push(i as u32);
+                bins.lists[ty * tiles_x + tx].push(i as u32);
             }
         }
-    }
-    Bins {
-        tiles_x,
-        tiles_y,
-        lists,
     }
 }

@@ -46,6 +46,21 @@ pub enum Clipped {
     Polygon(Vec<ClipVertex>),
 }
 
+/// Per-vertex clip codes: bit k (0–5) is set when the point is strictly outside plane k, bit
+/// 8 + k when it is not inside it (outside, or a NaN distance). For a triangle, a plane that all
+/// three vertices are outside of means [`Clipped::Outside`], and no "not inside" bit at all
+/// means [`Clipped::Inside`]: the same decisions as [`clip_triangle`], per vertex once.
+#[inline(always)]
+pub fn outcode(p: Vec4) -> u16 {
+    let mut code = 0;
+    for (k, plane) in PLANES.iter().enumerate() {
+        let d = plane.dot(p);
+        let inside = d >= 0.0; // false for NaN too
+        code |= ((d < 0.0) as u16) << k | ((!inside) as u16) << (8 + k);
+    }
+    code
+}
+
 /// Clips the triangle `pos_clip` against the near, far and guard-band planes.
 pub fn clip_triangle(pos_clip: [Vec4; 3]) -> Clipped {
     let mut all_inside = true;

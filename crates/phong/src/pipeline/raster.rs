@@ -19,21 +19,56 @@ pub const TILE_PIXELS: usize = TILE * TILE;
 /// Lanes of the rasteriser's inner loop: pixels of one row tested together.
 const CHUNK: usize = 8;
 
+/// One tile's scratch buffers, pixel (x, y) of the tile at `(y − y0)·TILE + x − x0`.
+#[derive(Clone, Debug)]
+pub struct TileBuffers {
+    /// Window depth of the nearest fragment so far (1.0: the far value).
+    pub depth: Box<[f32; TILE_PIXELS]>,
+    /// Position in the tile's list of the triangle drawn there, or [`NO_TRIANGLE`].
+    pub ids: Box<[u32; TILE_PIXELS]>,
+    /// Submission rank of that triangle, [`i32::MAX`] where none (ties in depth go to the
+    /// lower rank).
+    pub ranks: Box<[i32; TILE_PIXELS]>,
+}
+
+impl Default for TileBuffers {
+    fn default() -> Self {
+        TileBuffers {
+            depth: Box::new([1.0; TILE_PIXELS]),
+            ids: Box::new([NO_TRIANGLE; TILE_PIXELS]),
+            ranks: Box::new([i32::MAX; TILE_PIXELS]),
+        }
+    }
+}
+
+impl TileBuffers {
+    /// Nothing drawn yet.
+    #[inline(always)]
+    pub fn clear(&mut self) {
+        self.depth.fill(1.0);
+        self.ids.fill(NO_TRIANGLE);
+        self.ranks.fill(i32::MAX);
+    }
+}
+
 /// Rasterises the triangles `list` (indices into `tris`) into one tile `rect = [x0, y0, x1, y1)`
-/// of at most [`TILE`]×[`TILE`] pixels, whose depth and visibility buffers are `depth` and `ids`
-/// (pixel (x, y) at `(y − y0)·TILE + x − x0`; cleared by the caller). Visible pixels record the
-/// triangle's position in `list`. Returns the fragments that passed the depth test.
+/// of at most [`TILE`]×[`TILE`] pixels (buffers cleared by the caller). Visible pixels record
+/// the triangle's position in `list`. A fragment is kept when it is nearer than the stored one,
+/// or exactly as near and of lower rank: the result does not depend on the order of `list`.
+/// Returns the fragments kept (overdraw included, counted in list order).
 ///
-/// Each row of the triangle's bounding box (clipped to the tile) is walked in aligned chunks of
-/// 8 pixels; every lane tests its own exact edge functions (the same integers as
-/// [`for_each_fragment`]), so the chunks need no special case at the triangle's edges.
+/// Per triangle, the exact edge functions at the corners of its bounding box within the tile
+/// decide each edge at once: outside everywhere (skip the triangle), inside everywhere (no test
+/// needed), or crossing. Crossing edges vary by less than 2³¹ over the tile unless an edge is
+/// hundreds of pixels tall, so their exact values fit `i32` lanes: each row is walked in
+/// aligned chunks of 8 pixels tested together. The rare remaining case takes the same exact
+/// `i64` arithmetic pixel by pixel ([`for_each_fragment`]).
 #[inline(always)]
 pub fn raster_tile(
     rect: [usize; 4],
     tris: &[ScreenTri],
     list: &[u32],
-    depth: &mut [f32; TILE_PIXELS],
-    ids: &mut [u32; TILE_PIXELS],
+    buffers: &mut TileBuffers,
 ) -> u64 {
     let mut fragments = 0u64;
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
@@ -53,47 +88,150 @@ pub fn raster_tile(
         let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
         let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
         let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+        // Lanes span whole aligned chunks: [cx0, cx1] ⊇ [x0, x1].
         let cx0 = rx + ((x0 - rx) & !(CHUNK as i32 - 1));
+        let cx1 = cx0 + ((x1 - cx0) | (CHUNK as i32 - 1));
         let start = t.edges_at(ScreenTri::pixel_centre(cx0, y0));
-        // Edge values (biased, so covered is e ≥ 0) of the chunk's lanes at its first row.
-        let lanes: [[i64; CHUNK]; 3] = std::array::from_fn(|k| {
-            std::array::from_fn(|j| start[k] + bias[k] + j as i64 * step_x[k])
-        });
-        let chunk_step = step_x.map(|s| s * CHUNK as i64);
-        let [zc, zx, zy] = t.z_plane;
-        let mut row = [0i64; 3];
-        for y in y0..=y1 {
-            let z_row = zc + zy * (y - t.bbox[1]) as f32;
-            let mut e = row;
-            let mut cx = cx0;
-            let line = (y - ry) as usize * TILE;
-            while cx <= x1 {
-                let base = line + (cx - rx) as usize;
-                let d: &mut [f32; CHUNK] = (&mut depth[base..base + CHUNK]).try_into().unwrap();
-                let id: &mut [u32; CHUNK] = (&mut ids[base..base + CHUNK]).try_into().unwrap();
-                let mut kept = 0u32;
-                for j in 0..CHUNK {
-                    let x = cx + j as i32;
-                    let inside = (x >= x0)
-                        & (x <= x1)
-                        & (lanes[0][j] + e[0] >= 0)
-                        & (lanes[1][j] + e[1] >= 0)
-                        & (lanes[2][j] + e[2] >= 0);
-                    let z = z_row + zx * (x - t.bbox[0]) as f32;
-                    let keep = inside & (z < d[j]);
-                    d[j] = if keep { z } else { d[j] };
-                    id[j] = if keep { slot as u32 } else { id[j] };
-                    kept += keep as u32;
-                }
-                fragments += kept as u64;
-                cx += CHUNK as i32;
-                for k in 0..3 {
-                    e[k] += chunk_step[k];
-                }
+        let start = [0, 1, 2].map(|k| start[k] + bias[k]);
+        // Biased edge value at (x, y) of the lane region, exactly.
+        let at = |k: usize, x: i32, y: i32| {
+            start[k] + (x - cx0) as i64 * step_x[k] + (y - y0) as i64 * step_y[k]
+        };
+        let range = |k: usize, xa: i32, xb: i32| {
+            let v = [at(k, xa, y0), at(k, xb, y0), at(k, xa, y1), at(k, xb, y1)];
+            (v.into_iter().min().unwrap(), v.into_iter().max().unwrap())
+        };
+        let mut rejected = false;
+        let mut fits = true;
+        let mut lane0 = [0i32; 3];
+        let mut sx = [0i32; 3];
+        let mut sy = [0i32; 3];
+        for k in 0..3 {
+            let (lo, hi) = range(k, x0, x1);
+            if hi < 0 {
+                rejected = true;
+            } else if lo < 0 {
+                // Crossing: lanes carry the exact values, if every one fits in i32.
+                let (lo, hi) = range(k, cx0, cx1);
+                fits &= lo >= i32::MIN as i64 && hi <= i32::MAX as i64;
+                lane0[k] = start[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                sx[k] = step_x[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+                sy[k] = step_y[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
             }
-            for k in 0..3 {
-                row[k] += step_y[k];
+            // Inside everywhere: the lanes keep 0 (covered) with no steps.
+        }
+        if rejected {
+            continue;
+        }
+        let rank = t.rank as i32;
+        if !fits {
+            let tile = [rx as usize, ry as usize, rect[2], rect[3]];
+            for_each_fragment(t, tile, |x, y, z| {
+                let i = (y - ry) as usize * TILE + (x - rx) as usize;
+                let ties = z == buffers.depth[i] && rank < buffers.ranks[i];
+                if z < buffers.depth[i] || ties {
+                    buffers.depth[i] = z;
+                    buffers.ids[i] = slot as u32;
+                    buffers.ranks[i] = rank;
+                    fragments += 1;
+                }
+            });
+            continue;
+        }
+        fragments += raster_chunks(
+            buffers,
+            ChunkWalk {
+                origin: [rx, ry],
+                x: [x0, x1, cx0],
+                y: [y0, y1],
+                lane0,
+                sx,
+                sy,
+                z_plane: t.z_plane,
+                z_origin: [t.bbox[0], t.bbox[1]],
+                slot: slot as u32,
+                rank,
+            },
+        );
+    }
+    fragments
+}
+
+/// One triangle's walk over a tile in 8-pixel chunks, with `i32` edge values.
+struct ChunkWalk {
+    /// The tile's first pixel.
+    origin: [i32; 2],
+    /// `[x0, x1, cx0]`: the covered columns and the first chunk's first column.
+    x: [i32; 3],
+    /// `[y0, y1]`: the rows.
+    y: [i32; 2],
+    /// Biased edge values at (cx0, y0); 0 with zero steps for edges inside everywhere.
+    lane0: [i32; 3],
+    sx: [i32; 3],
+    sy: [i32; 3],
+    z_plane: [f32; 3],
+    z_origin: [i32; 2],
+    slot: u32,
+    rank: i32,
+}
+
+#[inline(always)]
+fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
+    let TileBuffers { depth, ids, ranks } = buffers;
+    let [x0, x1, cx0] = w.x;
+    let [zc, zx, zy] = w.z_plane;
+    let lanes: [[i32; CHUNK]; 3] =
+        std::array::from_fn(|k| std::array::from_fn(|j| w.lane0[k] + j as i32 * w.sx[k]));
+    let chunk_step = w.sx.map(|s| s.wrapping_mul(CHUNK as i32));
+    let mut fragments = 0u64;
+    let mut row = [0i32; 3];
+    for y in w.y[0]..=w.y[1] {
+        let z_row = zc + zy * (y - w.z_origin[1]) as f32;
+        let mut e = row;
+        let mut cx = cx0;
+        let line = (y - w.origin[1]) as usize * TILE;
+        while cx <= x1 {
+            let base = line + (cx - w.origin[0]) as usize;
+            let d: &mut [f32; CHUNK] = (&mut depth[base..base + CHUNK]).try_into().unwrap();
+            let id: &mut [u32; CHUNK] = (&mut ids[base..base + CHUNK]).try_into().unwrap();
+            let rk: &mut [i32; CHUNK] = (&mut ranks[base..base + CHUNK]).try_into().unwrap();
+            let (lo, hi) = (x0 - cx, x1 - cx);
+            let dx = cx - w.z_origin[0];
+            // Whole-lane arithmetic on local copies, stored back at the end, so that every
+            // step is one 8-wide operation.
+            let (old_d, old_id, old_rk) = (*d, *id, *rk);
+            let mut keep = [0i32; CHUNK];
+            let mut z = [0f32; CHUNK];
+            for j in 0..CHUNK {
+                // Offsets wrap, sums are exact (every lane value fits, see raster_tile).
+                let edges = lanes[0][j].wrapping_add(e[0])
+                    | lanes[1][j].wrapping_add(e[1])
+                    | lanes[2][j].wrapping_add(e[2]);
+                let jj = j as i32;
+                z[j] = z_row + zx * (dx + jj) as f32;
+                let inside = (edges >= 0) & (jj >= lo) & (jj <= hi);
+                let nearer = (z[j] < old_d[j]) | ((z[j] == old_d[j]) & (w.rank < old_rk[j]));
+                keep[j] = -((inside & nearer) as i32);
             }
+            let mut new_d = [0f32; CHUNK];
+            let mut new_id = [0u32; CHUNK];
+            let mut new_rk = [0i32; CHUNK];
+            for j in 0..CHUNK {
+                let k = keep[j];
+                new_d[j] =
+                    f32::from_bits((z[j].to_bits() & k as u32) | (old_d[j].to_bits() & !k as u32));
+                new_id[j] = (w.slot & k as u32) | (old_id[j] & !k as u32);
+                new_rk[j] = (w.rank & k) | (old_rk[j] & !k);
+            }
+            (*d, *id, *rk) = (new_d, new_id, new_rk);
+            fragments += keep.iter().map(|&k| (k & 1) as u64).sum::<u64>();
+            cx += CHUNK as i32;
+            for (e, s) in e.iter_mut().zip(chunk_step) {
+                *e = e.wrapping_add(s);
+            }
+        }
+        for (r, s) in row.iter_mut().zip(w.sy) {
+            *r = r.wrapping_add(s);
         }
     }
     fragments
@@ -166,7 +304,7 @@ mod tests {
         };
         let rects = [[0, 0, 64, 64], [64, 0, 100, 64], [64, 64, 100, 70]];
         for case in 0..3000 {
-            let scale = [0.02, 0.2, 1.5][case % 3];
+            let scale = [0.02, 0.2, 1.5, 30.0][case % 4];
             let c = [r() * 2.0 - 1.0, r() * 2.0 - 1.0];
             let verts = [0, 1, 2].map(|i| ClipVertex {
                 pos_clip: Vec4::new(
@@ -181,9 +319,9 @@ mod tests {
                 continue;
             };
             for rect in rects {
-                let mut depth = Box::new([1.0f32; TILE_PIXELS]);
-                let mut ids = Box::new([NO_TRIANGLE; TILE_PIXELS]);
-                let n = raster_tile(rect, &[t], &[0], &mut depth, &mut ids);
+                let mut buffers = TileBuffers::default();
+                let n = raster_tile(rect, &[t], &[0], &mut buffers);
+                let (depth, ids) = (&buffers.depth, &buffers.ids);
                 let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
                 let mut count = 0;
                 for_each_fragment(&t, rect, |x, y, z| {

@@ -29,6 +29,10 @@ pub struct Viewport {
 pub struct ScreenTri {
     /// Index of the scene triangle this (possibly clipped) triangle came from.
     pub source: u32,
+    /// Submission rank: of two fragments at exactly the same depth, the lower rank is kept
+    /// (what drawing in submission order with `GL_LESS` gives). [`setup_triangle`] sets it to
+    /// `source`.
+    pub rank: u32,
     /// Fixed-point window positions, ordered so that edge functions are positive inside.
     pub v: [IVec2; 3],
     /// Window-space depth (`0.5·z_ndc + 0.5`) as a plane `[z, ∂z/∂x, ∂z/∂y]` in whole pixels
@@ -67,8 +71,12 @@ fn round_to_i32(v: f32) -> i32 {
     (v as f64 + 0.5f64.copysign(v as f64)) as i32
 }
 
-/// Projects a clip-space vertex to fixed-point window x, y and window depth.
-fn to_window(p: Vec4, vp: Viewport) -> (IVec2, f32, f32) {
+/// A vertex in window space: fixed-point position, window depth and `1 / w_clip`.
+pub type WindowVertex = (IVec2, f32, f32);
+
+/// Projects a clip-space vertex to fixed-point window x, y, window depth and `1 / w_clip`.
+#[inline(always)]
+pub fn to_window(p: Vec4, vp: Viewport) -> WindowVertex {
     let inv_w = 1.0 / p.w;
     let ndc = p.truncate() * inv_w;
     let x = (ndc.x + 1.0) * 0.5 * vp.width as f32;
@@ -97,10 +105,21 @@ fn pixel_bounds(v: &[IVec2; 3], vp: Viewport) -> Option<[i32; 4]> {
 /// pixel centre's bounding box.
 pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Option<ScreenTri> {
     let w = verts.map(|c| to_window(c.pos_clip, vp));
+    setup_window(source, w, verts.map(|c| c.bary), vp)
+}
+
+/// [`setup_triangle`] from vertices already projected with [`to_window`] (each vertex once,
+/// for triangles that need no clipping), with their barycentrics in the source triangle.
+#[inline(always)]
+pub fn setup_window(
+    source: u32,
+    w: [WindowVertex; 3],
+    mut bary: [Vec3; 3],
+    vp: Viewport,
+) -> Option<ScreenTri> {
     let mut v = [w[0].0, w[1].0, w[2].0];
     let mut z = [w[0].1, w[1].1, w[2].1];
     let mut inv_w = [w[0].2, w[1].2, w[2].2];
-    let mut bary = verts.map(|c| c.bary);
     let signed = edge(v[0], v[1], v[2]);
     if signed == 0 {
         return None;
@@ -115,6 +134,7 @@ pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Opti
     let bbox = pixel_bounds(&v, vp)?;
     let mut tri = ScreenTri {
         source,
+        rank: source,
         v,
         z_plane: [0.0; 3],
         inv_w,

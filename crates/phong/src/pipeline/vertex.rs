@@ -12,3 +12,14 @@ pub fn transform_to_clip(p_world: &[Vec3], clip_from_world: Mat4) -> Vec<Vec4> {
         .map(|p| clip_from_world * p.extend(1.0))
         .collect()
 }
+
+/// [`transform_to_clip`] into `out`, reusing its memory.
+pub fn transform_into(p_world: &[Vec3], clip_from_world: Mat4, out: &mut Vec<Vec4>) {
+    out.clear();
+    out.par_extend(
+        p_world
+            .par_iter()
+            .with_min_len(4096)
+            .map(|p| clip_from_world * p.extend(1.0)),
+    );
+}
