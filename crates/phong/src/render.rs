@@ -494,29 +494,50 @@ fn shade_tile(
         }
     }
     let mut packet = Packet::default();
+    let mut span = Packet::default();
     let mut shaded = 0;
+    let w = x1 - x0;
     for y in y0..y1 {
         let line = (y - y0) * TILE;
-        let out_row = (y - band.y0) * band.width;
-        for x in x0..x1 {
-            let id = s.buffers.ids[line + x - x0];
+        let out_row = (y - band.y0) * band.width + x0;
+        let ids = &s.buffers.ids[line..line + w];
+        if !band.depth.is_empty() {
+            let depth = &s.buffers.depth[line..line + w];
+            for (x, (&id, &z)) in ids.iter().zip(depth).enumerate() {
+                if id != NO_TRIANGLE {
+                    band.depth[out_row + x] = z;
+                }
+            }
+        }
+        let mut x = 0;
+        while x < w {
+            let id = ids[x];
             if id == NO_TRIANGLE {
+                x += 1;
                 continue;
             }
-            let out = out_row + x;
-            if !band.depth.is_empty() {
-                band.depth[out] = s.buffers.depth[line + x - x0];
+            let (px, py) = ((x0 + x) as i32, y as i32);
+            if !per_pixel {
+                let sample = shade_pixel(ctx, list[id as usize], px, py);
+                band.store(ctx, out_row + x, &sample);
+                shaded += 1;
+                x += 1;
+                continue;
+            }
+            if x + LANES <= w && ids[x..x + LANES].iter().all(|&i| i == id) {
+                // A run of one triangle: every lane shares its planes.
+                span.set_span(id, out_row + x, px, py);
+                span.flush(ctx, &s.planes, band);
+                shaded += LANES as u64;
+                x += LANES;
+                continue;
+            }
+            packet.push(id, out_row + x, px, py);
+            if packet.count == LANES {
+                packet.flush(ctx, &s.planes, band);
             }
             shaded += 1;
-            if per_pixel {
-                packet.push(id, out, x as i32, y as i32);
-                if packet.count == LANES {
-                    packet.flush(ctx, &s.planes, band);
-                }
-            } else {
-                let sample = shade_pixel(ctx, list[id as usize], x as i32, y as i32);
-                band.store(ctx, out, &sample);
-            }
+            x += 1;
         }
     }
     packet.flush(ctx, &s.planes, band);
@@ -567,6 +588,8 @@ impl BandOut<'_> {
 #[derive(Default)]
 struct Packet {
     count: usize,
+    /// Set by [`Packet::set_span`]: lane k is pixel (x + k, y) of triangle `id[0]`.
+    span: bool,
     index: [usize; LANES],
     material: [u32; LANES],
     id: [u32; LANES],
@@ -613,11 +636,17 @@ impl Packet {
         self.count += 1;
     }
 
-    /// Whether every lane is the same triangle on consecutive pixels of one row.
+    /// Fills every lane with consecutive pixels of one row, all covered by slot `id`, from
+    /// output pixel `i` at (x, y).
     #[inline(always)]
-    fn is_span(&self) -> bool {
-        let (id, [x, y]) = (self.id[0], self.xy[0]);
-        (1..self.count).all(|k| self.id[k] == id && self.xy[k] == [x + k as i32, y])
+    fn set_span(&mut self, id: u32, i: usize, x: i32, y: i32) {
+        self.count = LANES;
+        self.span = true;
+        self.id[0] = id;
+        self.xy[0] = [x, y];
+        for k in 0..LANES {
+            self.index[k] = i + k;
+        }
     }
 
     /// [`Packet::interpolate`] for a span: the planes are shared, so every lane's arithmetic
@@ -653,7 +682,7 @@ impl Packet {
     /// Evaluates each lane's planes: position, unnormalised normal, facing and material.
     #[inline(always)]
     fn interpolate(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
-        if self.is_span() {
+        if self.span {
             return self.interpolate_span(tris, folded);
         }
         for k in 0..self.count {

@@ -108,14 +108,12 @@ pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
         // (`clamp` would keep the NaN).
         #[allow(clippy::manual_clamp)]
         let x = v[i].max(0.0).min(1.0) * 255.0;
-        // round() (half away from zero) of x ≥ 0 is floor(x + 0.5), except where x + 0.5
-        // rounded up to an integer (x = 0.49999997): undo that step.
-        let t = x + 0.5;
-        let mut r = t.floor();
-        if r == t && t - 0.5 > x {
-            r -= 1.0;
-        }
-        ((r + MAGIC).to_bits() - MAGIC.to_bits()) as u8
+        // x + MAGIC rounds x to the nearest integer, ties to even; round() takes ties away
+        // from zero, so a tie (x exactly halfway, seen as x − r = ½ exactly) adds one.
+        let t = x + MAGIC;
+        let r = t - MAGIC;
+        let tie = (x - r == 0.5) as u32;
+        (t.to_bits() - MAGIC.to_bits() + tie) as u8
     })
 }
 

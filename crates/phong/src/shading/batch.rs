@@ -117,6 +117,41 @@ pub fn pow_unit(x: f32, s: f32) -> f32 {
     if s == 0.0 { 1.0 } else { r }
 }
 
+/// The largest integer shininess raised by repeated squaring ([`pow_int_lanes`]).
+pub const MAX_INT_SHININESS: u32 = 64;
+
+/// `x^n` per lane for an integer `n ≥ 1` shared by every lane, by binary exponentiation: at
+/// most 2·log2(n) multiplications instead of a logarithm and an exponential. Each squaring at
+/// most doubles the relative error, so it stays below `n · 2⁻²³` (< 8e-6 for n ≤ 64, tested).
+#[inline(always)]
+pub fn pow_int_lanes(x: &Lane, n: u32) -> Lane {
+    let mut result = [1.0; LANES];
+    let mut base = *x;
+    let mut n = n;
+    while n > 0 {
+        if n & 1 == 1 {
+            for i in 0..LANES {
+                result[i] *= base[i];
+            }
+        }
+        n >>= 1;
+        if n > 0 {
+            for b in base.iter_mut() {
+                *b *= *b;
+            }
+        }
+    }
+    result
+}
+
+/// The shininess of every lane when they share one integer value in 1..=[`MAX_INT_SHININESS`].
+#[inline(always)]
+fn shared_int_shininess(s: &Lane) -> Option<u32> {
+    let s0 = s[0];
+    let shared = s.iter().all(|&v| v == s0);
+    (shared && s0 >= 1.0 && s0 <= MAX_INT_SHININESS as f32 && s0 == s0.trunc()).then_some(s0 as u32)
+}
+
 /// A light with its constants folded for the kernel.
 #[derive(Clone, Copy, Debug)]
 struct FoldedLight {
@@ -155,10 +190,8 @@ fn attenuation_lanes(a: Attenuation, d: &Lane, d2: &Lane) -> Lane {
     let mut out = [0.0; LANES];
     for i in 0..LANES {
         out[i] = match a {
-            Attenuation::Window { radius } => {
-                let x = d[i] / radius;
-                (1.0 - x * x).max(0.0)
-            }
+            // (d/r)² as d²·(1/r²): no division or square root per lane.
+            Attenuation::Window { radius } => (1.0 - d2[i] * (1.0 / (radius * radius))).max(0.0),
             Attenuation::InverseSquare => 1.0 / d2[i],
             Attenuation::Quadratic {
                 constant,
@@ -264,6 +297,7 @@ fn lobe_lanes(model: SpecularModel, n: &Lane3, l: &Lane3, v: &Lane3, n_dot_l: &L
 pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
     let mut out = LitLanes::default();
     let v = to_eye_lanes(ctx.eye, p);
+    let int_shininess = shared_int_shininess(&m.shininess);
     for light in &ctx.lights {
         let (l, f_att) = incident_lanes(&light.kind, p);
         let mut n_dot_l = [0.0; LANES];
@@ -273,9 +307,15 @@ pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -
         let lobe = lobe_lanes(ctx.specular, n, &l, &v, &n_dot_l);
         let mut dw = [0.0; LANES];
         let mut sw = [0.0; LANES];
+        let base: Lane = std::array::from_fn(|i| lobe[i].max(0.0));
+        let spec: Lane = match int_shininess {
+            Some(n) => pow_int_lanes(&base, n),
+            None => std::array::from_fn(|i| pow_unit(base[i], m.shininess[i])),
+        };
         for i in 0..LANES {
-            let spec = pow_unit(lobe[i].max(0.0), m.shininess[i]);
-            let lit = n_dot_l[i] > 0.0 && f_att[i] > 0.0 && f_att[i] < f32::INFINITY;
+            let spec = spec[i];
+            // `&`, not `&&`: a lane mask, not a branch per lane.
+            let lit = (n_dot_l[i] > 0.0) & (f_att[i] > 0.0) & (f_att[i] < f32::INFINITY);
             let w = if lit { f_att[i] } else { 0.0 };
             dw[i] = w * n_dot_l[i].max(0.0);
             sw[i] = w * spec;
@@ -321,6 +361,30 @@ mod tests {
         assert_eq!(pow_unit(0.3, 0.0), 1.0);
         assert_eq!(pow_unit(0.0, 3.0), 0.0);
         assert_eq!(pow_unit(1.0, 77.0), 1.0);
+    }
+
+    #[test]
+    fn integer_powers_are_accurate() {
+        let mut worst = 0.0f64;
+        for n in 1..=MAX_INT_SHININESS {
+            for k in 0..=4000 {
+                let x: Lane =
+                    std::array::from_fn(|i| (k * LANES + i) as f32 / (4001 * LANES) as f32);
+                let got = pow_int_lanes(&x, n);
+                for i in 0..LANES {
+                    let want = (x[i] as f64).powi(n as i32);
+                    worst = worst.max((got[i] as f64 - want).abs());
+                }
+            }
+        }
+        assert!(worst < 8e-6, "worst absolute error {worst}");
+        assert_eq!(shared_int_shininess(&[32.0; LANES]), Some(32));
+        assert_eq!(shared_int_shininess(&[32.5; LANES]), None);
+        assert_eq!(shared_int_shininess(&[0.0; LANES]), None);
+        assert_eq!(shared_int_shininess(&[65.0; LANES]), None);
+        let mut mixed = [5.0; LANES];
+        mixed[3] = 6.0;
+        assert_eq!(shared_int_shininess(&mixed), None);
     }
 
     /// A small deterministic generator for test inputs.
@@ -374,9 +438,15 @@ mod tests {
         let eye = Vec3::new(0.3, 0.5, 4.0);
         for model in [SpecularModel::Phong, SpecularModel::Blinn] {
             let ctx = LightingCtx::new(&lights, eye, model);
-            for _ in 0..64 {
+            for case in 0..96 {
+                // Every third case an integer shininess (the repeated-squaring path).
+                let shininess = (r() + 1.0) * 60.0;
                 let material = Material {
-                    shininess: (r() + 1.0) * 60.0,
+                    shininess: if case % 3 == 0 {
+                        (shininess / 2.0).ceil()
+                    } else {
+                        shininess
+                    },
                     ..Material::default()
                 };
                 let folded = FoldedMaterial::new(&material, Vec3::splat(0.2));
