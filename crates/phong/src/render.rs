@@ -242,7 +242,7 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         fast_store: frame.layers.is_empty() && world.encoding == crate::Encoding::Linear,
         background_row: background
             .map(|c| crate::target::quantize(c, world.encoding))
-            .repeat(TILE),
+            .repeat(width as usize),
     };
     let start = Instant::now();
     let work = draw_all(&ctx, bins, frame, &tick);
@@ -344,8 +344,22 @@ struct ShadeCtx<'a> {
     lighting: LightingCtx,
     /// Only the 8-bit linear final image is written: packets quantise all lanes at once.
     fast_store: bool,
-    /// A tile row of the background's 8-bit codes in the frame's encoding.
+    /// An image row of the background's 8-bit codes in the frame's encoding.
     background_row: Vec<u8>,
+}
+
+impl ShadeCtx<'_> {
+    /// Fills `rgb` (whole pixels) with the background: a memset when its three codes are
+    /// equal (black, greys), else a copy.
+    #[inline(always)]
+    fn fill_rgb(&self, rgb: &mut [u8]) {
+        let [r, g, b] = [0, 1, 2].map(|c| self.background_row[c]);
+        if r == g && g == b {
+            rgb.fill(r);
+        } else {
+            rgb.copy_from_slice(&self.background_row[..rgb.len()]);
+        }
+    }
 }
 
 /// What drawing a band (or the frame) did and cost.
@@ -440,26 +454,39 @@ impl crate::simd::Kernel for DrawBand<'_, '_> {
         };
         let mut work = Work::default();
         let ty = band.y0 / BAND;
-        for tx in 0..bins.tiles_x {
+        let mut tx = 0;
+        while tx < bins.tiles_x {
             let i = ty * bins.tiles_x + tx;
             let rect = bins.tile_rect(i, ctx.world.viewport);
             let list = &bins.lists[i];
-            let t0 = Instant::now();
-            if !list.is_empty() {
-                scratch.buffers.clear();
-                work.fragments += raster_tile(rect, ctx.tris, list, &mut scratch.buffers);
+            if list.is_empty() {
+                // A run of empty tiles: background rows across all of them at once.
+                let t0 = Instant::now();
+                let mut end = tx + 1;
+                while end < bins.tiles_x && bins.lists[ty * bins.tiles_x + end].is_empty() {
+                    end += 1;
+                }
+                let last = bins.tile_rect(ty * bins.tiles_x + end - 1, ctx.world.viewport);
+                band.fill_background(ctx, [rect[0], rect[1], last[2], rect[3]]);
+                work.shading += t0.elapsed();
+                tx = end;
+                continue;
             }
+            let t0 = Instant::now();
+            scratch.buffers.clear();
+            work.fragments += raster_tile(rect, ctx.tris, list, &mut scratch.buffers);
             let t1 = Instant::now();
             work.shaded += shade_tile(ctx, rect, list, &mut scratch, band);
             work.raster += t1 - t0;
             work.shading += t1.elapsed();
+            tx += 1;
         }
         work
     }
 }
 
-/// Writes the background into the tile's pixels of `band`, then shades every pixel a triangle
-/// of `list` won; returns the pixels shaded.
+/// Shades every pixel of the tile that a triangle of `list` (not empty) won, and writes the
+/// background into the others; returns the pixels shaded.
 #[inline(always)]
 fn shade_tile(
     ctx: &ShadeCtx,
@@ -469,10 +496,6 @@ fn shade_tile(
     band: &mut BandOut,
 ) -> u64 {
     let [x0, y0, x1, y1] = rect;
-    band.fill_background(ctx, rect);
-    if list.is_empty() {
-        return 0;
-    }
     let per_pixel = matches!(ctx.prelit, Prelit::PerPixel);
     if per_pixel {
         // Planes only for the triangles that won a pixel here: most of a dense mesh's don't.
@@ -501,13 +524,21 @@ fn shade_tile(
         let line = (y - y0) * TILE;
         let out_row = (y - band.y0) * band.width + x0;
         let ids = &s.buffers.ids[line..line + w];
-        if !band.depth.is_empty() {
-            let depth = &s.buffers.depth[line..line + w];
-            for (x, (&id, &z)) in ids.iter().zip(depth).enumerate() {
-                if id != NO_TRIANGLE {
-                    band.depth[out_row + x] = z;
+        let covered = ids.iter().filter(|&&id| id != NO_TRIANGLE).count();
+        if covered == 0 {
+            band.fill_background(ctx, [x0, y, x1, y + 1]);
+            continue;
+        }
+        if covered < w {
+            for (x, &id) in ids.iter().enumerate() {
+                if id == NO_TRIANGLE {
+                    band.background_pixel(ctx, out_row + x);
                 }
             }
+        }
+        if !band.depth.is_empty() {
+            // Uncovered pixels of the tile buffer still hold the far value.
+            band.depth[out_row..out_row + w].copy_from_slice(&s.buffers.depth[line..line + w]);
         }
         let mut x = 0;
         while x < w {
@@ -550,16 +581,24 @@ impl BandOut<'_> {
     fn fill_background(&mut self, ctx: &ShadeCtx, rect: [usize; 4]) {
         let [x0, y0, x1, y1] = rect;
         let bg = ctx.world.background;
-        let n = 3 * (x1 - x0);
         for y in y0..y1 {
             let row = (y - self.y0) * self.width;
-            self.rgb[3 * (row + x0)..3 * (row + x1)].copy_from_slice(&ctx.background_row[..n]);
+            ctx.fill_rgb(&mut self.rgb[3 * (row + x0)..3 * (row + x1)]);
             if !self.depth.is_empty() {
                 self.depth[row + x0..row + x1].fill(1.0);
             }
             for (_, layer) in &mut self.layers {
                 layer[row + x0..row + x1].fill(bg);
             }
+        }
+    }
+
+    /// The background at output pixel `i` (a pixel of a tile row that is partly covered).
+    #[inline(always)]
+    fn background_pixel(&mut self, ctx: &ShadeCtx, i: usize) {
+        self.rgb[3 * i..3 * i + 3].copy_from_slice(&ctx.background_row[..3]);
+        for (_, layer) in &mut self.layers {
+            layer[i] = ctx.world.background;
         }
     }
 
@@ -658,9 +697,27 @@ impl Packet {
         let dy = (self.xy[0][1] - pl.origin[1]) as f32;
         let x0 = self.xy[0][0] - pl.origin[0];
         let m = &folded[t.material as usize];
+        // The same arithmetic as set_lane, written lane-parallel.
+        // (Plain loops: `array::from_fn` is not always inlined, and then not vectorised.)
+        let mut dx = [0.0; LANES];
+        let mut inv = [0.0; LANES];
         for k in 0..LANES {
-            self.set_lane(k, t, m, (x0 + k as i32) as f32, dy);
+            dx[k] = (x0 + k as i32) as f32;
+            inv[k] = 1.0 / (pl.q[0] + pl.q[1] * dx[k] + pl.q[2] * dy);
         }
+        for c in 0..3 {
+            let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+            for k in 0..LANES {
+                self.p[c][k] = (a[0] + a[1] * dx[k] + a[2] * dy) * inv[k];
+                self.n[c][k] = (b[0] + b[1] * dx[k] + b[2] * dy) * inv[k];
+            }
+            self.ambient[c] = [m.ambient[c]; LANES];
+            self.m.kd_cd[c] = [m.kd_cd[c]; LANES];
+            self.m.ks_cs[c] = [m.ks_cs[c]; LANES];
+        }
+        self.m.shininess = [m.shininess; LANES];
+        self.sign = [t.sign; LANES];
+        self.material = [t.material; LANES];
     }
 
     /// Lane `k` at offset (dx, dy) from the origin of `t`'s planes.
@@ -704,12 +761,14 @@ impl Packet {
         let lit = light_lanes(&ctx.lighting, &self.p, &self.n, &self.m);
         if ctx.fast_store {
             // Terms::total's order: ambient + diffuse + specular.
-            let codes: [[u8; LANES]; 3] = std::array::from_fn(|c| {
-                let total: [f32; LANES] = std::array::from_fn(|k| {
-                    self.ambient[c][k] + lit.diffuse[c][k] + lit.specular[c][k]
-                });
-                crate::target::quantize_linear_lanes(&total)
-            });
+            let mut codes = [[0u8; LANES]; 3];
+            for (c, code) in codes.iter_mut().enumerate() {
+                let mut total = [0.0; LANES];
+                for (k, t) in total.iter_mut().enumerate() {
+                    *t = self.ambient[c][k] + lit.diffuse[c][k] + lit.specular[c][k];
+                }
+                *code = crate::target::quantize_linear_lanes(&total);
+            }
             for (k, &index) in self.index[..self.count].iter().enumerate() {
                 let i = 3 * index;
                 band.rgb[i..i + 3].copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);

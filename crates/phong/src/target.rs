@@ -103,7 +103,8 @@ pub fn quantize(v: f32, encoding: Encoding) -> u8 {
 #[inline(always)]
 pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
     const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
-    std::array::from_fn(|i| {
+    let mut out = [0u8; 8];
+    for (i, code) in out.iter_mut().enumerate() {
         // max/min map NaN to 0 and clamp, as quantize's explicit NaN test and clamp do
         // (`clamp` would keep the NaN).
         #[allow(clippy::manual_clamp)]
@@ -113,8 +114,9 @@ pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
         let t = x + MAGIC;
         let r = t - MAGIC;
         let tie = (x - r == 0.5) as u32;
-        (t.to_bits() - MAGIC.to_bits() + tie) as u8
-    })
+        *code = (t.to_bits() - MAGIC.to_bits() + tie) as u8;
+    }
+    out
 }
 
 /// A rendered frame, row 0 at the top: the final image as 8-bit RGB, and the images that were

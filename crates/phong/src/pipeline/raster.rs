@@ -180,8 +180,12 @@ fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
     let TileBuffers { depth, ids, ranks } = buffers;
     let [x0, x1, cx0] = w.x;
     let [zc, zx, zy] = w.z_plane;
-    let lanes: [[i32; CHUNK]; 3] =
-        std::array::from_fn(|k| std::array::from_fn(|j| w.lane0[k] + j as i32 * w.sx[k]));
+    let mut lanes = [[0i32; CHUNK]; 3];
+    for (k, lane) in lanes.iter_mut().enumerate() {
+        for (j, v) in lane.iter_mut().enumerate() {
+            *v = w.lane0[k] + j as i32 * w.sx[k];
+        }
+    }
     let chunk_step = w.sx.map(|s| s.wrapping_mul(CHUNK as i32));
     let mut fragments = 0u64;
     let mut row = [0i32; 3];

@@ -307,10 +307,19 @@ pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -
         let lobe = lobe_lanes(ctx.specular, n, &l, &v, &n_dot_l);
         let mut dw = [0.0; LANES];
         let mut sw = [0.0; LANES];
-        let base: Lane = std::array::from_fn(|i| lobe[i].max(0.0));
-        let spec: Lane = match int_shininess {
+        let mut base = [0.0; LANES];
+        for i in 0..LANES {
+            base[i] = lobe[i].max(0.0);
+        }
+        let spec = match int_shininess {
             Some(n) => pow_int_lanes(&base, n),
-            None => std::array::from_fn(|i| pow_unit(base[i], m.shininess[i])),
+            None => {
+                let mut spec = [0.0; LANES];
+                for i in 0..LANES {
+                    spec[i] = pow_unit(base[i], m.shininess[i]);
+                }
+                spec
+            }
         };
         for i in 0..LANES {
             let spec = spec[i];
