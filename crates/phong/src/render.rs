@@ -215,12 +215,9 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         bin_into(tris, world.viewport, &mut scratch.bins)
     });
     let bins = &scratch.bins;
-    let total_work = bins.tiles_y;
-    let done = AtomicUsize::new(0);
-    let tick = || {
-        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+    let tick = |done: usize, total: usize| {
         if let Some(progress) = options.progress {
-            progress(d, total_work);
+            progress(done, total);
         }
     };
     let (width, height) = (world.viewport.width, world.viewport.height);
@@ -381,57 +378,119 @@ impl Work {
     }
 }
 
-/// Rows of pixels `TILE` high: the unit of parallel work, written straight into the frame.
-const BAND: usize = TILE;
-
-/// One band of the frame's outputs, row-major with the frame's width, starting at row `y0`.
-struct BandOut<'a> {
-    rgb: &'a mut [u8],
-    /// Empty unless depth was requested.
-    depth: &'a mut [f32],
-    /// The requested linear colour layers and which image each is.
-    layers: Vec<(Aov, &'a mut [Vec3])>,
-    width: usize,
-    y0: usize,
+/// A rectangle of the frame drawn as one piece of parallel work: one tile with triangles, or a
+/// run of empty tiles of one tile row (only background). It holds its own rows of each output,
+/// split from the frame's buffers, so pieces are written in parallel without sharing.
+struct Segment<'a> {
+    /// `[x0, y0, x1, y1)` in the image.
+    rect: [usize; 4],
+    /// The tile, when the segment is one tile with triangles.
+    tile: Option<usize>,
+    /// Each row's final-image bytes (3 per pixel).
+    rgb: Vec<&'a mut [u8]>,
+    /// Each row's depth (empty unless depth was requested).
+    depth: Vec<&'a mut [f32]>,
+    /// The requested linear colour layers and each one's rows.
+    layers: Vec<(Aov, Vec<&'a mut [Vec3]>)>,
 }
 
-/// Rasterises and shades every band (in parallel), each tile on its own: coverage and depth
-/// into the tile's scratch buffers, then each visible pixel shaded once into the frame.
-fn draw_all(ctx: &ShadeCtx, bins: &Bins, frame: &mut Frame, tick: &(dyn Fn() + Sync)) -> Work {
-    let width = frame.width as usize;
-    let chunk = width * BAND;
-    let mut layer_bands: Vec<(Aov, std::slice::ChunksMut<'_, Vec3>)> = frame
-        .layers
-        .iter_mut()
-        .map(|(aov, buf)| (*aov, buf.chunks_mut(chunk)))
-        .collect();
-    let mut depth_bands = frame.depth.chunks_mut(chunk);
-    let bands: Vec<BandOut> = frame
-        .rgb
-        .chunks_mut(3 * chunk)
-        .enumerate()
-        .map(|(b, rgb)| BandOut {
-            rgb,
-            depth: depth_bands.next().unwrap_or_default(),
-            layers: layer_bands
-                .iter_mut()
-                .filter_map(|(aov, it)| it.next().map(|buf| (*aov, buf)))
-                .collect(),
-            width,
-            y0: b * BAND,
-        })
-        .collect();
-    bands
-        .into_par_iter()
-        .map(|mut band| {
-            let work = crate::simd::with_best_simd(DrawBand(ctx, bins, &mut band));
-            tick();
+/// Splits the frame into [`Segment`]s: per tile row, runs of empty tiles and single tiles with
+/// triangles, left to right.
+fn segments<'a>(
+    bins: &Bins,
+    vp: crate::pipeline::setup::Viewport,
+    frame: &'a mut Frame,
+) -> Vec<Segment<'a>> {
+    let mut segs: Vec<Segment> = Vec::new();
+    let mut first = Vec::with_capacity(bins.tiles_y + 1);
+    for ty in 0..bins.tiles_y {
+        first.push(segs.len());
+        let mut tx = 0;
+        while tx < bins.tiles_x {
+            let i = ty * bins.tiles_x + tx;
+            let rect = bins.tile_rect(i, vp);
+            let mut end = tx + 1;
+            if bins.lists[i].is_empty() {
+                while end < bins.tiles_x && bins.lists[ty * bins.tiles_x + end].is_empty() {
+                    end += 1;
+                }
+            }
+            let last = bins.tile_rect(ty * bins.tiles_x + end - 1, vp);
+            segs.push(Segment {
+                rect: [rect[0], rect[1], last[2], rect[3]],
+                tile: (!bins.lists[i].is_empty()).then_some(i),
+                rgb: Vec::with_capacity(TILE),
+                depth: Vec::new(),
+                layers: frame
+                    .layers
+                    .iter()
+                    .map(|(aov, _)| (*aov, Vec::new()))
+                    .collect(),
+            });
+            tx = end;
+        }
+    }
+    first.push(segs.len());
+    let width = vp.width as usize;
+    // Cuts each image row at the segments' column boundaries.
+    fn cut<'b, T>(
+        row: &'b mut [T],
+        per_pixel: usize,
+        segs: &mut [Segment<'b>],
+        mut put: impl FnMut(&mut Segment<'b>, &'b mut [T]),
+    ) {
+        let mut rest = row;
+        for seg in segs {
+            let (piece, tail) = rest.split_at_mut(per_pixel * (seg.rect[2] - seg.rect[0]));
+            put(seg, piece);
+            rest = tail;
+        }
+    }
+    for (y, row) in frame.rgb.chunks_mut(3 * width).enumerate() {
+        let band = y / TILE;
+        cut(row, 3, &mut segs[first[band]..first[band + 1]], |s, p| {
+            s.rgb.push(p)
+        });
+    }
+    for (y, row) in frame.depth.chunks_mut(width).enumerate() {
+        let band = y / TILE;
+        cut(row, 1, &mut segs[first[band]..first[band + 1]], |s, p| {
+            s.depth.push(p)
+        });
+    }
+    for (k, (_, layer)) in frame.layers.iter_mut().enumerate() {
+        for (y, row) in layer.chunks_mut(width).enumerate() {
+            let band = y / TILE;
+            cut(row, 1, &mut segs[first[band]..first[band + 1]], |s, p| {
+                s.layers[k].1.push(p)
+            });
+        }
+    }
+    segs
+}
+
+/// Rasterises and shades every segment (in parallel), each tile on its own: coverage and depth
+/// into the thread's tile buffers, then each visible pixel shaded once into the frame.
+fn draw_all(
+    ctx: &ShadeCtx,
+    bins: &Bins,
+    frame: &mut Frame,
+    tick: &(dyn Fn(usize, usize) + Sync),
+) -> Work {
+    let segs = segments(bins, ctx.world.viewport, frame);
+    let total = segs.len();
+    let done = AtomicUsize::new(0);
+    segs.into_par_iter()
+        .map_init(TileScratch::default, |scratch, mut seg| {
+            let work = crate::simd::with_best_simd(DrawSegment(ctx, bins, scratch, &mut seg));
+            tick(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             work
         })
         .reduce(Work::default, Work::add)
 }
 
 /// Per-thread scratch of one tile.
+#[derive(Default)]
 struct TileScratch {
     buffers: TileBuffers,
     /// For per-pixel Phong: the plane slot of each list entry shown in the tile.
@@ -439,48 +498,33 @@ struct TileScratch {
     planes: Vec<PhongTri>,
 }
 
-/// The drawing of one band, as a [`crate::simd::Kernel`].
-struct DrawBand<'a, 'b>(&'a ShadeCtx<'a>, &'a Bins, &'a mut BandOut<'b>);
+/// The drawing of one segment, as a [`crate::simd::Kernel`].
+struct DrawSegment<'a, 'b>(
+    &'a ShadeCtx<'a>,
+    &'a Bins,
+    &'a mut TileScratch,
+    &'a mut Segment<'b>,
+);
 
-impl crate::simd::Kernel for DrawBand<'_, '_> {
+impl crate::simd::Kernel for DrawSegment<'_, '_> {
     type Output = Work;
     #[inline(always)]
     fn run(self) -> Work {
-        let DrawBand(ctx, bins, band) = self;
-        let mut scratch = TileScratch {
-            buffers: TileBuffers::default(),
-            slot: Vec::new(),
-            planes: Vec::new(),
-        };
+        let DrawSegment(ctx, bins, scratch, seg) = self;
         let mut work = Work::default();
-        let ty = band.y0 / BAND;
-        let mut tx = 0;
-        while tx < bins.tiles_x {
-            let i = ty * bins.tiles_x + tx;
-            let rect = bins.tile_rect(i, ctx.world.viewport);
-            let list = &bins.lists[i];
-            if list.is_empty() {
-                // A run of empty tiles: background rows across all of them at once.
-                let t0 = Instant::now();
-                let mut end = tx + 1;
-                while end < bins.tiles_x && bins.lists[ty * bins.tiles_x + end].is_empty() {
-                    end += 1;
-                }
-                let last = bins.tile_rect(ty * bins.tiles_x + end - 1, ctx.world.viewport);
-                band.fill_background(ctx, [rect[0], rect[1], last[2], rect[3]]);
-                work.shading += t0.elapsed();
-                tx = end;
-                continue;
-            }
-            let t0 = Instant::now();
-            scratch.buffers.clear();
-            work.fragments += raster_tile(rect, ctx.tris, list, &mut scratch.buffers);
-            let t1 = Instant::now();
-            work.shaded += shade_tile(ctx, rect, list, &mut scratch, band);
-            work.raster += t1 - t0;
-            work.shading += t1.elapsed();
-            tx += 1;
-        }
+        let t0 = Instant::now();
+        let Some(tile) = seg.tile else {
+            seg.fill_background(ctx);
+            work.shading += t0.elapsed();
+            return work;
+        };
+        let list = &bins.lists[tile];
+        scratch.buffers.clear();
+        work.fragments += raster_tile(seg.rect, ctx.tris, list, &mut scratch.buffers);
+        let t1 = Instant::now();
+        work.shaded += shade_tile(ctx, list, scratch, seg);
+        work.raster += t1 - t0;
+        work.shading += t1.elapsed();
         work
     }
 }
@@ -488,14 +532,8 @@ impl crate::simd::Kernel for DrawBand<'_, '_> {
 /// Shades every pixel of the tile that a triangle of `list` (not empty) won, and writes the
 /// background into the others; returns the pixels shaded.
 #[inline(always)]
-fn shade_tile(
-    ctx: &ShadeCtx,
-    rect: [usize; 4],
-    list: &[u32],
-    s: &mut TileScratch,
-    band: &mut BandOut,
-) -> u64 {
-    let [x0, y0, x1, y1] = rect;
+fn shade_tile(ctx: &ShadeCtx, list: &[u32], s: &mut TileScratch, seg: &mut Segment) -> u64 {
+    let [x0, y0, x1, y1] = seg.rect;
     let per_pixel = matches!(ctx.prelit, Prelit::PerPixel);
     if per_pixel {
         // Planes only for the triangles that won a pixel here: most of a dense mesh's don't.
@@ -522,23 +560,24 @@ fn shade_tile(
     let w = x1 - x0;
     for y in y0..y1 {
         let line = (y - y0) * TILE;
-        let out_row = (y - band.y0) * band.width + x0;
+        // Packets address output pixels tile-locally, as `line + x`.
+        let out_row = line;
         let ids = &s.buffers.ids[line..line + w];
         let covered = ids.iter().filter(|&&id| id != NO_TRIANGLE).count();
         if covered == 0 {
-            band.fill_background(ctx, [x0, y, x1, y + 1]);
+            seg.fill_row(ctx, y - y0);
             continue;
         }
         if covered < w {
             for (x, &id) in ids.iter().enumerate() {
                 if id == NO_TRIANGLE {
-                    band.background_pixel(ctx, out_row + x);
+                    seg.background_pixel(ctx, out_row + x);
                 }
             }
         }
-        if !band.depth.is_empty() {
+        if let Some(depth) = seg.depth.get_mut(y - y0) {
             // Uncovered pixels of the tile buffer still hold the far value.
-            band.depth[out_row..out_row + w].copy_from_slice(&s.buffers.depth[line..line + w]);
+            depth.copy_from_slice(&s.buffers.depth[line..line + w]);
         }
         let mut x = 0;
         while x < w {
@@ -550,7 +589,7 @@ fn shade_tile(
             let (px, py) = ((x0 + x) as i32, y as i32);
             if !per_pixel {
                 let sample = shade_pixel(ctx, list[id as usize], px, py);
-                band.store(ctx, out_row + x, &sample);
+                seg.store(ctx, out_row + x, &sample);
                 shaded += 1;
                 x += 1;
                 continue;
@@ -558,60 +597,71 @@ fn shade_tile(
             if x + LANES <= w && ids[x..x + LANES].iter().all(|&i| i == id) {
                 // A run of one triangle: every lane shares its planes.
                 span.set_span(id, out_row + x, px, py);
-                span.flush(ctx, &s.planes, band);
+                span.flush(ctx, &s.planes, seg);
                 shaded += LANES as u64;
                 x += LANES;
                 continue;
             }
             packet.push(id, out_row + x, px, py);
             if packet.count == LANES {
-                packet.flush(ctx, &s.planes, band);
+                packet.flush(ctx, &s.planes, seg);
             }
             shaded += 1;
             x += 1;
         }
     }
-    packet.flush(ctx, &s.planes, band);
+    packet.flush(ctx, &s.planes, seg);
     shaded
 }
 
-impl BandOut<'_> {
-    /// The background everywhere in the tile `rect` (depth: the far value).
+impl Segment<'_> {
+    /// The background everywhere in the segment (depth: the far value).
     #[inline(always)]
-    fn fill_background(&mut self, ctx: &ShadeCtx, rect: [usize; 4]) {
-        let [x0, y0, x1, y1] = rect;
-        let bg = ctx.world.background;
-        for y in y0..y1 {
-            let row = (y - self.y0) * self.width;
-            ctx.fill_rgb(&mut self.rgb[3 * (row + x0)..3 * (row + x1)]);
-            if !self.depth.is_empty() {
-                self.depth[row + x0..row + x1].fill(1.0);
-            }
-            for (_, layer) in &mut self.layers {
-                layer[row + x0..row + x1].fill(bg);
-            }
+    fn fill_background(&mut self, ctx: &ShadeCtx) {
+        for row in 0..self.rgb.len() {
+            self.fill_row(ctx, row);
         }
     }
 
-    /// The background at output pixel `i` (a pixel of a tile row that is partly covered).
+    /// The background in row `row` of the segment.
+    #[inline(always)]
+    fn fill_row(&mut self, ctx: &ShadeCtx, row: usize) {
+        ctx.fill_rgb(self.rgb[row]);
+        if let Some(depth) = self.depth.get_mut(row) {
+            depth.fill(1.0);
+        }
+        for (_, layer) in &mut self.layers {
+            layer[row].fill(ctx.world.background);
+        }
+    }
+
+    /// The bytes of tile-local pixel `i` (`row·TILE + column`).
+    #[inline(always)]
+    fn rgb_at(&mut self, i: usize) -> &mut [u8] {
+        let x = 3 * (i % TILE);
+        &mut self.rgb[i / TILE][x..x + 3]
+    }
+
+    /// The background at tile-local pixel `i` (of a tile row that is partly covered).
     #[inline(always)]
     fn background_pixel(&mut self, ctx: &ShadeCtx, i: usize) {
-        self.rgb[3 * i..3 * i + 3].copy_from_slice(&ctx.background_row[..3]);
+        self.rgb_at(i).copy_from_slice(&ctx.background_row[..3]);
         for (_, layer) in &mut self.layers {
-            layer[i] = ctx.world.background;
+            layer[i / TILE][i % TILE] = ctx.world.background;
         }
     }
 
-    /// Writes one shaded pixel into the band's final image and layers.
+    /// Writes one shaded pixel (tile-local `i`) into the final image and layers.
     #[inline(always)]
     fn store(&mut self, ctx: &ShadeCtx, i: usize, s: &Sample) {
         let total = s.terms.total();
         let encoding = ctx.world.encoding;
+        let rgb = self.rgb_at(i);
         for c in 0..3 {
-            self.rgb[3 * i + c] = crate::target::quantize(total[c], encoding);
+            rgb[c] = crate::target::quantize(total[c], encoding);
         }
         for (aov, layer) in self.layers.iter_mut() {
-            layer[i] = match aov {
+            layer[i / TILE][i % TILE] = match aov {
                 Aov::Ambient => s.terms.ambient,
                 Aov::Diffuse => s.terms.diffuse,
                 Aov::Specular => s.terms.specular,
@@ -752,7 +802,7 @@ impl Packet {
 
     /// Shades the gathered pixels and stores them in `band`.
     #[inline(always)]
-    fn flush(&mut self, ctx: &ShadeCtx, tris: &[PhongTri], band: &mut BandOut) {
+    fn flush(&mut self, ctx: &ShadeCtx, tris: &[PhongTri], band: &mut Segment) {
         if self.count == 0 {
             return;
         }
@@ -770,8 +820,8 @@ impl Packet {
                 *code = crate::target::quantize_linear_lanes(&total);
             }
             for (k, &index) in self.index[..self.count].iter().enumerate() {
-                let i = 3 * index;
-                band.rgb[i..i + 3].copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
+                band.rgb_at(index)
+                    .copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
             }
         } else {
             for k in 0..self.count {
