@@ -11,7 +11,7 @@ use crate::pipeline::TILE;
 use crate::pipeline::bin::{Bins, bin_into};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle, outcode};
 use crate::pipeline::interp::Planes;
-use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, raster_tile};
+use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles, raster_tile};
 use crate::pipeline::setup::{ScreenTri, WindowVertex, setup_triangle, setup_window, to_window};
 use crate::pipeline::vertex::transform_into;
 use crate::shading::batch::{
@@ -133,8 +133,9 @@ pub fn render_into(
 pub(crate) struct Scratch {
     pos_clip: Vec<Vec4>,
     vertices: Vec<(u16, WindowVertex)>,
+    /// Screen triangles per setup chunk, addressed by [`TriStore`] ids (not concatenated:
+    /// that copy cost time and doubled the largest array).
     chunks: Vec<Vec<ScreenTri>>,
-    tris: Vec<ScreenTri>,
     bins: Bins,
 }
 
@@ -156,6 +157,39 @@ impl fmt::Debug for Scratch {
     }
 }
 
+/// Bits of a triangle id that address a triangle within its setup chunk (a chunk of
+/// [`SETUP_CHUNK`] source triangles yields at most 7 screen triangles each, after clipping).
+const LOCAL_BITS: u32 = 14;
+const _: () = assert!(SETUP_CHUNK * 7 <= 1 << LOCAL_BITS);
+
+/// The screen triangles of a frame, by id `chunk << LOCAL_BITS | position in chunk`; ids
+/// increase in submission order.
+#[derive(Clone, Copy)]
+struct TriStore<'a>(&'a [Vec<ScreenTri>]);
+
+impl Triangles for TriStore<'_> {
+    #[inline(always)]
+    fn tri(&self, id: u32) -> &ScreenTri {
+        &self.0[(id >> LOCAL_BITS) as usize][(id & ((1 << LOCAL_BITS) - 1)) as usize]
+    }
+}
+
+impl TriStore<'_> {
+    /// Every triangle with its id, in submission order.
+    fn iter(&self) -> impl Iterator<Item = (u32, &ScreenTri)> {
+        self.0.iter().enumerate().flat_map(|(c, chunk)| {
+            chunk
+                .iter()
+                .enumerate()
+                .map(move |(i, t)| (((c as u32) << LOCAL_BITS) | i as u32, t))
+        })
+    }
+
+    fn len(&self) -> usize {
+        self.0.iter().map(Vec::len).sum()
+    }
+}
+
 /// One shaded pixel: the model's terms and the extra images' values.
 #[derive(Clone, Copy, Debug, Default)]
 struct Sample {
@@ -170,8 +204,8 @@ enum Prelit {
     PerPixel,
     /// Front and back lighting per vertex.
     Vertices(Vec<[Sample; 2]>),
-    /// One sample per screen triangle.
-    Triangles(Vec<Sample>),
+    /// One sample per screen triangle, per setup chunk (as [`TriStore`]).
+    Triangles(Vec<Vec<Sample>>),
 }
 
 fn timed<T>(slot: &mut Duration, f: impl FnOnce() -> T) -> T {
@@ -203,16 +237,22 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         times.vertex += start.elapsed();
     }
     let clipped = timed(&mut times.setup, || setup_all(world, &mut scratch));
-    let tris = &scratch.tris;
+    let tris = TriStore(&scratch.chunks);
     let start = Instant::now();
     if world.shading == Shading::Flat {
-        prelit = Prelit::Triangles(tris.par_iter().map(|t| flat_sample(world, t)).collect());
+        prelit = Prelit::Triangles(
+            scratch
+                .chunks
+                .par_iter()
+                .map(|c| c.iter().map(|t| flat_sample(world, t)).collect())
+                .collect(),
+        );
     }
     times.setup += start.elapsed();
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     timed(&mut times.binning, || {
-        bin_into(tris, world.viewport, &mut scratch.bins)
+        bin_into(tris.iter(), world.viewport, &mut scratch.bins)
     });
     let bins = &scratch.bins;
     let tick = |done: usize, total: usize| {
@@ -266,7 +306,6 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
         pos_clip,
         vertices,
         chunks,
-        tris,
         ..
     } = scratch;
     vertices.clear();
@@ -278,7 +317,7 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
     );
     let (pos_clip, vertices) = (&*pos_clip, &*vertices);
     chunks.resize_with(world.triangles.len().div_ceil(SETUP_CHUNK), Vec::new);
-    let clipped = chunks
+    chunks
         .par_iter_mut()
         .zip(world.triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
@@ -323,19 +362,13 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
             }
             clipped
         })
-        .sum();
-    tris.clear();
-    tris.reserve(chunks.iter().map(Vec::len).sum());
-    for chunk in chunks.iter() {
-        tris.extend_from_slice(chunk);
-    }
-    clipped
+        .sum()
 }
 
 /// The shared inputs of the raster and shading pass.
 struct ShadeCtx<'a> {
     world: &'a World,
-    tris: &'a [ScreenTri],
+    tris: TriStore<'a>,
     prelit: &'a Prelit,
     folded: Vec<FoldedMaterial>,
     lighting: LightingCtx,
@@ -520,7 +553,7 @@ impl crate::simd::Kernel for DrawSegment<'_, '_> {
         };
         let list = &bins.lists[tile];
         scratch.buffers.clear();
-        work.fragments += raster_tile(seg.rect, ctx.tris, list, &mut scratch.buffers);
+        work.fragments += raster_tile(seg.rect, &ctx.tris, list, &mut scratch.buffers);
         let t1 = Instant::now();
         work.shaded += shade_tile(ctx, list, scratch, seg);
         work.raster += t1 - t0;
@@ -546,7 +579,7 @@ fn shade_tile(ctx: &ShadeCtx, list: &[u32], s: &mut TileScratch, seg: &mut Segme
                     let slot = &mut s.slot[*id as usize];
                     if *slot == NO_TRIANGLE {
                         *slot = s.planes.len() as u32;
-                        let t = &ctx.tris[list[*id as usize] as usize];
+                        let t = ctx.tris.tri(list[*id as usize]);
                         s.planes.push(PhongTri::new(ctx.world, t));
                     }
                     *id = *slot;
@@ -852,9 +885,9 @@ fn normalize_lanes(n: &mut Lane3, sign: &[f32; LANES]) {
 
 /// Shades the centre of pixel (x, y) covered by screen triangle `id` (flat and Gouraud).
 fn shade_pixel(ctx: &ShadeCtx, id: u32, x: i32, y: i32) -> Sample {
-    let t = &ctx.tris[id as usize];
+    let t = ctx.tris.tri(id);
     if let Prelit::Triangles(samples) = ctx.prelit {
-        return samples[id as usize];
+        return samples[(id >> LOCAL_BITS) as usize][(id & ((1 << LOCAL_BITS) - 1)) as usize];
     }
     let w = ctx.world;
     let e = t.edges_at(ScreenTri::pixel_centre(x, y));

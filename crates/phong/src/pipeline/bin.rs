@@ -31,16 +31,20 @@ impl Bins {
     }
 }
 
-/// Bins `tris` into the tiles of `vp`.
+/// Bins `tris` into the tiles of `vp` (each list holds positions in `tris`).
 pub fn bin_triangles(tris: &[ScreenTri], vp: Viewport) -> Bins {
     let mut bins = Bins::default();
-    bin_into(tris, vp, &mut bins);
+    bin_into((0..).zip(tris), vp, &mut bins);
     bins
 }
 
-/// [`bin_triangles`] into `bins`, reusing its lists' memory (a renderer drawing many frames
-/// then allocates nothing here).
-pub fn bin_into(tris: &[ScreenTri], vp: Viewport, bins: &mut Bins) {
+/// Bins triangles given as (id, triangle), in submission order, into `bins`, reusing its
+/// lists' memory (a renderer drawing many frames then allocates nothing here).
+pub fn bin_into<'a>(
+    tris: impl IntoIterator<Item = (u32, &'a ScreenTri)>,
+    vp: Viewport,
+    bins: &mut Bins,
+) {
     bins.tiles_x = (vp.width as usize).div_ceil(TILE);
     bins.tiles_y = (vp.height as usize).div_ceil(TILE);
     let tiles_x = bins.tiles_x;
@@ -49,11 +53,11 @@ pub fn bin_into(tris: &[ScreenTri], vp: Viewport, bins: &mut Bins) {
     for list in &mut bins.lists {
         list.clear();
     }
-    for (i, t) in tris.iter().enumerate() {
+    for (id, t) in tris {
         let [x0, y0, x1, y1] = t.bbox.map(|c| c as usize / TILE);
         for ty in y0..=y1 {
             for tx in x0..=x1 {
-                bins.lists[ty * tiles_x + tx].push(i as u32);
+                bins.lists[ty * tiles_x + tx].push(id);
             }
         }
     }

@@ -19,6 +19,19 @@ pub const TILE_PIXELS: usize = TILE * TILE;
 /// Lanes of the rasteriser's inner loop: pixels of one row tested together.
 const CHUNK: usize = 8;
 
+/// Screen triangles by id: a slice (ids are positions) or the renderer's chunked store.
+pub trait Triangles: Sync {
+    /// The triangle with id `id`.
+    fn tri(&self, id: u32) -> &ScreenTri;
+}
+
+impl Triangles for [ScreenTri] {
+    #[inline(always)]
+    fn tri(&self, id: u32) -> &ScreenTri {
+        &self[id as usize]
+    }
+}
+
 /// One tile's scratch buffers, pixel (x, y) of the tile at `(y − y0)·TILE + x − x0`.
 #[derive(Clone, Debug)]
 pub struct TileBuffers {
@@ -64,16 +77,16 @@ impl TileBuffers {
 /// aligned chunks of 8 pixels tested together. The rare remaining case takes the same exact
 /// `i64` arithmetic pixel by pixel ([`for_each_fragment`]).
 #[inline(always)]
-pub fn raster_tile(
+pub fn raster_tile<T: Triangles + ?Sized>(
     rect: [usize; 4],
-    tris: &[ScreenTri],
+    tris: &T,
     list: &[u32],
     buffers: &mut TileBuffers,
 ) -> u64 {
     let mut fragments = 0u64;
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
     for (slot, &index) in list.iter().enumerate() {
-        let t = &tris[index as usize];
+        let t = tris.tri(index);
         let [x0, y0, x1, y1] = [
             t.bbox[0].max(rx),
             t.bbox[1].max(ry),
@@ -324,7 +337,7 @@ mod tests {
             };
             for rect in rects {
                 let mut buffers = TileBuffers::default();
-                let n = raster_tile(rect, &[t], &[0], &mut buffers);
+                let n = raster_tile(rect, &[t][..], &[0], &mut buffers);
                 let (depth, ids) = (&buffers.depth, &buffers.ids);
                 let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
                 let mut count = 0;
