@@ -8,7 +8,7 @@
 //! colours are computed before rasterisation.
 
 use crate::pipeline::TILE;
-use crate::pipeline::bin::{Bins, bin_into};
+use crate::pipeline::bin::Bins;
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle, outcode};
 use crate::pipeline::interp::Planes;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles, raster_tile};
@@ -136,6 +136,8 @@ pub(crate) struct Scratch {
     /// Screen triangles per setup chunk, addressed by [`TriStore`] ids (not concatenated:
     /// that copy cost time and doubled the largest array).
     chunks: Vec<Vec<ScreenTri>>,
+    /// Each screen triangle's tile range `[tx0, ty0, tx1, ty1]`, per chunk (what binning reads).
+    ranges: Vec<Vec<[u16; 4]>>,
     bins: Bins,
 }
 
@@ -175,16 +177,6 @@ impl Triangles for TriStore<'_> {
 }
 
 impl TriStore<'_> {
-    /// Every triangle with its id, in submission order.
-    fn iter(&self) -> impl Iterator<Item = (u32, &ScreenTri)> {
-        self.0.iter().enumerate().flat_map(|(c, chunk)| {
-            chunk
-                .iter()
-                .enumerate()
-                .map(move |(i, t)| (((c as u32) << LOCAL_BITS) | i as u32, t))
-        })
-    }
-
     fn len(&self) -> usize {
         self.0.iter().map(Vec::len).sum()
     }
@@ -252,7 +244,7 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
     stats.triangles_clipped = clipped;
     stats.triangles_after_clip = tris.len();
     timed(&mut times.binning, || {
-        bin_into(tris.iter(), world.viewport, &mut scratch.bins)
+        bin_ranges(&scratch.ranges, world.viewport, &mut scratch.bins)
     });
     let bins = &scratch.bins;
     let tick = |done: usize, total: usize| {
@@ -306,6 +298,7 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
         pos_clip,
         vertices,
         chunks,
+        ranges,
         ..
     } = scratch;
     vertices.clear();
@@ -316,12 +309,17 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
             .map(|&p| (outcode(p), to_window(p, vp))),
     );
     let (pos_clip, vertices) = (&*pos_clip, &*vertices);
-    chunks.resize_with(world.triangles.len().div_ceil(SETUP_CHUNK), Vec::new);
+    let n_chunks = world.triangles.len().div_ceil(SETUP_CHUNK);
+    chunks.resize_with(n_chunks, Vec::new);
+    chunks.truncate(n_chunks);
+    ranges.resize_with(n_chunks, Vec::new);
+    ranges.truncate(n_chunks);
     chunks
         .par_iter_mut()
+        .zip(ranges.par_iter_mut())
         .zip(world.triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
-        .map(|(chunk, (out, tris))| {
+        .map(|(chunk, ((out, range), tris))| {
             out.clear();
             let mut clipped = 0;
             for (k, tri) in tris.iter().enumerate() {
@@ -360,9 +358,50 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
                     }
                 }
             }
+            range.clear();
+            range.extend(
+                out.iter()
+                    .map(|t| t.bbox.map(|c| (c as usize / TILE) as u16)),
+            );
             clipped
         })
         .sum()
+}
+
+/// Bins the triangles of every chunk by their tile ranges, in submission order. Tile rows are
+/// split among the threads, each filling its own rows' lists, so the lists are the same for any
+/// thread count.
+fn bin_ranges(ranges: &[Vec<[u16; 4]>], vp: crate::pipeline::setup::Viewport, bins: &mut Bins) {
+    bins.tiles_x = (vp.width as usize).div_ceil(TILE);
+    bins.tiles_y = (vp.height as usize).div_ceil(TILE);
+    let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
+    bins.lists.resize_with(tiles_x * tiles_y, Vec::new);
+    bins.lists.truncate(tiles_x * tiles_y);
+    let groups = rayon::current_num_threads().clamp(1, tiles_y);
+    let rows_per_group = tiles_y.div_ceil(groups);
+    bins.lists
+        .par_chunks_mut(tiles_x * rows_per_group)
+        .enumerate()
+        .for_each(|(g, lists)| {
+            for list in lists.iter_mut() {
+                list.clear();
+            }
+            let (r0, r1) = (g * rows_per_group, ((g + 1) * rows_per_group).min(tiles_y));
+            for (c, chunk) in ranges.iter().enumerate() {
+                for (i, r) in chunk.iter().enumerate() {
+                    let [x0, y0, x1, y1] = r.map(usize::from);
+                    if y1 < r0 || y0 >= r1 {
+                        continue;
+                    }
+                    let id = ((c as u32) << LOCAL_BITS) | i as u32;
+                    for ty in y0.max(r0)..=y1.min(r1 - 1) {
+                        for tx in x0..=x1 {
+                            lists[(ty - r0) * tiles_x + tx].push(id);
+                        }
+                    }
+                }
+            }
+        });
 }
 
 /// The shared inputs of the raster and shading pass.
