@@ -891,9 +891,22 @@ impl Packet {
                 }
                 *code = crate::target::quantize_linear_lanes(&total);
             }
-            for (k, &index) in self.index[..self.count].iter().enumerate() {
-                band.rgb_at(index)
-                    .copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
+            if self.span {
+                // Consecutive pixels of one row: interleave and write them at once.
+                let mut bytes = [0u8; 3 * LANES];
+                for k in 0..LANES {
+                    for c in 0..3 {
+                        bytes[3 * k + c] = codes[c][k];
+                    }
+                }
+                let i = self.index[0];
+                let x = 3 * (i % TILE);
+                band.rgb[i / TILE][x..x + 3 * LANES].copy_from_slice(&bytes);
+            } else {
+                for (k, &index) in self.index[..self.count].iter().enumerate() {
+                    band.rgb_at(index)
+                        .copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
+                }
             }
         } else {
             for k in 0..self.count {
