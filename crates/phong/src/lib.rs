@@ -20,7 +20,7 @@
 //! let mut world = scene.to_world(std::path::Path::new(".")).unwrap();
 //! world.viewport = phong::Viewport { width: 64, height: 48 };
 //! let (frame, stats) = phong::render(&world, &phong::RenderOptions::default()).unwrap();
-//! assert_eq!(frame.rgb.len(), 64 * 48 * 3);
+//! assert_eq!(frame.rgba.len(), 64 * 48);
 //! assert!(stats.fragments_shaded > 0);
 //! ```
 

@@ -18,7 +18,7 @@ use crate::shading::batch::{
     FoldedMaterial, LANES, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
 };
 use crate::shading::{Material, ShadePoint, Shading, Terms, shade};
-use crate::target::{Aov, Frame};
+use crate::target::{Aov, Frame, pack_rgba};
 use crate::world::World;
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -269,9 +269,10 @@ fn render_frame(world: &World, options: &RenderOptions, frame: &mut Frame) -> Re
         folded,
         lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
         fast_store: frame.layers.is_empty() && world.encoding == crate::Encoding::Linear,
-        background_row: background
-            .map(|c| crate::target::quantize(c, world.encoding))
-            .repeat(width as usize),
+        background: {
+            let [r, g, b] = background.map(|c| crate::target::quantize(c, world.encoding) as u32);
+            pack_rgba(r, g, b)
+        },
     };
     let start = Instant::now();
     let work = draw_all(&ctx, bins, frame, &tick);
@@ -413,22 +414,8 @@ struct ShadeCtx<'a> {
     lighting: LightingCtx,
     /// Only the 8-bit linear final image is written: packets quantise all lanes at once.
     fast_store: bool,
-    /// An image row of the background's 8-bit codes in the frame's encoding.
-    background_row: Vec<u8>,
-}
-
-impl ShadeCtx<'_> {
-    /// Fills `rgb` (whole pixels) with the background: a memset when its three codes are
-    /// equal (black, greys), else a copy.
-    #[inline(always)]
-    fn fill_rgb(&self, rgb: &mut [u8]) {
-        let [r, g, b] = [0, 1, 2].map(|c| self.background_row[c]);
-        if r == g && g == b {
-            rgb.fill(r);
-        } else {
-            rgb.copy_from_slice(&self.background_row[..rgb.len()]);
-        }
-    }
+    /// The background's packed word in the frame's encoding.
+    background: u32,
 }
 
 /// What drawing a band (or the frame) did and cost.
@@ -458,8 +445,8 @@ struct Segment<'a> {
     rect: [usize; 4],
     /// The tile, when the segment is one tile with triangles.
     tile: Option<usize>,
-    /// Each row's final-image bytes (3 per pixel).
-    rgb: Vec<&'a mut [u8]>,
+    /// Each row's final-image words.
+    rgb: Vec<&'a mut [u32]>,
     /// Each row's depth (empty unless depth was requested).
     depth: Vec<&'a mut [f32]>,
     /// The requested linear colour layers and each one's rows.
@@ -518,9 +505,9 @@ fn segments<'a>(
             rest = tail;
         }
     }
-    for (y, row) in frame.rgb.chunks_mut(3 * width).enumerate() {
+    for (y, row) in frame.rgba.chunks_mut(width).enumerate() {
         let band = y / TILE;
-        cut(row, 3, &mut segs[first[band]..first[band + 1]], |s, p| {
+        cut(row, 1, &mut segs[first[band]..first[band + 1]], |s, p| {
             s.rgb.push(p)
         });
     }
@@ -698,7 +685,7 @@ impl Segment<'_> {
     /// The background in row `row` of the segment.
     #[inline(always)]
     fn fill_row(&mut self, ctx: &ShadeCtx, row: usize) {
-        ctx.fill_rgb(self.rgb[row]);
+        self.rgb[row].fill(ctx.background);
         if let Some(depth) = self.depth.get_mut(row) {
             depth.fill(1.0);
         }
@@ -707,17 +694,16 @@ impl Segment<'_> {
         }
     }
 
-    /// The bytes of tile-local pixel `i` (`row·TILE + column`).
+    /// The final-image word of tile-local pixel `i` (`row·TILE + column`).
     #[inline(always)]
-    fn rgb_at(&mut self, i: usize) -> &mut [u8] {
-        let x = 3 * (i % TILE);
-        &mut self.rgb[i / TILE][x..x + 3]
+    fn rgb_at(&mut self, i: usize) -> &mut u32 {
+        &mut self.rgb[i / TILE][i % TILE]
     }
 
     /// The background at tile-local pixel `i` (of a tile row that is partly covered).
     #[inline(always)]
     fn background_pixel(&mut self, ctx: &ShadeCtx, i: usize) {
-        self.rgb_at(i).copy_from_slice(&ctx.background_row[..3]);
+        *self.rgb_at(i) = ctx.background;
         for (_, layer) in &mut self.layers {
             layer[i / TILE][i % TILE] = ctx.world.background;
         }
@@ -728,10 +714,10 @@ impl Segment<'_> {
     fn store(&mut self, ctx: &ShadeCtx, i: usize, s: &Sample) {
         let total = s.terms.total();
         let encoding = ctx.world.encoding;
-        let rgb = self.rgb_at(i);
-        for c in 0..3 {
-            rgb[c] = crate::target::quantize(total[c], encoding);
-        }
+        let [r, g, b] = total
+            .to_array()
+            .map(|c| crate::target::quantize(c, encoding) as u32);
+        *self.rgb_at(i) = pack_rgba(r, g, b);
         for (aov, layer) in self.layers.iter_mut() {
             layer[i / TILE][i % TILE] = match aov {
                 Aov::Ambient => s.terms.ambient,
@@ -883,7 +869,7 @@ impl Packet {
         let lit = light_lanes(&ctx.lighting, &self.p, &self.n, &self.m);
         if ctx.fast_store {
             // Terms::total's order: ambient + diffuse + specular.
-            let mut codes = [[0u8; LANES]; 3];
+            let mut codes = [[0u32; LANES]; 3];
             for (c, code) in codes.iter_mut().enumerate() {
                 let mut total = [0.0; LANES];
                 for (k, t) in total.iter_mut().enumerate() {
@@ -891,21 +877,18 @@ impl Packet {
                 }
                 *code = crate::target::quantize_linear_lanes(&total);
             }
+            let mut words = [0u32; LANES];
+            for (k, w) in words.iter_mut().enumerate() {
+                *w = pack_rgba(codes[0][k], codes[1][k], codes[2][k]);
+            }
             if self.span {
-                // Consecutive pixels of one row: interleave and write them at once.
-                let mut bytes = [0u8; 3 * LANES];
-                for k in 0..LANES {
-                    for c in 0..3 {
-                        bytes[3 * k + c] = codes[c][k];
-                    }
-                }
+                // Consecutive pixels of one row: one 8-word store.
                 let i = self.index[0];
-                let x = 3 * (i % TILE);
-                band.rgb[i / TILE][x..x + 3 * LANES].copy_from_slice(&bytes);
+                let x = i % TILE;
+                band.rgb[i / TILE][x..x + LANES].copy_from_slice(&words);
             } else {
                 for (k, &index) in self.index[..self.count].iter().enumerate() {
-                    band.rgb_at(index)
-                        .copy_from_slice(&[codes[0][k], codes[1][k], codes[2][k]]);
+                    *band.rgb_at(index) = words[k];
                 }
             }
         } else {

@@ -98,12 +98,13 @@ pub fn quantize(v: f32, encoding: Encoding) -> u8 {
     (e * 255.0).round() as u8
 }
 
-/// Linear values of 8 pixels to 8-bit codes, exactly as [`quantize`] with [`Encoding::Linear`]
-/// but without a call or a float → int conversion per lane, so it vectorises.
+/// Linear values of 8 pixels to 8-bit codes (0..=255, as `u32` lanes), exactly as [`quantize`]
+/// with [`Encoding::Linear`] but without a call or a float → int conversion per lane, so it
+/// vectorises.
 #[inline(always)]
-pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
+pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u32; 8] {
     const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
-    let mut out = [0u8; 8];
+    let mut out = [0u32; 8];
     for (i, code) in out.iter_mut().enumerate() {
         // max/min map NaN to 0 and clamp, as quantize's explicit NaN test and clamp do
         // (`clamp` would keep the NaN).
@@ -114,23 +115,30 @@ pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u8; 8] {
         let t = x + MAGIC;
         let r = t - MAGIC;
         let tie = (x - r == 0.5) as u32;
-        *code = (t.to_bits() - MAGIC.to_bits() + tie) as u8;
+        *code = t.to_bits() - MAGIC.to_bits() + tie;
     }
     out
 }
 
-/// A rendered frame, row 0 at the top: the final image as 8-bit RGB, and the images that were
-/// requested besides it (linear, unclamped colour; window depth).
+/// Packs 8-bit red, green and blue into one [`Frame::rgba`] word (alpha 255).
+#[inline(always)]
+pub fn pack_rgba(r: u32, g: u32, b: u32) -> u32 {
+    r | g << 8 | b << 16 | 0xff00_0000
+}
+
+/// A rendered frame, row 0 at the top: the final image as 8-bit RGBA words, and the images that
+/// were requested besides it (linear, unclamped colour; window depth).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// The final image, 3 bytes per pixel in [`Frame::encoding`]; the background where nothing
-    /// was drawn.
-    pub rgb: Vec<u8>,
-    /// How [`Frame::rgb`] was encoded (the world's encoding).
+    /// The final image, one word per pixel: the 8-bit codes in [`Frame::encoding`] of red
+    /// (lowest byte), green and blue, and alpha 255 (see [`pack_rgba`]); the background where
+    /// nothing was drawn. One aligned word per pixel lets the renderer store 8 pixels at once.
+    pub rgba: Vec<u32>,
+    /// How [`Frame::rgba`] was encoded (the world's encoding).
     pub encoding: Encoding,
     /// Window-space depth, 1.0 (far) where nothing was drawn; empty unless [`Aov::Depth`] was
     /// requested.
@@ -176,9 +184,9 @@ impl Frame {
         self.width = width;
         self.height = height;
         self.encoding = encoding;
-        if self.rgb.len() != 3 * len {
+        if self.rgba.len() != len {
             // Zeroed pages from the allocator: the first write faults them in, in parallel.
-            self.rgb = vec![0; 3 * len];
+            self.rgba = vec![0; len];
         }
         if !layers.contains(&Aov::Depth) {
             self.depth = Vec::new();
@@ -221,7 +229,11 @@ impl Frame {
                 .iter()
                 .flat_map(|c| c.to_array().map(|v| quantize(v, encoding)))
                 .collect()),
-            None if aov == Aov::Final && encoding == self.encoding => Ok(self.rgb.clone()),
+            None if aov == Aov::Final && encoding == self.encoding => Ok(self
+                .rgba
+                .iter()
+                .flat_map(|w| [*w as u8, (w >> 8) as u8, (w >> 16) as u8])
+                .collect()),
             None if aov == Aov::Final => Err(ImageError::Encoding(self.encoding)),
             None => Err(ImageError::Missing(aov)),
         }
@@ -309,7 +321,7 @@ mod tests {
             lanes[..chunk.len()].copy_from_slice(chunk);
             let got = quantize_linear_lanes(&lanes);
             for (i, &v) in lanes.iter().enumerate() {
-                assert_eq!(got[i], quantize(v, Encoding::Linear), "{v:e}");
+                assert_eq!(got[i], quantize(v, Encoding::Linear) as u32, "{v:e}");
             }
         }
     }
