@@ -141,6 +141,14 @@ def main():
         ax.legend()
     axes[0].set_title("bunny_lowres -> bunny -> bunny_1m at 1920x1080")
     axes[1].set_title("bunny at 640x480 -> 3840x2160")
+    from matplotlib.ticker import NullFormatter, NullLocator, ScalarFormatter
+    axes[0].set_xticks([p[0] for p in tri_points], [f"{p[0]:,}" for p in tri_points])
+    axes[1].set_xticks([p[0] for p in pix_points], [f"{w}x{h}" for w, h in sizes], rotation=20)
+    for ax in axes:
+        ax.xaxis.set_minor_locator(NullLocator())
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.yaxis.set_major_formatter(ScalarFormatter())
+        ax.yaxis.set_minor_formatter(NullFormatter())
     fig.tight_layout()
     png = ROOT / "docs/images/scale.png"
     fig.savefig(png)
