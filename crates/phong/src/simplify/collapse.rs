@@ -19,8 +19,12 @@ const MIN_NORMAL_COS: f32 = 0.0;
 const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
 /// The priority adds `LENGTH_WEIGHT · weight · length²` to the quadric error, so that where the
 /// error is (nearly) zero — planar regions — short edges go first and triangles stay round
-/// instead of fanning out around one vertex.
-const LENGTH_WEIGHT: f64 = 1e-8;
+/// instead of fanning out around one vertex. It must stay below the errors that matter: at
+/// 1e-8 it equals an RMS distance of 1e-4 edge lengths, which on a finely subdivided mesh
+/// (bunny_1m) let short edges with ~1e-7 × diagonal of real error go before zero-error ones and
+/// set the Hausdorff error to 6–12× MeshLab's; at 1e-12 it is 1e-6 edge lengths, near the
+/// `f64` rounding of the quadrics, and only orders what is zero-error up to rounding.
+const LENGTH_WEIGHT: f64 = 1e-12;
 /// Collapses that would leave a triangle of quality (`4√3·area / Σ edge²`, 1 for equilateral)
 /// below this, and below the worst quality they replace, are postponed with a higher priority.
 const QUALITY_THRESHOLD: f32 = 0.3;
