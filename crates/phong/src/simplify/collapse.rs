@@ -3,8 +3,8 @@
 //! keeps the surface manifold and unflipped is collapsed; the edges around the survivor are
 //! re-costed.
 //!
-//! This module holds the mesh being edited and the per-collapse tests; the queue is in
-//! [`super::queue`]. Data structures, chosen for speed on million-triangle meshes:
+//! This module holds the mesh being edited and the per-collapse tests; the order is in
+//! [`super::passes`]. Data structures, chosen for speed on million-triangle meshes:
 //! - the compact vertex → face [`Adjacency`], kept free of dead faces;
 //! - a per-vertex mark array with a running stamp for the link condition (no hashing).
 
@@ -67,8 +67,6 @@ pub(crate) struct State {
     pub lock_boundary: bool,
     pub live_faces: usize,
     pub live_vertices: usize,
-    /// Bumped whenever a vertex moves or dies (heap entries remember the sum of two).
-    pub version: Vec<u32>,
     mark: Vec<u32>,
     stamp: u32,
     scratch: Vec<u32>,
@@ -100,7 +98,6 @@ impl State {
             live_vertices: used,
             face_alive: vec![true; faces.len()],
             face_normal0,
-            version: vec![0; n],
             mark: vec![0; n],
             stamp: 0,
             scratch: Vec::new(),
@@ -275,17 +272,5 @@ impl State {
         self.boundary[k as usize] |= self.boundary[r as usize];
         self.vertex_alive[r as usize] = false;
         self.live_vertices -= 1;
-        self.version[k as usize] = self.version[k as usize].wrapping_add(1);
-        self.version[r as usize] = self.version[r as usize].wrapping_add(1);
-    }
-
-    /// The distinct neighbours of `v`, sorted, into `out`.
-    pub fn neighbours(&self, v: u32, out: &mut Vec<u32>) {
-        out.clear();
-        for &f in self.adj.faces(v) {
-            out.extend(self.faces[f as usize].iter().filter(|&&w| w != v));
-        }
-        out.sort_unstable();
-        out.dedup();
     }
 }

@@ -7,15 +7,17 @@
 //!    planes perpendicular to its boundary edges (weighted by edge length squared).
 //! 3. Each edge is costed at its optimal point (the 3×3 solve of `quadric.rs`, in `f64`, with a
 //!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
-//!    are performed (`collapse.rs`) in the order of a heap with lazy invalidation (`queue.rs`)
-//!    until the triangle target is met. The priority adds a small edge-length term to the
-//!    quadric error, and collapses that would leave slivers are postponed.
+//!    are performed (`collapse.rs`) in passes (`passes.rs`): each pass costs every edge, sorts,
+//!    and performs the cheapest collapses whose ends no other collapse of the pass touched, up
+//!    to a limit that follows the target, until the triangle target is met. The priority adds a
+//!    tiny edge-length term to the quadric error, and collapses that would leave slivers wait
+//!    for a pass whose limit covers their raised priority.
 //! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
 //!    two boundary vertices through the interior, or flip or degenerate a surviving face; with
 //!    `lock_boundary` boundary vertices neither move nor disappear.
 //!
-//! The result is deterministic: the same input gives the same output bytes (the heap breaks ties
-//! by vertex index; the parallel set-up only maps, in a fixed order).
+//! The result is deterministic: the same input gives the same output bytes (sorting is stable
+//! over the edges in face order; the parallel steps only map, in a fixed order).
 //!
 //! ```
 //! use phong::simplify::{SimplifyOptions, simplify};
@@ -27,8 +29,8 @@
 
 mod collapse;
 pub mod error;
+mod passes;
 mod quadric;
-mod queue;
 mod topology;
 
 #[cfg(test)]
@@ -78,7 +80,7 @@ pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
     let mut state = prepare(mesh, opts.lock_boundary);
     let max_error = opts.max_error.map(|e| f64::from(e) * diag);
-    let outcome = queue::run(&mut state, opts.target_triangles, max_error);
+    let outcome = passes::run(&mut state, opts.target_triangles, max_error);
     let triangles_before = mesh.indices.len();
     let out = compact(&state);
     SimplifyResult {

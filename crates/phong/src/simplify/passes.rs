@@ -1,0 +1,231 @@
+//! The collapse order, in passes (the scheme of meshoptimizer's simplifier, with
+//! Garland–Heckbert costs and optimal placement).
+//!
+//! A heap that re-costs the edges around every survivor is bound by cache-missing sifts and
+//! re-costing. Here each pass instead
+//!
+//! 1. costs every edge of the current mesh (in parallel; a plan depends only on the quadrics,
+//!    positions and boundary flags of its two ends),
+//! 2. sorts the plans by priority (ties by edge order, so the result is deterministic), and
+//! 3. walks them cheapest first, performing every collapse whose two ends have not been touched
+//!    yet in this pass — so each performed plan is exactly what the heap would have computed
+//!    for that edge now — and that is still allowed (link condition, flips: checked against the
+//!    current mesh), until the target is met or the priority passes the pass's limit.
+//!
+//! The limit is 1.5 times the priority of the plan at which all cheaper collapses would meet
+//! the target, but never below the worst priority already performed, and a pass goes on past it
+//! until it has done a sixth of what it could (meshoptimizer's rule). A collapse that would
+//! leave a sliver (see [`State::quality_factor`]) counts at its raised priority, so it waits
+//! for a pass whose limit reaches that. A pass that performs nothing is followed by one without
+//! limit; when that one performs nothing either, no allowed collapse is left.
+
+use super::collapse::State;
+use rayon::prelude::*;
+
+/// How far past the priority that would meet the target a pass may go.
+const PASS_LIMIT_FACTOR: f64 = 1.5;
+/// Selection rounds per pass (see [`run`]).
+const MAX_ROUNDS: usize = 4;
+
+/// `priority` as sortable bits (non-negative floats order like their bits; non-finite last).
+fn bits(priority: f64) -> u32 {
+    let p = priority as f32;
+    if p.is_finite() && p >= 0.0 {
+        p.to_bits()
+    } else {
+        f32::MAX.to_bits()
+    }
+}
+
+/// Whether some live face of `from` has the directed edge `from → to`.
+fn has_half_edge(state: &State, from: u32, to: u32) -> bool {
+    state.adj.faces(from).iter().any(|&f| {
+        let t = state.faces[f as usize];
+        (0..3).any(|k| t[k] == from && t[(k + 1) % 3] == to)
+    })
+}
+
+/// The edges of face `f`, each once over the mesh: the directed edge `a → b` counts when
+/// `a < b`, or when `b → a` does not exist (a boundary edge seen from its one face).
+fn face_edges(state: &State, f: u32) -> impl Iterator<Item = (u32, u32)> + '_ {
+    let t = state.faces[f as usize];
+    (0..3).filter_map(move |k| {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        let keep = a < b
+            || (state.boundary[a as usize]
+                && state.boundary[b as usize]
+                && !has_half_edge(state, b, a));
+        keep.then_some((a, b))
+    })
+}
+
+/// What the loop did, for [`super::SimplifyResult`].
+pub(crate) struct Outcome {
+    /// The largest error of a performed collapse (absolute RMS distance).
+    pub worst_error: f64,
+    /// Whether some collapse was refused for exceeding the error bound.
+    pub skipped_for_error: bool,
+}
+
+/// A candidate collapse: the edge `(a, b)` at priority `prio` (`f32` bits).
+#[derive(Clone, Copy, Debug, Default)]
+struct Cand {
+    prio: u32,
+    a: u32,
+    b: u32,
+}
+
+/// Sorts `v` by `prio`, stably (ties keep their order), by three 11-bit LSD radix passes
+/// through `tmp`; a pass whose digit is the same for all is skipped.
+fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
+    tmp.clear();
+    tmp.resize(v.len(), Cand::default());
+    for shift in [0u32, 11, 22] {
+        let mut count = [0usize; 2048];
+        for c in v.iter() {
+            count[((c.prio >> shift) & 2047) as usize] += 1;
+        }
+        if count.contains(&v.len()) {
+            continue;
+        }
+        let mut sum = 0;
+        for n in count.iter_mut() {
+            let here = *n;
+            *n = sum;
+            sum += here;
+        }
+        for c in v.iter() {
+            let d = ((c.prio >> shift) & 2047) as usize;
+            tmp[count[d]] = *c;
+            count[d] += 1;
+        }
+        std::mem::swap(v, tmp);
+    }
+}
+
+/// Performs the collapse of edge `(a, b)` when it is within `max_error`, allowed, and, with the
+/// sliver penalty, within `limit` (`u32::MAX`: no limit, no penalty); whether it did.
+fn try_collapse(
+    state: &mut State,
+    a: u32,
+    b: u32,
+    limit: u32,
+    max_error: Option<f64>,
+    out: &mut Outcome,
+) -> bool {
+    let Some(plan) = state.plan(a, b) else {
+        return false;
+    };
+    let err = (plan.cost / plan.weight.max(f64::MIN_POSITIVE)).sqrt();
+    if max_error.is_some_and(|m| err > m) {
+        out.skipped_for_error = true;
+        return false;
+    }
+    if !state.allowed(&plan) {
+        return false;
+    }
+    if limit != u32::MAX {
+        let factor = state.quality_factor(&plan);
+        if factor > 1.0 && bits(plan.priority * factor) > limit {
+            return false;
+        }
+    }
+    state.collapse(&plan);
+    out.worst_error = out.worst_error.max(err);
+    true
+}
+
+/// Collapses edges of `state` until it has at most `target` faces or no allowed collapse within
+/// `max_error` (absolute RMS distance) is left.
+pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> Outcome {
+    let mut out = Outcome {
+        worst_error: 0.0,
+        skipped_for_error: false,
+    };
+    let mut live: Vec<u32> = (0..state.faces.len() as u32)
+        .filter(|&f| state.face_alive[f as usize])
+        .collect();
+    let mut touched = vec![0u32; state.pos.len()];
+    let mut pass = 0u32;
+    let mut unlimited = false;
+    let mut worst_priority = 0u32;
+    let (mut cands, mut tmp) = (Vec::new(), Vec::new());
+    let mut selected: Vec<(u32, u32, u32)> = Vec::new();
+    while state.live_faces > target {
+        pass += 1;
+        live.retain(|&f| state.face_alive[f as usize]);
+        let st: &State = state;
+        cands.clear();
+        cands.par_extend(live.par_iter().flat_map_iter(|&f| {
+            face_edges(st, f).filter_map(|(a, b)| {
+                st.plan(a, b).map(|p| Cand {
+                    prio: bits(p.priority),
+                    a,
+                    b,
+                })
+            })
+        }));
+        radix_sort(&mut cands, &mut tmp);
+        let goal_faces = state.live_faces - target;
+        let goal_edges = goal_faces.div_ceil(2);
+        let limit = if unlimited || goal_edges >= cands.len() {
+            u32::MAX
+        } else {
+            let at = f64::from(f32::from_bits(cands[goal_edges].prio));
+            bits(PASS_LIMIT_FACTOR * at).max(worst_priority)
+        };
+        let faces_at_start = state.live_faces;
+        // Rounds of selection, cheapest first (a collapse is picked when neither end is taken
+        // yet in this pass), then application in vertex (Morton) order, for locality, each
+        // checked against the mesh as it is then. A rejected collapse frees its ends for the
+        // next round, so that it does not block its neighbours for the whole pass.
+        let rounds = if unlimited { usize::MAX } else { MAX_ROUNDS };
+        for _round in 0..rounds {
+            selected.clear();
+            let removed = faces_at_start - state.live_faces;
+            let mut planned = removed;
+            for c in cands.iter_mut() {
+                if planned >= 2 * goal_faces || (c.prio > limit && planned > goal_faces / 6) {
+                    break;
+                }
+                if c.a == u32::MAX || touched[c.a as usize] == pass || touched[c.b as usize] == pass
+                {
+                    continue;
+                }
+                touched[c.a as usize] = pass;
+                touched[c.b as usize] = pass;
+                selected.push((c.a.min(c.b), c.a.max(c.b), c.prio));
+                c.a = u32::MAX;
+                planned += 2;
+            }
+            if selected.is_empty() {
+                break;
+            }
+            selected.sort_unstable_by_key(|s| (s.0, s.1));
+            let mut rejected = 0;
+            for &(a, b, prio) in &selected {
+                if state.live_faces <= target {
+                    break;
+                }
+                let ok = try_collapse(state, a, b, limit, max_error, &mut out);
+                if ok {
+                    worst_priority = worst_priority.max(prio);
+                }
+                if !ok {
+                    touched[a as usize] = 0;
+                    touched[b as usize] = 0;
+                    rejected += 1;
+                }
+            }
+            if rejected == 0 || state.live_faces <= target {
+                break;
+            }
+        }
+        let performed = state.live_faces < faces_at_start;
+        if !performed && unlimited {
+            break;
+        }
+        unlimited = !performed;
+    }
+    out
+}
