@@ -12,8 +12,6 @@ use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
 
-/// A collapse is rejected when a surviving face's normal turns by 90° or more.
-const MIN_NORMAL_COS: f32 = 0.0;
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
 /// nearly singular system) and replaced by the best point on the edge.
 const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
@@ -41,13 +39,12 @@ pub(crate) struct Plan {
     pub priority: f64,
 }
 
-/// `4√3·area / (sum of squared edge lengths)`: 1 for an equilateral triangle, 0 for a sliver.
-fn quality(p: [Vec3; 3]) -> f32 {
-    let (e0, e1, e2) = (p[1] - p[0], p[2] - p[1], p[0] - p[2]);
-    let twice_area = e0.cross(-e2).length();
+/// `4√3·area / (sum of squared edge lengths)` of a triangle with normal `n` (twice the area
+/// long) and edges `e0`, `e1`, `e2`: 1 for an equilateral triangle, 0 for a sliver.
+fn quality_from(n: Vec3, e0: Vec3, e1: Vec3, e2: Vec3) -> f32 {
     let sum = e0.length_squared() + e1.length_squared() + e2.length_squared();
     if sum > 0.0 {
-        2.0 * 3f32.sqrt() * twice_area / sum
+        2.0 * 3f32.sqrt() * n.length() / sum
     } else {
         0.0
     }
@@ -145,41 +142,15 @@ impl State {
         plan(a.min(b), a.max(b), p.as_vec3())
     }
 
-    /// How much to raise the priority of `plan` for the shape of the triangles it leaves: 1 when
-    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
-    pub fn quality_factor(&self, plan: &Plan) -> f64 {
-        let (k, r) = (plan.keep, plan.remove);
-        let (mut before, mut after) = (f32::INFINITY, f32::INFINITY);
-        for (v, other) in [(k, r), (r, k)] {
-            for &f in self.adj.faces(v) {
-                let t = self.faces[f as usize];
-                let q = t.map(|i| self.pos[i as usize]);
-                before = before.min(quality(q));
-                if !t.contains(&other) {
-                    after = after.min(quality(t.map(|i| {
-                        if i == v {
-                            plan.pos
-                        } else {
-                            self.pos[i as usize]
-                        }
-                    })));
-                }
-            }
-        }
-        if after >= QUALITY_THRESHOLD || after >= before {
-            return 1.0;
-        }
-        let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
-        ratio * ratio
-    }
-
     /// Whether `plan` keeps the mesh manifold (the link condition: the ends' common neighbours
     /// are exactly the apexes of the faces on the edge; no interior edge joins two boundary
-    /// vertices) and no surviving face flips or degenerates.
-    pub fn allowed(&mut self, plan: &Plan) -> bool {
+    /// vertices) and no surviving face flips or degenerates ;
+    /// if so, how much to raise its priority for the shape of the triangles it leaves: 1 when
+    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
+    pub fn check(&mut self, plan: &Plan) -> Option<f64> {
         let (k, r) = (plan.keep, plan.remove);
         if self.live_vertices <= 4 {
-            return false;
+            return None;
         }
         self.stamp = self.stamp.wrapping_add(2);
         let (s, s2) = (self.stamp, self.stamp.wrapping_add(1));
@@ -202,33 +173,44 @@ impl State {
             }
         }
         if shared == 0 || common != shared {
-            return false;
+            return None;
         }
         if shared == 2 && self.boundary[k as usize] && self.boundary[r as usize] {
-            return false;
+            return None;
         }
-        self.keeps_orientation(k, r, plan.pos) && self.keeps_orientation(r, k, plan.pos)
-    }
-
-    /// Whether every face of `v` not on edge `(v, other)` keeps its orientation when `v` moves
-    /// to `p`: its normal turns by less than 90° from now and from the input (so that a face
-    /// cannot turn over in several small steps either).
-    fn keeps_orientation(&self, v: u32, other: u32, p: Vec3) -> bool {
-        self.adj.faces(v).iter().all(|&f| {
-            let t = self.faces[f as usize];
-            if t.contains(&other) {
-                return true;
+        let (mut before, mut after) = (f32::INFINITY, f32::INFINITY);
+        for (v, other) in [(k, r), (r, k)] {
+            for &f in self.adj.faces(v) {
+                let t = self.faces[f as usize];
+                let q = t.map(|i| self.pos[i as usize]);
+                let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
+                let n0 = e0.cross(e2);
+                before = before.min(quality_from(n0, e0, q[2] - q[1], e2));
+                if t.contains(&other) {
+                    continue;
+                }
+                let m = t.map(|i| {
+                    if i == v {
+                        plan.pos
+                    } else {
+                        self.pos[i as usize]
+                    }
+                });
+                let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
+                let n1 = m0.cross(m2);
+                // The normal turns by less than 90° from now and from the input (so that a face
+                // cannot turn over in several small steps either).
+                if n0.dot(n1) <= 0.0 || n1.dot(self.face_normal0[f as usize]) <= 0.0 {
+                    return None;
+                }
+                after = after.min(quality_from(n1, m0, m[2] - m[1], m2));
             }
-            let q = t.map(|i| self.pos[i as usize]);
-            let moved = t.map(|i| if i == v { p } else { self.pos[i as usize] });
-            let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
-            let n1 = (moved[1] - moved[0]).cross(moved[2] - moved[0]);
-            let d = n0.dot(n1);
-            let cos2 = MIN_NORMAL_COS * MIN_NORMAL_COS;
-            d > 0.0
-                && d * d > cos2 * n0.length_squared() * n1.length_squared()
-                && n1.dot(self.face_normal0[f as usize]) > 0.0
-        })
+        }
+        if after >= QUALITY_THRESHOLD || after >= before {
+            return Some(1.0);
+        }
+        let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
+        Some(ratio * ratio)
     }
 
     /// Performs `plan`: removes the faces on the edge, hands the other faces of `remove` to

@@ -15,7 +15,7 @@
 //! The limit is 1.5 times the priority of the plan at which all cheaper collapses would meet
 //! the target, but never below the worst priority already performed, and a pass goes on past it
 //! until it has done a sixth of what it could (meshoptimizer's rule). A collapse that would
-//! leave a sliver (see [`State::quality_factor`]) counts at its raised priority, so it waits
+//! leave a sliver (see [`State::check`]) counts at its raised priority, so it waits
 //! for a pass whose limit reaches that. A pass that performs nothing is followed by one without
 //! limit; when that one performs nothing either, no allowed collapse is left.
 
@@ -121,14 +121,11 @@ fn try_collapse(
         out.skipped_for_error = true;
         return false;
     }
-    if !state.allowed(&plan) {
+    let Some(factor) = state.check(&plan) else {
         return false;
-    }
-    if limit != u32::MAX {
-        let factor = state.quality_factor(&plan);
-        if factor > 1.0 && bits(plan.priority * factor) > limit {
-            return false;
-        }
+    };
+    if limit != u32::MAX && factor > 1.0 && bits(plan.priority * factor) > limit {
+        return false;
     }
     state.collapse(&plan);
     out.worst_error = out.worst_error.max(err);
