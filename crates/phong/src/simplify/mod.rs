@@ -105,21 +105,18 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 
 /// Welds, builds the adjacency, the quadrics and the boundary flags.
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
-    let (mut pos, mut faces, _) = topology::weld(mesh);
-    topology::spatial_order(&mut pos, &mut faces);
+    let (pos, faces) = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
-    let face_q: Vec<Quadric> = faces
-        .par_iter()
-        .map(|t| face_quadric(t.map(|i| pos[i as usize])))
-        .collect();
+    // Each vertex sums its faces' quadrics itself (computing each face three times is cheaper
+    // than a buffer of a million 88-byte quadrics).
     let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
         .into_par_iter()
-        .map_init(Vec::new, |buf, v| {
+        .map(|v| {
             let mut q = Quadric::default();
             for &f in adj.faces(v) {
-                q += face_q[f as usize];
+                q += face_quadric(faces[f as usize].map(|i| pos[i as usize]));
             }
-            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj, buf);
+            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
             (q.sum(pen), on_boundary)
         })
         .unzip();
@@ -139,33 +136,29 @@ fn face_quadric(p: [Vec3; 3]) -> Quadric {
 
 /// The penalty quadric of `v`'s boundary edges (those with one face; edges with more than two
 /// faces count too, so non-manifold seams are kept in place), and whether there are any.
-fn boundary_penalty(
-    v: u32,
-    pos: &[Vec3],
-    faces: &[[u32; 3]],
-    adj: &Adjacency,
-    buf: &mut Vec<(u32, u32)>,
-) -> (Quadric, bool) {
-    buf.clear();
-    for &f in adj.faces(v) {
-        let t = faces[f as usize];
-        buf.extend(t.iter().filter(|&&w| w != v).map(|&w| (w, f)));
-    }
-    buf.sort_unstable();
+fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -> (Quadric, bool) {
+    let fs = adj.faces(v);
     let mut q = Quadric::default();
     let mut on_boundary = false;
-    for run in buf.chunk_by(|x, y| x.0 == y.0) {
-        if run.len() == 2 {
-            continue;
+    for (i, &f) in fs.iter().enumerate() {
+        let t = faces[f as usize];
+        for w in t {
+            let has_w = |g: &u32| faces[*g as usize].contains(&w);
+            // Each neighbour once, from its first face (the lists are in face order).
+            if w == v || fs[..i].iter().any(has_w) {
+                continue;
+            }
+            if fs[i + 1..].iter().filter(|g| has_w(g)).count() == 1 {
+                continue;
+            }
+            on_boundary = true;
+            let t = t.map(|i| dvec(pos[i as usize]));
+            let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
+            let normal = (t[1] - t[0]).cross(t[2] - t[0]);
+            let edge = pw - pv;
+            let side = edge.cross(normal).normalize_or_zero();
+            q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
         }
-        on_boundary = true;
-        let (w, f) = run[0];
-        let t = faces[f as usize].map(|i| dvec(pos[i as usize]));
-        let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
-        let normal = (t[1] - t[0]).cross(t[2] - t[0]);
-        let edge = pw - pv;
-        let side = edge.cross(normal).normalize_or_zero();
-        q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
     }
     (q, on_boundary)
 }

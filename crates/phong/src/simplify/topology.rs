@@ -10,6 +10,7 @@ use crate::mesh::Mesh;
 use glam::Vec3;
 use rayon::prelude::*;
 
+#[cfg(test)]
 /// Vertices with bit-identical positions merged into one (the lowest index of each group) and
 /// triangles that become degenerate dropped: `(positions, triangles, original → welded index)`.
 pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
@@ -53,16 +54,31 @@ pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
     (positions, triangles, remap)
 }
 
-/// Renumbers vertices along a Morton (Z-order) curve and sorts the faces by their first vertex,
-/// so that mesh neighbours are memory neighbours (the collapse loop is bound by cache misses).
-pub(crate) fn spatial_order(positions: &mut Vec<Vec3>, triangles: &mut [[u32; 3]]) {
-    let (lo, hi) = positions
+/// Welds like [`weld`] and numbers the vertices along a Morton (Z-order) curve, faces sorted
+/// (stably) by their lowest vertex, so that mesh neighbours are memory neighbours (the collapse
+/// loop is bound by cache misses): `(positions, triangles)`.
+///
+/// One stable radix sort of the vertices by Morton code does both jobs, since bit-identical
+/// positions share a code: each run of equal codes is split into groups of equal positions
+/// (represented by their lowest index, as `weld` does) and numbered in order. The result is
+/// the same as `weld` followed by ordering the welded vertices by (code, index).
+pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let n = mesh.positions.len();
+    // Adding +0.0 turns −0.0 into +0.0, so the two zeros weld.
+    let bits = |i: usize| {
+        (mesh.positions[i] + Vec3::ZERO)
+            .to_array()
+            .map(f32::to_bits)
+    };
+    let (lo, hi) = mesh
+        .positions
         .iter()
         .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
             (lo.min(p), hi.max(p))
         });
     let scale = 1023.0 / (hi - lo).max_element().max(f32::MIN_POSITIVE);
-    let mut keys: Vec<u64> = positions
+    let mut keys: Vec<u64> = mesh
+        .positions
         .par_iter()
         .enumerate()
         .map(|(i, &p)| {
@@ -70,16 +86,86 @@ pub(crate) fn spatial_order(positions: &mut Vec<Vec3>, triangles: &mut [[u32; 3]
             (morton(q.x, q.y, q.z) << 32) | i as u64
         })
         .collect();
-    keys.par_sort_unstable();
-    let mut new_id = vec![0u32; positions.len()];
-    for (n, k) in keys.iter().enumerate() {
-        new_id[*k as u32 as usize] = n as u32;
+    radix_sort_u64(&mut keys, 32, 62);
+    let mut new_id = vec![u32::MAX; n];
+    let mut positions = Vec::with_capacity(n);
+    let mut group: Vec<(u32, [u32; 3])> = Vec::new();
+    for run in keys.chunk_by(|x, y| x >> 32 == y >> 32) {
+        if let [k] = run {
+            new_id[*k as u32 as usize] = positions.len() as u32;
+            positions.push(mesh.positions[*k as u32 as usize]);
+            continue;
+        }
+        // Indices within a run are increasing (the sort is stable), so the first of each
+        // position is its lowest index.
+        group.clear();
+        for &k in run {
+            let i = k as u32;
+            let b = bits(i as usize);
+            match group.iter().find(|g| g.1 == b) {
+                Some(&(rep, _)) => new_id[i as usize] = new_id[rep as usize],
+                None => {
+                    group.push((i, b));
+                    new_id[i as usize] = positions.len() as u32;
+                    positions.push(mesh.positions[i as usize]);
+                }
+            }
+        }
     }
-    *positions = keys.iter().map(|k| positions[*k as u32 as usize]).collect();
-    for t in triangles.iter_mut() {
-        *t = t.map(|i| new_id[i as usize]);
+    let triangles: Vec<[u32; 3]> = mesh
+        .indices
+        .iter()
+        .map(|t| t.map(|i| new_id[i as usize]))
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+        .collect();
+    let sorted = sort_by_lowest_vertex(&triangles, positions.len());
+    (positions, sorted)
+}
+
+/// `triangles` sorted stably by their lowest vertex (a counting sort).
+fn sort_by_lowest_vertex(triangles: &[[u32; 3]], vertex_count: usize) -> Vec<[u32; 3]> {
+    let lowest = |t: &[u32; 3]| t[0].min(t[1]).min(t[2]) as usize;
+    let mut start = vec![0u32; vertex_count + 1];
+    for t in triangles {
+        start[lowest(t) + 1] += 1;
     }
-    triangles.par_sort_by_key(|t| t.iter().copied().min());
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
+    }
+    let mut out = vec![[0u32; 3]; triangles.len()];
+    for t in triangles {
+        let slot = &mut start[lowest(t)];
+        out[*slot as usize] = *t;
+        *slot += 1;
+    }
+    out
+}
+
+/// Sorts `keys` stably by their bits `lo..hi` (LSD radix, 11 bits a pass).
+fn radix_sort_u64(keys: &mut Vec<u64>, lo: u32, hi: u32) {
+    let mut tmp = vec![0u64; keys.len()];
+    let mut shift = lo;
+    while shift < hi {
+        let width = (hi - shift).min(11);
+        let mask = (1u64 << width) - 1;
+        let mut count = vec![0usize; 1 << width];
+        for &k in keys.iter() {
+            count[((k >> shift) & mask) as usize] += 1;
+        }
+        let mut sum = 0;
+        for c in count.iter_mut() {
+            let here = *c;
+            *c = sum;
+            sum += here;
+        }
+        for &k in keys.iter() {
+            let d = ((k >> shift) & mask) as usize;
+            tmp[count[d]] = k;
+            count[d] += 1;
+        }
+        std::mem::swap(keys, &mut tmp);
+        shift += width;
+    }
 }
 
 /// Interleaves the low 10 bits of `x`, `y`, `z` into a 30-bit Morton code.
@@ -235,6 +321,27 @@ mod tests {
             indices: triangles,
         };
         assert_eq!(manifold_report(&welded), ManifoldReport::default());
+    }
+
+    #[test]
+    fn morton_order_welds_like_weld() {
+        let m = shapes::cube();
+        let (p0, t0, _) = weld(&m);
+        let (p1, t1) = weld_in_morton_order(&m);
+        assert_eq!((p0.len(), t0.len()), (p1.len(), t1.len()));
+        let corners = |p: &[Vec3], t: &[[u32; 3]]| {
+            let mut c: Vec<[[u32; 3]; 3]> = t
+                .iter()
+                .map(|f| f.map(|i| p[i as usize].to_array().map(f32::to_bits)))
+                .collect();
+            c.sort_unstable();
+            c
+        };
+        assert_eq!(corners(&p0, &t0), corners(&p1, &t1));
+        assert!(
+            t1.windows(2)
+                .all(|w| w[0].iter().min() <= w[1].iter().min())
+        );
     }
 
     #[test]
