@@ -138,6 +138,9 @@ fn face_quadric(p: [Vec3; 3]) -> Quadric {
 /// faces count too, so non-manifold seams are kept in place), and whether there are any.
 fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -> (Quadric, bool) {
     let fs = adj.faces(v);
+    if closed_fan(v, fs, faces) {
+        return (Quadric::default(), false);
+    }
     let mut q = Quadric::default();
     let mut on_boundary = false;
     for (i, &f) in fs.iter().enumerate() {
@@ -161,6 +164,33 @@ fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -
         }
     }
     (q, on_boundary)
+}
+
+/// Whether every edge at `v` has exactly two of `v`'s faces: the vertices after `v` in its
+/// faces are distinct and are the vertices before it (then each neighbour is in exactly one
+/// face as the one after and one as the one before). A quick test for the common case; fans of
+/// more than 16 faces are left to the general one.
+fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
+    if fs.is_empty() || fs.len() > 16 {
+        return false;
+    }
+    let (mut next, mut prev) = ([0u32; 16], [0u32; 16]);
+    for (i, &f) in fs.iter().enumerate() {
+        let t = faces[f as usize];
+        let k = if t[0] == v {
+            0
+        } else if t[1] == v {
+            1
+        } else {
+            2
+        };
+        next[i] = t[(k + 1) % 3];
+        prev[i] = t[(k + 2) % 3];
+    }
+    let (next, prev) = (&mut next[..fs.len()], &mut prev[..fs.len()]);
+    next.sort_unstable();
+    prev.sort_unstable();
+    next == prev && next.windows(2).all(|w| w[0] < w[1])
 }
 
 /// The live vertices (in input order) and faces (in input order) as a mesh.
