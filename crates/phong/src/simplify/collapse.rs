@@ -39,12 +39,12 @@ pub(crate) struct Plan {
     pub priority: f64,
 }
 
-/// `4√3·area / (sum of squared edge lengths)` of a triangle with normal `n` (twice the area
-/// long) and edges `e0`, `e1`, `e2`: 1 for an equilateral triangle, 0 for a sliver.
-fn quality_from(n: Vec3, e0: Vec3, e1: Vec3, e2: Vec3) -> f32 {
+/// The square of `4√3·area / (sum of squared edge lengths)` (1 for an equilateral triangle, 0
+/// for a sliver) of a triangle with normal `n` (twice the area long) and edges `e0`, `e1`, `e2`.
+fn quality2(n: Vec3, e0: Vec3, e1: Vec3, e2: Vec3) -> f32 {
     let sum = e0.length_squared() + e1.length_squared() + e2.length_squared();
     if sum > 0.0 {
-        2.0 * 3f32.sqrt() * n.length() / sum
+        12.0 * n.length_squared() / (sum * sum)
     } else {
         0.0
     }
@@ -178,24 +178,23 @@ impl State {
         if shared == 2 && self.boundary[k as usize] && self.boundary[r as usize] {
             return None;
         }
-        let (mut before, mut after) = (f32::INFINITY, f32::INFINITY);
+        // Squared qualities (no square roots); the faces' quality before the collapse is only
+        // needed when one after it is poor.
+        let mut after2 = f32::INFINITY;
         for (v, other) in [(k, r), (r, k)] {
             for &f in self.adj.faces(v) {
                 let t = self.faces[f as usize];
-                let q = t.map(|i| self.pos[i as usize]);
-                let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
-                let n0 = e0.cross(e2);
-                before = before.min(quality_from(n0, e0, q[2] - q[1], e2));
                 if t.contains(&other) {
                     continue;
                 }
-                let m = t.map(|i| {
-                    if i == v {
-                        plan.pos
-                    } else {
-                        self.pos[i as usize]
+                let q = t.map(|i| self.pos[i as usize]);
+                let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
+                let mut m = q;
+                for c in 0..3 {
+                    if t[c] == v {
+                        m[c] = plan.pos;
                     }
-                });
+                }
                 let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
                 let n1 = m0.cross(m2);
                 // The normal turns by less than 90° from now and from the input (so that a face
@@ -203,12 +202,24 @@ impl State {
                 if n0.dot(n1) <= 0.0 || n1.dot(self.face_normal0[f as usize]) <= 0.0 {
                     return None;
                 }
-                after = after.min(quality_from(n1, m0, m[2] - m[1], m2));
+                after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
             }
         }
-        if after >= QUALITY_THRESHOLD || after >= before {
+        if after2 >= QUALITY_THRESHOLD * QUALITY_THRESHOLD {
             return Some(1.0);
         }
+        let mut before2 = f32::INFINITY;
+        for v in [k, r] {
+            for &f in self.adj.faces(v) {
+                let q = self.faces[f as usize].map(|i| self.pos[i as usize]);
+                let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
+                before2 = before2.min(quality2(e0.cross(e2), e0, q[2] - q[1], e2));
+            }
+        }
+        if after2 >= before2 {
+            return Some(1.0);
+        }
+        let after = after2.sqrt();
         let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
         Some(ratio * ratio)
     }

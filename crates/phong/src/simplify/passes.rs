@@ -75,12 +75,14 @@ struct Cand {
     b: u32,
 }
 
-/// Sorts `v` by `prio`, stably (ties keep their order), by three 11-bit LSD radix passes
-/// through `tmp`; a pass whose digit is the same for all is skipped.
+/// Sorts `v` by the top 22 bits of `prio` (sign, exponent and 13 bits of mantissa: a relative
+/// resolution of about 1e-4, far finer than the passes' limits), stably (ties keep their
+/// order), by two 11-bit LSD radix passes through `tmp`; a pass whose digit is the same for all
+/// is skipped.
 fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
     tmp.clear();
     tmp.resize(v.len(), Cand::default());
-    for shift in [0u32, 11, 22] {
+    for shift in [10u32, 21] {
         let mut count = [0usize; 2048];
         for c in v.iter() {
             count[((c.prio >> shift) & 2047) as usize] += 1;
