@@ -40,7 +40,7 @@ pub use topology::{ManifoldReport, manifold_report};
 
 use crate::mesh::Mesh;
 use collapse::State;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
 use topology::Adjacency;
@@ -107,14 +107,18 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     let (pos, faces) = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
-    // Each vertex sums its faces' quadrics itself (computing each face three times is cheaper
-    // than a buffer of a million 88-byte quadrics).
+    // Each face's plane once (40 bytes, against 88 for its quadric), summed by each vertex.
+    let planes: Vec<Plane> = faces
+        .par_iter()
+        .map(|t| face_plane(t.map(|i| pos[i as usize])))
+        .collect();
     let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
         .into_par_iter()
         .map(|v| {
             let mut q = Quadric::default();
             for &f in adj.faces(v) {
-                q += face_quadric(faces[f as usize].map(|i| pos[i as usize]));
+                let p = &planes[f as usize];
+                q.add_plane(p.n, p.d, p.weight);
             }
             let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
             (q.sum(pen), on_boundary)
@@ -123,15 +127,31 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     State::new(pos, quad, boundary, faces, adj, lock_boundary)
 }
 
-/// The area-weighted plane quadric of a triangle (zero for a degenerate one).
-fn face_quadric(p: [Vec3; 3]) -> Quadric {
+/// A plane `n·x + d = 0` (unit `n`) with a weight.
+struct Plane {
+    n: DVec3,
+    d: f64,
+    weight: f64,
+}
+
+/// The plane of a triangle weighted by its area (weight 0 for a degenerate one).
+fn face_plane(p: [Vec3; 3]) -> Plane {
     let [a, b, c] = p.map(dvec);
     let n = (b - a).cross(c - a);
     let len = n.length();
     if len.is_nan() || len <= 0.0 {
-        return Quadric::default();
+        return Plane {
+            n: DVec3::ZERO,
+            d: 0.0,
+            weight: 0.0,
+        };
     }
-    Quadric::from_plane(n / len, a, 0.5 * len)
+    let n = n / len;
+    Plane {
+        n,
+        d: -n.dot(a),
+        weight: 0.5 * len,
+    }
 }
 
 /// The penalty quadric of `v`'s boundary edges (those with one face; edges with more than two

@@ -38,7 +38,17 @@ impl AddAssign for Quadric {
 impl Quadric {
     /// `weight · (n·x + d)²` for the plane through `point` with unit normal `n`.
     pub fn from_plane(n: DVec3, point: DVec3, weight: f64) -> Quadric {
-        let d = -n.dot(point);
+        Quadric::from_nd(n, -n.dot(point), weight)
+    }
+
+    /// Adds `weight · (n·x + d)²` (the same sums as `+= from_plane`, without the temporary).
+    pub fn add_plane(&mut self, n: DVec3, d: f64, weight: f64) {
+        *self += Quadric::from_nd(n, d, weight);
+    }
+
+    /// `weight · (n·x + d)²`.
+    #[inline]
+    fn from_nd(n: DVec3, d: f64, weight: f64) -> Quadric {
         let w = weight;
         Quadric {
             a: [
