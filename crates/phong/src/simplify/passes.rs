@@ -25,7 +25,7 @@ use rayon::prelude::*;
 /// How far past the priority that would meet the target a pass may go.
 const PASS_LIMIT_FACTOR: f64 = 1.5;
 /// Selection rounds per pass (see [`run`]).
-const MAX_ROUNDS: usize = 4;
+const MAX_ROUNDS: usize = 2;
 
 /// `priority` as sortable bits (non-negative floats order like their bits; non-finite last).
 fn bits(priority: f64) -> u32 {
@@ -179,11 +179,16 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         // checked against the mesh as it is then. A rejected collapse frees its ends for the
         // next round, so that it does not block its neighbours for the whole pass.
         let rounds = if unlimited { usize::MAX } else { MAX_ROUNDS };
+        // Candidates before `first` are all taken (the later rounds skip them).
+        let mut first = 0;
         for _round in 0..rounds {
             selected.clear();
             let removed = faces_at_start - state.live_faces;
             let mut planned = removed;
-            for c in cands.iter_mut() {
+            while first < cands.len() && cands[first].a == u32::MAX {
+                first += 1;
+            }
+            for c in cands[first..].iter_mut() {
                 if planned >= 2 * goal_faces || (c.prio > limit && planned > goal_faces / 6) {
                     break;
                 }
