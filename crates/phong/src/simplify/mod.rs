@@ -110,10 +110,12 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     // Each face's plane once (40 bytes, against 88 for its quadric), summed by each vertex.
     let planes: Vec<Plane> = faces
         .par_iter()
+        .with_min_len(passes::MIN_TASK)
         .map(|t| face_plane(t.map(|i| pos[i as usize])))
         .collect();
     let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
         .into_par_iter()
+        .with_min_len(passes::MIN_TASK)
         .map(|v| {
             let mut q = Quadric::default();
             for &f in adj.faces(v) {

@@ -24,6 +24,10 @@ use rayon::prelude::*;
 
 /// How far past the priority that would meet the target a pass may go.
 const PASS_LIMIT_FACTOR: f64 = 1.5;
+/// Items per parallel task at least: smaller passes run on one thread, since on a busy
+/// machine a task stolen by a thread that is then descheduled stalls the whole pass (seen
+/// here as 2.5 ms for 3,000 plans).
+pub(crate) const MIN_TASK: usize = 8192;
 /// Selection rounds per pass (see [`run`]).
 const MAX_ROUNDS: usize = 2;
 
@@ -155,7 +159,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         live.retain(|&f| state.face_alive[f as usize]);
         let st: &State = state;
         cands.clear();
-        cands.par_extend(live.par_iter().flat_map_iter(|&f| {
+        cands.par_extend(live.par_iter().with_min_len(MIN_TASK).flat_map_iter(|&f| {
             face_edges(st, f).filter_map(|(a, b)| {
                 st.plan(a, b).map(|p| Cand {
                     prio: bits(p.priority),

@@ -80,6 +80,7 @@ pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut keys: Vec<u64> = mesh
         .positions
         .par_iter()
+        .with_min_len(super::passes::MIN_TASK)
         .enumerate()
         .map(|(i, &p)| {
             let q = ((p - lo) * scale).as_uvec3();
