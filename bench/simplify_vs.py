@@ -9,7 +9,7 @@ through `simplify_tool --measure`, which also says whether it is a closed manifo
 
     pip install pymeshlab meshoptimizer numpy
     cargo build --release -p phong --example simplify_tool
-    python3 bench/simplify_vs.py [--meshes DIR] [--runs 3] [--samples 300000]
+    python3 bench/simplify_vs.py [--meshes DIR] [--runs 3] [--samples 300000] [--threads N]
 
 Prints one table and writes it as markdown to bench/results/simplify.md.
 """
@@ -91,10 +91,13 @@ def run_meshopt(v, f, target, out):
     return ms_time
 
 
-def run_ours(path, target, out):
+def run_ours(path, target, out, threads=None):
+    env = dict(os.environ)
+    if threads:
+        env["RAYON_NUM_THREADS"] = str(threads)
     res = subprocess.run(
         [str(TOOL), str(path), str(out), "--target", str(target)],
-        check=True, capture_output=True, text=True,
+        check=True, capture_output=True, text=True, env=env,
     )
     return json.loads(res.stdout)["ms"]
 
@@ -114,6 +117,10 @@ def main():
     ap.add_argument("--samples", type=int, default=300_000)
     ap.add_argument("--files", default="bunny.ply,bunny_1m.ply")
     ap.add_argument("--ratios", default="0.5,0.1,0.01")
+    ap.add_argument("--out", default=str(ROOT / "bench" / "results" / "simplify.md"))
+    ap.add_argument("--threads", type=int, default=None,
+                    help="threads for phong (RAYON_NUM_THREADS); default: all cores. "
+                         "MeshLab and meshoptimizer run on one thread either way")
     args = ap.parse_args()
     if not TOOL.exists():
         sys.exit(f"build it first: cargo build --release -p phong --example simplify_tool ({TOOL})")
@@ -129,7 +136,7 @@ def main():
             for _ in range(args.runs):  # alternate A B C, A B C, ...
                 times["meshlab"].append(run_meshlab(v, f, target, outs["meshlab"]))
                 times["meshopt"].append(run_meshopt(v, f, target, outs["meshopt"]))
-                times["ours"].append(run_ours(path, target, outs["ours"]))
+                times["ours"].append(run_ours(path, target, outs["ours"], args.threads))
             row = {"mesh": name, "ratio": ratio, "target": target}
             for m, out in outs.items():
                 r = measure(path, out, args.samples)
@@ -145,13 +152,15 @@ def main():
             print(json.dumps(row), file=sys.stderr, flush=True)
     table = format_table(rows)
     print(table)
-    out = ROOT / "bench" / "results" / "simplify.md"
+    out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(
         "# Simplification: phong vs MeshLab quadric edge collapse vs meshoptimizer\n\n"
         "Produced by `python3 bench/simplify_vs.py` (median of alternating runs; errors by "
         "phong's `surface_error`, relative to the bbox diagonal; `closed` = ours is a closed "
-        "manifold).\n\n" + table + "\n"
+        "manifold). phong ran on "
+        + (f"{args.threads} thread(s)" if args.threads else f"all {os.cpu_count()} cores")
+        + "; MeshLab and meshoptimizer on one.\n\n" + table + "\n"
     )
 
 
