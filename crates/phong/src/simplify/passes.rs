@@ -7,17 +7,20 @@
 //! 1. costs every edge of the current mesh (in parallel; a plan depends only on the quadrics,
 //!    positions and boundary flags of its two ends),
 //! 2. sorts the plans by priority (ties by edge order, so the result is deterministic), and
-//! 3. walks them cheapest first, performing every collapse whose two ends have not been touched
-//!    yet in this pass — so each performed plan is exactly what the heap would have computed
-//!    for that edge now — and that is still allowed (link condition, flips: checked against the
-//!    current mesh), until the target is met or the priority passes the pass's limit.
+//! 3. picks, cheapest first, the collapses whose two ends no earlier pick of the pass has —
+//!    so each plan is exactly what a heap would compute for that edge now — and performs them
+//!    in vertex (Morton) order, for locality, each checked against the mesh as it is then
+//!    (link condition, flips); a rejected pick frees its ends for a second round of picking.
 //!
 //! The limit is 1.5 times the priority of the plan at which all cheaper collapses would meet
-//! the target, but never below the worst priority already performed, and a pass goes on past it
-//! until it has done a sixth of what it could (meshoptimizer's rule). A collapse that would
-//! leave a sliver (see [`State::check`]) counts at its raised priority, so it waits
-//! for a pass whose limit reaches that. A pass that performs nothing is followed by one without
-//! limit; when that one performs nothing either, no allowed collapse is left.
+//! the target, but never below the worst priority already performed, and picking goes on past
+//! it until a sixth of what the pass could do is picked (meshoptimizer's rule). A collapse that
+//! would leave a sliver (see [`State::check`]) counts at its raised priority, so it waits for a
+//! pass whose limit reaches that. A pass that removes under an eighth of the faces still to go
+//! (the cheap collapses left are mostly such waiting ones) multiplies the next limit by 4, so
+//! the waiting ones are reached in priority order instead of stalling pass after pass. A pass
+//! that performs nothing is followed by one without limit; when that one performs nothing
+//! either, no allowed collapse is left.
 
 use super::collapse::State;
 use rayon::prelude::*;
@@ -151,6 +154,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
     let mut touched = vec![0u32; state.pos.len()];
     let mut pass = 0u32;
     let mut unlimited = false;
+    let mut boost = 1.0f64;
     let mut worst_priority = 0u32;
     let (mut cands, mut tmp) = (Vec::new(), Vec::new());
     let mut selected: Vec<(u32, u32, u32)> = Vec::new();
@@ -175,7 +179,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             u32::MAX
         } else {
             let at = f64::from(f32::from_bits(cands[goal_edges].prio));
-            bits(PASS_LIMIT_FACTOR * at).max(worst_priority)
+            bits(PASS_LIMIT_FACTOR * boost * at).max(worst_priority)
         };
         let faces_at_start = state.live_faces;
         // Rounds of selection, cheapest first (a collapse is picked when neither end is taken
@@ -229,11 +233,16 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 break;
             }
         }
-        let performed = state.live_faces < faces_at_start;
-        if !performed && unlimited {
+        let removed = faces_at_start - state.live_faces;
+        if removed == 0 && unlimited {
             break;
         }
-        unlimited = !performed;
+        unlimited = removed == 0;
+        boost = if removed < goal_faces / 8 {
+            boost * 4.0
+        } else {
+            1.0
+        };
     }
     out
 }
