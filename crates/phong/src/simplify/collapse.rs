@@ -11,6 +11,7 @@
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
+use rayon::prelude::*;
 
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
 /// nearly singular system) and replaced by the best point on the edge.
@@ -50,14 +51,27 @@ fn quality2(n: Vec3, e0: Vec3, e1: Vec3, e2: Vec3) -> f32 {
     }
 }
 
+/// The direction of `n` in three bytes, scaled so that the largest component is ±127 (zero for
+/// a zero or non-finite vector). Its angle to `n` is under 0.5°, so the sign of a dot product
+/// with it differs from that with `n` only for directions within 0.5° of perpendicular.
+pub(crate) fn pack_direction(n: Vec3) -> [i8; 3] {
+    let m = n.abs().max_element();
+    if !(m > 0.0 && m.is_finite()) {
+        return [0; 3];
+    }
+    (n * (127.0 / m)).round().to_array().map(|c| c as i8)
+}
+
 /// The mutable mesh being simplified.
 pub(crate) struct State {
     pub pos: Vec<Vec3>,
     pub quad: Vec<Quadric>,
     pub boundary: Vec<bool>,
     pub faces: Vec<[u32; 3]>,
-    /// Each face's normal in the input (unnormalised), which it must never turn away from.
-    pub face_normal0: Vec<Vec3>,
+    /// Each face's normal in the input, which it must never turn away from, packed by
+    /// [`pack_direction`] (3 bytes instead of 12: this array is read for every face a check
+    /// visits, and was one of its main cache misses).
+    pub face_normal0: Vec<[i8; 3]>,
     pub face_alive: Vec<bool>,
     pub vertex_alive: Vec<bool>,
     pub adj: Adjacency,
@@ -83,10 +97,11 @@ impl State {
         let n = pos.len();
         let used = (0..n as u32).filter(|&v| !adj.faces(v).is_empty()).count();
         let face_normal0 = faces
-            .iter()
+            .par_iter()
+            .with_min_len(super::passes::MIN_TASK)
             .map(|t| {
                 let p = t.map(|i| pos[i as usize]);
-                (p[1] - p[0]).cross(p[2] - p[0])
+                pack_direction((p[1] - p[0]).cross(p[2] - p[0]))
             })
             .collect();
         State {
@@ -199,7 +214,8 @@ impl State {
                 let n1 = m0.cross(m2);
                 // The normal turns by less than 90° from now and from the input (so that a face
                 // cannot turn over in several small steps either).
-                if n0.dot(n1) <= 0.0 || n1.dot(self.face_normal0[f as usize]) <= 0.0 {
+                let input = self.face_normal0[f as usize].map(f32::from);
+                if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
                     return None;
                 }
                 after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
