@@ -82,6 +82,33 @@ struct Cand {
     b: u32,
 }
 
+/// Marks a candidate picked in this pass (priorities are non-negative, so their top bit is
+/// free).
+const TAKEN: u32 = 1 << 31;
+
+/// The sort key of [`radix_sort`].
+fn key(c: &Cand) -> u32 {
+    c.prio >> 10
+}
+
+/// `a` and `b`, each sorted by [`key`], merged into `out` (ties: `a` first).
+fn merge(a: &[Cand], b: &[Cand], out: &mut Vec<Cand>) {
+    out.clear();
+    out.reserve(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        if key(&b[j]) < key(&a[i]) {
+            out.push(b[j]);
+            j += 1;
+        } else {
+            out.push(a[i]);
+            i += 1;
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+}
+
 /// Sorts `v` by the top 22 bits of `prio` (sign, exponent and 13 bits of mantissa: a relative
 /// resolution of about 1e-4, far finer than the passes' limits), stably (ties keep their
 /// order), by two 11-bit LSD radix passes through `tmp`; a pass whose digit is the same for all
@@ -156,23 +183,37 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
     let mut unlimited = false;
     let mut boost = 1.0f64;
     let mut worst_priority = 0u32;
-    let (mut cands, mut tmp) = (Vec::new(), Vec::new());
+    let (mut cands, mut fresh, mut tmp): (Vec<Cand>, Vec<Cand>, Vec<Cand>) =
+        (Vec::new(), Vec::new(), Vec::new());
     let mut selected: Vec<(u32, u32, u32)> = Vec::new();
     while state.live_faces > target {
         pass += 1;
         live.retain(|&f| state.face_alive[f as usize]);
+        // A plan depends only on its two ends, so the plans of edges whose ends no collapse of
+        // the last pass changed are carried over (still sorted); the others are computed anew,
+        // sorted and merged in.
+        let prev = pass - 1;
+        let changed = |v: u32| prev > 0 && touched[v as usize] == prev;
+        cands.retain_mut(|c| {
+            c.prio &= !TAKEN;
+            !changed(c.a) && !changed(c.b)
+        });
         let st: &State = state;
-        cands.clear();
-        cands.par_extend(live.par_iter().with_min_len(MIN_TASK).flat_map_iter(|&f| {
-            face_edges(st, f).filter_map(|(a, b)| {
-                st.plan(a, b).map(|p| Cand {
-                    prio: bits(p.priority),
-                    a,
-                    b,
+        fresh.clear();
+        fresh.par_extend(live.par_iter().with_min_len(MIN_TASK).flat_map_iter(|&f| {
+            face_edges(st, f)
+                .filter(|&(a, b)| prev == 0 || changed(a) || changed(b))
+                .filter_map(|(a, b)| {
+                    st.plan(a, b).map(|p| Cand {
+                        prio: bits(p.priority),
+                        a,
+                        b,
+                    })
                 })
-            })
         }));
-        radix_sort(&mut cands, &mut tmp);
+        radix_sort(&mut fresh, &mut tmp);
+        merge(&cands, &fresh, &mut tmp);
+        std::mem::swap(&mut cands, &mut tmp);
         let goal_faces = state.live_faces - target;
         let goal_edges = goal_faces.div_ceil(2);
         let limit = if unlimited || goal_edges >= cands.len() {
@@ -193,21 +234,23 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             selected.clear();
             let removed = faces_at_start - state.live_faces;
             let mut planned = removed;
-            while first < cands.len() && cands[first].a == u32::MAX {
+            while first < cands.len() && cands[first].prio & TAKEN != 0 {
                 first += 1;
             }
             for c in cands[first..].iter_mut() {
+                if c.prio & TAKEN != 0 {
+                    continue;
+                }
                 if planned >= 2 * goal_faces || (c.prio > limit && planned > goal_faces / 6) {
                     break;
                 }
-                if c.a == u32::MAX || touched[c.a as usize] == pass || touched[c.b as usize] == pass
-                {
+                if touched[c.a as usize] == pass || touched[c.b as usize] == pass {
                     continue;
                 }
                 touched[c.a as usize] = pass;
                 touched[c.b as usize] = pass;
                 selected.push((c.a.min(c.b), c.a.max(c.b), c.prio));
-                c.a = u32::MAX;
+                c.prio |= TAKEN;
                 planned += 2;
             }
             if selected.is_empty() {
