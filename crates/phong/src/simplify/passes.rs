@@ -4,9 +4,11 @@
 //! A heap that re-costs the edges around every survivor is bound by cache-missing sifts and
 //! re-costing. Here each pass instead
 //!
-//! 1. costs every edge of the current mesh (in parallel; a plan depends only on the quadrics,
-//!    positions and boundary flags of its two ends),
-//! 2. sorts the plans by priority (ties by edge order, so the result is deterministic), and
+//! 1. costs the edges of the current mesh (in parallel; a plan depends only on the quadrics,
+//!    positions and boundary flags of its two ends, so only edges at a vertex that the last
+//!    pass changed are costed again, the others keep their plans),
+//! 2. sorts the new plans by priority and merges them into the kept ones (stable, ties by edge
+//!    order, so the result is deterministic), and
 //! 3. picks, cheapest first, the collapses whose two ends no earlier pick of the pass has —
 //!    so each plan is exactly what a heap would compute for that edge now — and performs them
 //!    in vertex (Morton) order, for locality, each checked against the mesh as it is then
