@@ -3,24 +3,27 @@
 //! keeps the surface manifold and unflipped is collapsed; the edges around the survivor are
 //! re-costed.
 //!
-//! This module holds the mesh being edited and the per-collapse tests; the queue is in
-//! [`super::queue`]. Data structures, chosen for speed on million-triangle meshes:
+//! This module holds the mesh being edited and the per-collapse tests; the order is in
+//! [`super::passes`]. Data structures, chosen for speed on million-triangle meshes:
 //! - the compact vertex → face [`Adjacency`], kept free of dead faces;
 //! - a per-vertex mark array with a running stamp for the link condition (no hashing).
 
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
+use rayon::prelude::*;
 
-/// A collapse is rejected when a surviving face's normal turns by 90° or more.
-const MIN_NORMAL_COS: f32 = 0.0;
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
 /// nearly singular system) and replaced by the best point on the edge.
 const MAX_OPTIMUM_DISTANCE: f64 = 2.0;
 /// The priority adds `LENGTH_WEIGHT · weight · length²` to the quadric error, so that where the
 /// error is (nearly) zero — planar regions — short edges go first and triangles stay round
-/// instead of fanning out around one vertex.
-const LENGTH_WEIGHT: f64 = 1e-8;
+/// instead of fanning out around one vertex. It must stay below the errors that matter: at
+/// 1e-8 it equals an RMS distance of 1e-4 edge lengths, which on a finely subdivided mesh
+/// (bunny_1m) let short edges with ~1e-7 × diagonal of real error go before zero-error ones and
+/// set the Hausdorff error to 6–12× MeshLab's; at 1e-12 it is 1e-6 edge lengths, near the
+/// `f64` rounding of the quadrics, and only orders what is zero-error up to rounding.
+const LENGTH_WEIGHT: f64 = 1e-12;
 /// Collapses that would leave a triangle of quality (`4√3·area / Σ edge²`, 1 for equilateral)
 /// below this, and below the worst quality they replace, are postponed with a higher priority.
 const QUALITY_THRESHOLD: f32 = 0.3;
@@ -37,16 +40,26 @@ pub(crate) struct Plan {
     pub priority: f64,
 }
 
-/// `4√3·area / (sum of squared edge lengths)`: 1 for an equilateral triangle, 0 for a sliver.
-fn quality(p: [Vec3; 3]) -> f32 {
-    let (e0, e1, e2) = (p[1] - p[0], p[2] - p[1], p[0] - p[2]);
-    let twice_area = e0.cross(-e2).length();
+/// The square of `4√3·area / (sum of squared edge lengths)` (1 for an equilateral triangle, 0
+/// for a sliver) of a triangle with normal `n` (twice the area long) and edges `e0`, `e1`, `e2`.
+fn quality2(n: Vec3, e0: Vec3, e1: Vec3, e2: Vec3) -> f32 {
     let sum = e0.length_squared() + e1.length_squared() + e2.length_squared();
     if sum > 0.0 {
-        2.0 * 3f32.sqrt() * twice_area / sum
+        12.0 * n.length_squared() / (sum * sum)
     } else {
         0.0
     }
+}
+
+/// The direction of `n` in three bytes, scaled so that the largest component is ±127 (zero for
+/// a zero or non-finite vector). Its angle to `n` is under 0.5°, so the sign of a dot product
+/// with it differs from that with `n` only for directions within 0.5° of perpendicular.
+pub(crate) fn pack_direction(n: Vec3) -> [i8; 3] {
+    let m = n.abs().max_element();
+    if !(m > 0.0 && m.is_finite()) {
+        return [0; 3];
+    }
+    (n * (127.0 / m)).round().to_array().map(|c| c as i8)
 }
 
 /// The mutable mesh being simplified.
@@ -55,16 +68,16 @@ pub(crate) struct State {
     pub quad: Vec<Quadric>,
     pub boundary: Vec<bool>,
     pub faces: Vec<[u32; 3]>,
-    /// Each face's normal in the input (unnormalised), which it must never turn away from.
-    pub face_normal0: Vec<Vec3>,
+    /// Each face's normal in the input, which it must never turn away from, packed by
+    /// [`pack_direction`] (3 bytes instead of 12: this array is read for every face a check
+    /// visits, and was one of its main cache misses).
+    pub face_normal0: Vec<[i8; 3]>,
     pub face_alive: Vec<bool>,
     pub vertex_alive: Vec<bool>,
     pub adj: Adjacency,
     pub lock_boundary: bool,
     pub live_faces: usize,
     pub live_vertices: usize,
-    /// Bumped whenever a vertex moves or dies (heap entries remember the sum of two).
-    pub version: Vec<u32>,
     mark: Vec<u32>,
     stamp: u32,
     scratch: Vec<u32>,
@@ -84,10 +97,11 @@ impl State {
         let n = pos.len();
         let used = (0..n as u32).filter(|&v| !adj.faces(v).is_empty()).count();
         let face_normal0 = faces
-            .iter()
+            .par_iter()
+            .with_min_len(super::passes::MIN_TASK)
             .map(|t| {
                 let p = t.map(|i| pos[i as usize]);
-                (p[1] - p[0]).cross(p[2] - p[0])
+                pack_direction((p[1] - p[0]).cross(p[2] - p[0]))
             })
             .collect();
         State {
@@ -96,7 +110,6 @@ impl State {
             live_vertices: used,
             face_alive: vec![true; faces.len()],
             face_normal0,
-            version: vec![0; n],
             mark: vec![0; n],
             stamp: 0,
             scratch: Vec::new(),
@@ -144,41 +157,15 @@ impl State {
         plan(a.min(b), a.max(b), p.as_vec3())
     }
 
-    /// How much to raise the priority of `plan` for the shape of the triangles it leaves: 1 when
-    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
-    pub fn quality_factor(&self, plan: &Plan) -> f64 {
-        let (k, r) = (plan.keep, plan.remove);
-        let (mut before, mut after) = (f32::INFINITY, f32::INFINITY);
-        for (v, other) in [(k, r), (r, k)] {
-            for &f in self.adj.faces(v) {
-                let t = self.faces[f as usize];
-                let q = t.map(|i| self.pos[i as usize]);
-                before = before.min(quality(q));
-                if !t.contains(&other) {
-                    after = after.min(quality(t.map(|i| {
-                        if i == v {
-                            plan.pos
-                        } else {
-                            self.pos[i as usize]
-                        }
-                    })));
-                }
-            }
-        }
-        if after >= QUALITY_THRESHOLD || after >= before {
-            return 1.0;
-        }
-        let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
-        ratio * ratio
-    }
-
     /// Whether `plan` keeps the mesh manifold (the link condition: the ends' common neighbours
     /// are exactly the apexes of the faces on the edge; no interior edge joins two boundary
-    /// vertices) and no surviving face flips or degenerates.
-    pub fn allowed(&mut self, plan: &Plan) -> bool {
+    /// vertices) and no surviving face flips or degenerates ;
+    /// if so, how much to raise its priority for the shape of the triangles it leaves: 1 when
+    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
+    pub fn check(&mut self, plan: &Plan) -> Option<f64> {
         let (k, r) = (plan.keep, plan.remove);
         if self.live_vertices <= 4 {
-            return false;
+            return None;
         }
         self.stamp = self.stamp.wrapping_add(2);
         let (s, s2) = (self.stamp, self.stamp.wrapping_add(1));
@@ -201,33 +188,56 @@ impl State {
             }
         }
         if shared == 0 || common != shared {
-            return false;
+            return None;
         }
         if shared == 2 && self.boundary[k as usize] && self.boundary[r as usize] {
-            return false;
+            return None;
         }
-        self.keeps_orientation(k, r, plan.pos) && self.keeps_orientation(r, k, plan.pos)
-    }
-
-    /// Whether every face of `v` not on edge `(v, other)` keeps its orientation when `v` moves
-    /// to `p`: its normal turns by less than 90° from now and from the input (so that a face
-    /// cannot turn over in several small steps either).
-    fn keeps_orientation(&self, v: u32, other: u32, p: Vec3) -> bool {
-        self.adj.faces(v).iter().all(|&f| {
-            let t = self.faces[f as usize];
-            if t.contains(&other) {
-                return true;
+        // Squared qualities (no square roots); the faces' quality before the collapse is only
+        // needed when one after it is poor.
+        let mut after2 = f32::INFINITY;
+        for (v, other) in [(k, r), (r, k)] {
+            for &f in self.adj.faces(v) {
+                let t = self.faces[f as usize];
+                if t.contains(&other) {
+                    continue;
+                }
+                let q = t.map(|i| self.pos[i as usize]);
+                let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
+                let mut m = q;
+                for c in 0..3 {
+                    if t[c] == v {
+                        m[c] = plan.pos;
+                    }
+                }
+                let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
+                let n1 = m0.cross(m2);
+                // The normal turns by less than 90° from now and from the input (so that a face
+                // cannot turn over in several small steps either).
+                let input = self.face_normal0[f as usize].map(f32::from);
+                if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
+                    return None;
+                }
+                after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
             }
-            let q = t.map(|i| self.pos[i as usize]);
-            let moved = t.map(|i| if i == v { p } else { self.pos[i as usize] });
-            let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
-            let n1 = (moved[1] - moved[0]).cross(moved[2] - moved[0]);
-            let d = n0.dot(n1);
-            let cos2 = MIN_NORMAL_COS * MIN_NORMAL_COS;
-            d > 0.0
-                && d * d > cos2 * n0.length_squared() * n1.length_squared()
-                && n1.dot(self.face_normal0[f as usize]) > 0.0
-        })
+        }
+        if after2 >= QUALITY_THRESHOLD * QUALITY_THRESHOLD {
+            return Some(1.0);
+        }
+        let mut before2 = f32::INFINITY;
+        for v in [k, r] {
+            for &f in self.adj.faces(v) {
+                let q = self.faces[f as usize].map(|i| self.pos[i as usize]);
+                let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
+                before2 = before2.min(quality2(e0.cross(e2), e0, q[2] - q[1], e2));
+            }
+        }
+        if after2 >= before2 {
+            return Some(1.0);
+        }
+        let after = after2.sqrt();
+        let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
+        Some(ratio * ratio)
     }
 
     /// Performs `plan`: removes the faces on the edge, hands the other faces of `remove` to
@@ -271,17 +281,5 @@ impl State {
         self.boundary[k as usize] |= self.boundary[r as usize];
         self.vertex_alive[r as usize] = false;
         self.live_vertices -= 1;
-        self.version[k as usize] = self.version[k as usize].wrapping_add(1);
-        self.version[r as usize] = self.version[r as usize].wrapping_add(1);
-    }
-
-    /// The distinct neighbours of `v`, sorted, into `out`.
-    pub fn neighbours(&self, v: u32, out: &mut Vec<u32>) {
-        out.clear();
-        for &f in self.adj.faces(v) {
-            out.extend(self.faces[f as usize].iter().filter(|&&w| w != v));
-        }
-        out.sort_unstable();
-        out.dedup();
     }
 }

@@ -7,15 +7,17 @@
 //!    planes perpendicular to its boundary edges (weighted by edge length squared).
 //! 3. Each edge is costed at its optimal point (the 3×3 solve of `quadric.rs`, in `f64`, with a
 //!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
-//!    are performed (`collapse.rs`) in the order of a heap with lazy invalidation (`queue.rs`)
-//!    until the triangle target is met. The priority adds a small edge-length term to the
-//!    quadric error, and collapses that would leave slivers are postponed.
+//!    are performed (`collapse.rs`) in passes (`passes.rs`): each pass costs every edge, sorts,
+//!    and performs the cheapest collapses whose ends no other collapse of the pass touched, up
+//!    to a limit that follows the target, until the triangle target is met. The priority adds a
+//!    tiny edge-length term to the quadric error, and collapses that would leave slivers wait
+//!    for a pass whose limit covers their raised priority.
 //! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
 //!    two boundary vertices through the interior, or flip or degenerate a surviving face; with
 //!    `lock_boundary` boundary vertices neither move nor disappear.
 //!
-//! The result is deterministic: the same input gives the same output bytes (the heap breaks ties
-//! by vertex index; the parallel set-up only maps, in a fixed order).
+//! The result is deterministic: the same input gives the same output bytes (sorting is stable
+//! over the edges in face order; the parallel steps only map, in a fixed order).
 //!
 //! ```
 //! use phong::simplify::{SimplifyOptions, simplify};
@@ -27,8 +29,8 @@
 
 mod collapse;
 pub mod error;
+mod passes;
 mod quadric;
-mod queue;
 mod topology;
 
 #[cfg(test)]
@@ -38,7 +40,7 @@ pub use topology::{ManifoldReport, manifold_report};
 
 use crate::mesh::Mesh;
 use collapse::State;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
 use topology::Adjacency;
@@ -78,7 +80,7 @@ pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
     let mut state = prepare(mesh, opts.lock_boundary);
     let max_error = opts.max_error.map(|e| f64::from(e) * diag);
-    let outcome = queue::run(&mut state, opts.target_triangles, max_error);
+    let outcome = passes::run(&mut state, opts.target_triangles, max_error);
     let triangles_before = mesh.indices.len();
     let out = compact(&state);
     SimplifyResult {
@@ -103,69 +105,114 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 
 /// Welds, builds the adjacency, the quadrics and the boundary flags.
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
-    let (mut pos, mut faces, _) = topology::weld(mesh);
-    topology::spatial_order(&mut pos, &mut faces);
+    let (pos, faces) = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
-    let face_q: Vec<Quadric> = faces
+    // Each face's plane once (40 bytes, against 88 for its quadric), summed by each vertex.
+    let planes: Vec<Plane> = faces
         .par_iter()
-        .map(|t| face_quadric(t.map(|i| pos[i as usize])))
+        .with_min_len(passes::MIN_TASK)
+        .map(|t| face_plane(t.map(|i| pos[i as usize])))
         .collect();
     let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
         .into_par_iter()
-        .map_init(Vec::new, |buf, v| {
+        .with_min_len(passes::MIN_TASK)
+        .map(|v| {
             let mut q = Quadric::default();
             for &f in adj.faces(v) {
-                q += face_q[f as usize];
+                let p = &planes[f as usize];
+                q.add_plane(p.n, p.d, p.weight);
             }
-            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj, buf);
+            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
             (q.sum(pen), on_boundary)
         })
         .unzip();
     State::new(pos, quad, boundary, faces, adj, lock_boundary)
 }
 
-/// The area-weighted plane quadric of a triangle (zero for a degenerate one).
-fn face_quadric(p: [Vec3; 3]) -> Quadric {
+/// A plane `n·x + d = 0` (unit `n`) with a weight.
+struct Plane {
+    n: DVec3,
+    d: f64,
+    weight: f64,
+}
+
+/// The plane of a triangle weighted by its area (weight 0 for a degenerate one).
+fn face_plane(p: [Vec3; 3]) -> Plane {
     let [a, b, c] = p.map(dvec);
     let n = (b - a).cross(c - a);
     let len = n.length();
     if len.is_nan() || len <= 0.0 {
-        return Quadric::default();
+        return Plane {
+            n: DVec3::ZERO,
+            d: 0.0,
+            weight: 0.0,
+        };
     }
-    Quadric::from_plane(n / len, a, 0.5 * len)
+    let n = n / len;
+    Plane {
+        n,
+        d: -n.dot(a),
+        weight: 0.5 * len,
+    }
 }
 
 /// The penalty quadric of `v`'s boundary edges (those with one face; edges with more than two
 /// faces count too, so non-manifold seams are kept in place), and whether there are any.
-fn boundary_penalty(
-    v: u32,
-    pos: &[Vec3],
-    faces: &[[u32; 3]],
-    adj: &Adjacency,
-    buf: &mut Vec<(u32, u32)>,
-) -> (Quadric, bool) {
-    buf.clear();
-    for &f in adj.faces(v) {
-        let t = faces[f as usize];
-        buf.extend(t.iter().filter(|&&w| w != v).map(|&w| (w, f)));
+fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -> (Quadric, bool) {
+    let fs = adj.faces(v);
+    if closed_fan(v, fs, faces) {
+        return (Quadric::default(), false);
     }
-    buf.sort_unstable();
     let mut q = Quadric::default();
     let mut on_boundary = false;
-    for run in buf.chunk_by(|x, y| x.0 == y.0) {
-        if run.len() == 2 {
-            continue;
+    for (i, &f) in fs.iter().enumerate() {
+        let t = faces[f as usize];
+        for w in t {
+            let has_w = |g: &u32| faces[*g as usize].contains(&w);
+            // Each neighbour once, from its first face (the lists are in face order).
+            if w == v || fs[..i].iter().any(has_w) {
+                continue;
+            }
+            if fs[i + 1..].iter().filter(|g| has_w(g)).count() == 1 {
+                continue;
+            }
+            on_boundary = true;
+            let t = t.map(|i| dvec(pos[i as usize]));
+            let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
+            let normal = (t[1] - t[0]).cross(t[2] - t[0]);
+            let edge = pw - pv;
+            let side = edge.cross(normal).normalize_or_zero();
+            q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
         }
-        on_boundary = true;
-        let (w, f) = run[0];
-        let t = faces[f as usize].map(|i| dvec(pos[i as usize]));
-        let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
-        let normal = (t[1] - t[0]).cross(t[2] - t[0]);
-        let edge = pw - pv;
-        let side = edge.cross(normal).normalize_or_zero();
-        q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
     }
     (q, on_boundary)
+}
+
+/// Whether every edge at `v` has exactly two of `v`'s faces: the vertices after `v` in its
+/// faces are distinct and are the vertices before it (then each neighbour is in exactly one
+/// face as the one after and one as the one before). A quick test for the common case; fans of
+/// more than 16 faces are left to the general one.
+fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
+    if fs.is_empty() || fs.len() > 16 {
+        return false;
+    }
+    let (mut next, mut prev) = ([0u32; 16], [0u32; 16]);
+    for (i, &f) in fs.iter().enumerate() {
+        let t = faces[f as usize];
+        let k = if t[0] == v {
+            0
+        } else if t[1] == v {
+            1
+        } else {
+            2
+        };
+        next[i] = t[(k + 1) % 3];
+        prev[i] = t[(k + 2) % 3];
+    }
+    let (next, prev) = (&mut next[..fs.len()], &mut prev[..fs.len()]);
+    next.sort_unstable();
+    prev.sort_unstable();
+    next == prev && next.windows(2).all(|w| w[0] < w[1])
 }
 
 /// The live vertices (in input order) and faces (in input order) as a mesh.
