@@ -4,8 +4,8 @@
 //! triangles with exactly the same parameters.
 //!
 //! Layout: `<JSON>\n`, then `positions` (f32 × 3 × vertices), `normals` (f32 × 3 × vertices),
-//! `indices` (u32 × 3 × triangles). Objects are contiguous triangle ranges (`objects` in the
-//! header).
+//! `indices` (u32 × 3 × triangles, in submission order). Objects are contiguous triangle ranges
+//! (`objects` in the header).
 
 use crate::output::write_atomic;
 use crate::scene_args::SceneArgs;
@@ -104,8 +104,15 @@ pub fn run(args: &DumpArgs) -> Result<(), String> {
     for v in world.positions.iter().chain(&world.normals) {
         bytes.extend(v.to_array().iter().flat_map(|f| f.to_le_bytes()));
     }
-    for t in &world.triangles {
-        bytes.extend(t.iter().flat_map(|i| i.to_le_bytes()));
+    // Triangles in submission order (each mesh's file order): the world keeps them in a
+    // memory-friendly order of its own, but an OpenGL program draws what the file lists, and
+    // the order matters to it (which fragments it shades before the depth test rejects others).
+    let mut order: Vec<usize> = (0..world.triangles.len()).collect();
+    if world.triangle_rank.len() == world.triangles.len() {
+        order.sort_by_key(|&i| world.triangle_rank[i]);
+    }
+    for &i in &order {
+        bytes.extend(world.triangles[i].iter().flat_map(|v| v.to_le_bytes()));
     }
     write_atomic(&args.output, &bytes)?;
     println!("wrote {}", args.output.display());
