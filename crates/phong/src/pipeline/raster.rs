@@ -226,9 +226,12 @@ fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
                     | lanes[2][j].wrapping_add(e[2]);
                 let jj = j as i32;
                 z[j] = z_row + zx * (dx + jj) as f32;
-                let inside = (edges >= 0) & (jj >= lo) & (jj <= hi);
-                let nearer = (z[j] < old_d[j]) | ((z[j] == old_d[j]) & (w.rank < old_rk[j]));
-                keep[j] = -((inside & nearer) as i32);
+                // All-ones / zero lane masks from sign bits: outside an edge, left of x0,
+                // right of x1.
+                let outside = (edges | (jj - lo) | (hi - jj)) >> 31;
+                let nearer =
+                    -(((z[j] < old_d[j]) | ((z[j] == old_d[j]) & (w.rank < old_rk[j]))) as i32);
+                keep[j] = !outside & nearer;
             }
             let mut new_d = [0f32; CHUNK];
             let mut new_id = [0u32; CHUNK];
