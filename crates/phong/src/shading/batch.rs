@@ -187,19 +187,31 @@ impl LightingCtx {
 /// `f_att(d)` per lane, from `d` and `d²`.
 #[inline(always)]
 fn attenuation_lanes(a: Attenuation, d: &Lane, d2: &Lane) -> Lane {
-    let mut out = [0.0; LANES];
-    for i in 0..LANES {
-        out[i] = match a {
+    // One loop per model, so each is a straight run of lane operations.
+    let mut out = [1.0; LANES];
+    match a {
+        Attenuation::Window { radius } => {
             // (d/r)² as d²·(1/r²): no division or square root per lane.
-            Attenuation::Window { radius } => (1.0 - d2[i] * (1.0 / (radius * radius))).max(0.0),
-            Attenuation::InverseSquare => 1.0 / d2[i],
-            Attenuation::Quadratic {
-                constant,
-                linear,
-                quadratic,
-            } => 1.0 / (constant + linear * d[i] + quadratic * d2[i]),
-            Attenuation::None => 1.0,
-        };
+            let inv_r2 = 1.0 / (radius * radius);
+            for i in 0..LANES {
+                out[i] = (1.0 - d2[i] * inv_r2).max(0.0);
+            }
+        }
+        Attenuation::InverseSquare => {
+            for i in 0..LANES {
+                out[i] = 1.0 / d2[i];
+            }
+        }
+        Attenuation::Quadratic {
+            constant,
+            linear,
+            quadratic,
+        } => {
+            for i in 0..LANES {
+                out[i] = 1.0 / (constant + linear * d[i] + quadratic * d2[i]);
+            }
+        }
+        Attenuation::None => {}
     }
     out
 }
