@@ -8,7 +8,7 @@
 //! colours are computed before rasterisation.
 
 use crate::pipeline::TILE;
-use crate::pipeline::bin::Bins;
+use crate::pipeline::bin::{Bins, LOCAL_BITS, bin_ranges, split_id};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle, outcode};
 use crate::pipeline::interp::Planes;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles, raster_tile};
@@ -159,9 +159,7 @@ impl fmt::Debug for Scratch {
     }
 }
 
-/// Bits of a triangle id that address a triangle within its setup chunk (a chunk of
-/// [`SETUP_CHUNK`] source triangles yields at most 7 screen triangles each, after clipping).
-const LOCAL_BITS: u32 = 14;
+// A setup chunk of `SETUP_CHUNK` source triangles yields at most 7 screen triangles each.
 const _: () = assert!(SETUP_CHUNK * 7 <= 1 << LOCAL_BITS);
 
 /// The screen triangles of a frame, by id `chunk << LOCAL_BITS | position in chunk`; ids
@@ -172,7 +170,8 @@ struct TriStore<'a>(&'a [Vec<ScreenTri>]);
 impl Triangles for TriStore<'_> {
     #[inline(always)]
     fn tri(&self, id: u32) -> &ScreenTri {
-        &self.0[(id >> LOCAL_BITS) as usize][(id & ((1 << LOCAL_BITS) - 1)) as usize]
+        let (chunk, i) = split_id(id);
+        &self.0[chunk][i]
     }
 }
 
@@ -367,42 +366,6 @@ fn setup_all(world: &World, scratch: &mut Scratch) -> usize {
             clipped
         })
         .sum()
-}
-
-/// Bins the triangles of every chunk by their tile ranges, in submission order. Tile rows are
-/// split among the threads, each filling its own rows' lists, so the lists are the same for any
-/// thread count.
-fn bin_ranges(ranges: &[Vec<[u16; 4]>], vp: crate::pipeline::setup::Viewport, bins: &mut Bins) {
-    bins.tiles_x = (vp.width as usize).div_ceil(TILE);
-    bins.tiles_y = (vp.height as usize).div_ceil(TILE);
-    let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
-    bins.lists.resize_with(tiles_x * tiles_y, Vec::new);
-    bins.lists.truncate(tiles_x * tiles_y);
-    let groups = rayon::current_num_threads().clamp(1, tiles_y);
-    let rows_per_group = tiles_y.div_ceil(groups);
-    bins.lists
-        .par_chunks_mut(tiles_x * rows_per_group)
-        .enumerate()
-        .for_each(|(g, lists)| {
-            for list in lists.iter_mut() {
-                list.clear();
-            }
-            let (r0, r1) = (g * rows_per_group, ((g + 1) * rows_per_group).min(tiles_y));
-            for (c, chunk) in ranges.iter().enumerate() {
-                for (i, r) in chunk.iter().enumerate() {
-                    let [x0, y0, x1, y1] = r.map(usize::from);
-                    if y1 < r0 || y0 >= r1 {
-                        continue;
-                    }
-                    let id = ((c as u32) << LOCAL_BITS) | i as u32;
-                    for ty in y0.max(r0)..=y1.min(r1 - 1) {
-                        for tx in x0..=x1 {
-                            lists[(ty - r0) * tiles_x + tx].push(id);
-                        }
-                    }
-                }
-            }
-        });
 }
 
 /// The shared inputs of the raster and shading pass.
@@ -922,7 +885,8 @@ fn normalize_lanes(n: &mut Lane3, sign: &[f32; LANES]) {
 fn shade_pixel(ctx: &ShadeCtx, id: u32, x: i32, y: i32) -> Sample {
     let t = ctx.tris.tri(id);
     if let Prelit::Triangles(samples) = ctx.prelit {
-        return samples[(id >> LOCAL_BITS) as usize][(id & ((1 << LOCAL_BITS) - 1)) as usize];
+        let (chunk, i) = split_id(id);
+        return samples[chunk][i];
     }
     let w = ctx.world;
     let e = t.edges_at(ScreenTri::pixel_centre(x, y));

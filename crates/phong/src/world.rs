@@ -128,14 +128,16 @@ impl World {
         // neighbours hundreds of thousands of entries apart). The image does not change: each
         // triangle keeps its vertices' values and its submission rank breaks depth ties.
         let rank_base = self.triangle_rank.len() as u32 + self.degenerate_triangles as u32;
+        let placed: Vec<Vec3> = mesh
+            .positions
+            .iter()
+            .map(|&p| world_from_object.transform_point3(p))
+            .collect();
         let kept: Vec<(u32, [u32; 3])> = mesh
             .indices
             .iter()
             .enumerate()
-            .filter(|(_, tri)| {
-                let p = tri.map(|i| world_from_object.transform_point3(mesh.positions[i as usize]));
-                face_normal_weighted(p) != Vec3::ZERO
-            })
+            .filter(|(_, tri)| face_normal_weighted(tri.map(|i| placed[i as usize])) != Vec3::ZERO)
             .map(|(k, tri)| (k as u32, *tri))
             .collect();
         self.degenerate_triangles += mesh.indices.len() - kept.len();
@@ -143,8 +145,8 @@ impl World {
         let tris: Vec<[u32; 3]> = sorted.iter().map(|&k| kept[k as usize].1).collect();
         let (order, remap) = first_use_order(&tris, mesh.positions.len());
         for &old in &order {
-            let (p, n) = (mesh.positions[old as usize], normals[old as usize]);
-            self.positions.push(world_from_object.transform_point3(p));
+            self.positions.push(placed[old as usize]);
+            let n = normals[old as usize];
             self.normals
                 .push((normal_from_object * n).normalize_or_zero());
             self.vertex_material.push(id);

@@ -6,11 +6,9 @@ use rayon::prelude::*;
 /// `pos_clip = clip_from_world · (p_world, 1)` for every vertex, in parallel (each result
 /// depends on its own input only, so the order of work does not matter).
 pub fn transform_to_clip(p_world: &[Vec3], clip_from_world: Mat4) -> Vec<Vec4> {
-    p_world
-        .par_iter()
-        .with_min_len(4096)
-        .map(|p| clip_from_world * p.extend(1.0))
-        .collect()
+    let mut out = Vec::new();
+    transform_into(p_world, clip_from_world, &mut out);
+    out
 }
 
 /// [`transform_to_clip`] into `out`, reusing its memory.
