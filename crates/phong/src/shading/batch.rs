@@ -1,8 +1,11 @@
 //! The reflection model of [`super::phong`], evaluated for [`LANES`] points at once.
 //!
-//! Same equations, same order of terms, restated over arrays of lanes so the compiler can keep
-//! every lane in a SIMD register: per light, the incident direction and `f_att` (× the spot cone),
-//! `max(L·n, 0)` and the specular lobe, masked to 0 where `L·n ≤ 0` instead of branching. The
+//! Same equations, restated over arrays of lanes so the compiler can keep every lane in a SIMD
+//! register: per light, the incident direction and `f_att` (× the spot cone), `max(L·n, 0)` and
+//! the specular lobe, masked to 0 where `L·n ≤ 0` instead of branching. Two rearrangements that
+//! only change rounding: the lights' sums are taken before the material's `kd·Cd` and `ks·Cs`
+//! multiply them, and point lights with window attenuation (the common case) get a loop without
+//! a branch per light that reaches `L·n` and the lobe from the offset to the light. The
 //! specular power uses [`pow_unit`], whose error is far below half a unit in the last 8-bit place
 //! (tested below against `f64::powf`). A test checks the whole kernel against `phong::shade`.
 
@@ -159,10 +162,22 @@ struct FoldedLight {
     radiance: Vec3,
 }
 
+/// A point light with window attenuation, folded for the kernel's fast path.
+#[derive(Clone, Copy, Debug)]
+struct WindowPoint {
+    position: Vec3,
+    /// `1/r²`.
+    inv_r2: f32,
+    radiance: Vec3,
+}
+
 /// Everything the kernel needs besides the points: lights, eye, specular model.
 #[derive(Clone, Debug)]
 pub struct LightingCtx {
     lights: Vec<FoldedLight>,
+    /// The same lights when every one is a point light with window attenuation (the common
+    /// case, which gets a kernel without a branch per light).
+    window_points: Option<Vec<WindowPoint>>,
     eye: Vec3,
     specular: SpecularModel,
 }
@@ -170,6 +185,20 @@ pub struct LightingCtx {
 impl LightingCtx {
     /// The frame's lighting.
     pub fn new(lights: &[Light], eye: Vec3, specular: SpecularModel) -> Self {
+        let window_points = lights
+            .iter()
+            .map(|l| match l.kind {
+                LightKind::Point {
+                    position,
+                    attenuation: Attenuation::Window { radius },
+                } => Some(WindowPoint {
+                    position,
+                    inv_r2: 1.0 / (radius * radius),
+                    radiance: l.radiance,
+                }),
+                _ => None,
+            })
+            .collect();
         LightingCtx {
             lights: lights
                 .iter()
@@ -178,6 +207,7 @@ impl LightingCtx {
                     radiance: l.radiance,
                 })
                 .collect(),
+            window_points,
             eye,
             specular,
         }
@@ -304,49 +334,148 @@ fn lobe_lanes(model: SpecularModel, n: &Lane3, l: &Lane3, v: &Lane3, n_dot_l: &L
     lobe
 }
 
-/// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`.
+/// `base^n` per lane: repeated squaring for a shared integer `n`, else [`pow_unit`].
 #[inline(always)]
-pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
-    let mut out = LitLanes::default();
-    let v = to_eye_lanes(ctx.eye, p);
-    let int_shininess = shared_int_shininess(&m.shininess);
+fn spec_power(base: &Lane, int_shininess: Option<u32>, shininess: &Lane) -> Lane {
+    match int_shininess {
+        Some(n) => pow_int_lanes(base, n),
+        None => {
+            let mut spec = [0.0; LANES];
+            for i in 0..LANES {
+                spec[i] = pow_unit(base[i], shininess[i]);
+            }
+            spec
+        }
+    }
+}
+
+/// `Σ Ip·f_att·max(L·n, 0)` and `Σ Ip·f_att·spec` per lane, before the material's colours.
+type Sums = (Lane3, Lane3);
+
+/// Adds one light's weights `dw` (diffuse) and `sw` (specular) times its radiance `e`.
+#[inline(always)]
+fn accumulate(sums: &mut Sums, e: Vec3, dw: &Lane, sw: &Lane) {
+    for c in 0..3 {
+        let e = e[c];
+        for i in 0..LANES {
+            sums.0[c][i] += e * dw[i];
+            sums.1[c][i] += e * sw[i];
+        }
+    }
+}
+
+/// Point lights with window attenuation. `L·n` and the lobe come from the offset `o` to the
+/// light without forming `L`: `L·n = (o·n)/|o|` and `L·V = (o·V)/|o|`; Phong's
+/// `V·R = 2(L·n)(n·V) − L·V` (`R = 2(L·n)n − L`), Blinn's `n·H = (L·n + n·V)/|L + V|` with
+/// `|L + V|² = 2 + 2·L·V`.
+#[inline(always)]
+fn window_points<const BLINN: bool>(
+    lights: &[WindowPoint],
+    p: &Lane3,
+    n: &Lane3,
+    v: &Lane3,
+    m: &MaterialLanes,
+    int_shininess: Option<u32>,
+    sums: &mut Sums,
+) {
+    let mut n_dot_v = [0.0; LANES];
+    for i in 0..LANES {
+        n_dot_v[i] = n[0][i] * v[0][i] + n[1][i] * v[1][i] + n[2][i] * v[2][i];
+    }
+    for light in lights {
+        let pos = light.position;
+        let mut w = [0.0; LANES];
+        let mut n_dot_l = [0.0; LANES];
+        let mut base = [0.0; LANES];
+        for i in 0..LANES {
+            let o = [pos.x - p[0][i], pos.y - p[1][i], pos.z - p[2][i]];
+            let d2 = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+            let d = d2.sqrt();
+            let inv = if d > 0.0 { 1.0 / d } else { 0.0 };
+            let on = o[0] * n[0][i] + o[1] * n[1][i] + o[2] * n[2][i];
+            let ov = o[0] * v[0][i] + o[1] * v[1][i] + o[2] * v[2][i];
+            let ndl = on * inv;
+            let ldv = ov * inv;
+            let lobe = if BLINN {
+                let h2 = (2.0 + 2.0 * ldv).max(0.0);
+                let h = h2.sqrt();
+                if h > 0.0 { (ndl + n_dot_v[i]) / h } else { 0.0 }
+            } else {
+                2.0 * ndl * n_dot_v[i] - ldv
+            };
+            let att = (1.0 - d2 * light.inv_r2).max(0.0);
+            let lit = (ndl > 0.0) & (att > 0.0);
+            w[i] = if lit { att } else { 0.0 };
+            n_dot_l[i] = ndl.max(0.0);
+            base[i] = lobe.max(0.0);
+        }
+        let spec = spec_power(&base, int_shininess, &m.shininess);
+        let mut dw = [0.0; LANES];
+        let mut sw = [0.0; LANES];
+        for i in 0..LANES {
+            dw[i] = w[i] * n_dot_l[i];
+            sw[i] = w[i] * spec[i];
+        }
+        accumulate(sums, light.radiance, &dw, &sw);
+    }
+}
+
+/// Any lights, any lobe.
+#[inline(always)]
+fn any_lights(
+    ctx: &LightingCtx,
+    p: &Lane3,
+    n: &Lane3,
+    v: &Lane3,
+    m: &MaterialLanes,
+    int_shininess: Option<u32>,
+    sums: &mut Sums,
+) {
     for light in &ctx.lights {
         let (l, f_att) = incident_lanes(&light.kind, p);
         let mut n_dot_l = [0.0; LANES];
         for i in 0..LANES {
             n_dot_l[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
         }
-        let lobe = lobe_lanes(ctx.specular, n, &l, &v, &n_dot_l);
-        let mut dw = [0.0; LANES];
-        let mut sw = [0.0; LANES];
+        let lobe = lobe_lanes(ctx.specular, n, &l, v, &n_dot_l);
         let mut base = [0.0; LANES];
         for i in 0..LANES {
             base[i] = lobe[i].max(0.0);
         }
-        let spec = match int_shininess {
-            Some(n) => pow_int_lanes(&base, n),
-            None => {
-                let mut spec = [0.0; LANES];
-                for i in 0..LANES {
-                    spec[i] = pow_unit(base[i], m.shininess[i]);
-                }
-                spec
-            }
-        };
+        let spec = spec_power(&base, int_shininess, &m.shininess);
+        let mut dw = [0.0; LANES];
+        let mut sw = [0.0; LANES];
         for i in 0..LANES {
-            let spec = spec[i];
             // `&`, not `&&`: a lane mask, not a branch per lane.
             let lit = (n_dot_l[i] > 0.0) & (f_att[i] > 0.0) & (f_att[i] < f32::INFINITY);
             let w = if lit { f_att[i] } else { 0.0 };
             dw[i] = w * n_dot_l[i].max(0.0);
-            sw[i] = w * spec;
+            sw[i] = w * spec[i];
         }
-        for c in 0..3 {
-            let e = light.radiance[c];
-            for i in 0..LANES {
-                out.diffuse[c][i] += e * dw[i] * m.kd_cd[c][i];
-                out.specular[c][i] += e * sw[i] * m.ks_cs[c][i];
-            }
+        accumulate(sums, light.radiance, &dw, &sw);
+    }
+}
+
+/// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`.
+#[inline(always)]
+pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
+    let v = to_eye_lanes(ctx.eye, p);
+    let int_shininess = shared_int_shininess(&m.shininess);
+    let mut sums: Sums = Default::default();
+    match (&ctx.window_points, ctx.specular) {
+        (Some(lights), SpecularModel::Phong) => {
+            window_points::<false>(lights, p, n, &v, m, int_shininess, &mut sums)
+        }
+        (Some(lights), SpecularModel::Blinn) => {
+            window_points::<true>(lights, p, n, &v, m, int_shininess, &mut sums)
+        }
+        _ => any_lights(ctx, p, n, &v, m, int_shininess, &mut sums),
+    }
+    let mut out = LitLanes::default();
+    for c in 0..3 {
+        for i in 0..LANES {
+            out.diffuse[c][i] = sums.0[c][i] * m.kd_cd[c][i];
+            out.specular[c][i] = sums.1[c][i] * m.ks_cs[c][i];
         }
     }
     out
@@ -456,9 +585,26 @@ mod tests {
             },
             radiance: Vec3::ONE,
         });
+        // Point lights with window attenuation only: the kernel's fast path.
+        let windows: Vec<Light> = (0..4)
+            .map(|k| Light {
+                kind: LightKind::Point {
+                    position: Vec3::new(r() * 3.0, r() * 3.0, 1.0 + k as f32 * 0.5),
+                    attenuation: Attenuation::Window {
+                        radius: 2.0 + k as f32,
+                    },
+                },
+                radiance: Vec3::new(0.9, 0.7, 0.5) * (k + 1) as f32 * 0.3,
+            })
+            .collect();
         let eye = Vec3::new(0.3, 0.5, 4.0);
-        for model in [SpecularModel::Phong, SpecularModel::Blinn] {
-            let ctx = LightingCtx::new(&lights, eye, model);
+        let sets = [(lights, false), (windows, true)];
+        for (model, (lights, fast)) in [SpecularModel::Phong, SpecularModel::Blinn]
+            .into_iter()
+            .flat_map(|m| sets.iter().map(move |set| (m, set)))
+        {
+            let ctx = LightingCtx::new(lights, eye, model);
+            assert_eq!(ctx.window_points.is_some(), *fast);
             for case in 0..96 {
                 // Every third case an integer shininess (the repeated-squaring path).
                 let shininess = (r() + 1.0) * 60.0;
@@ -497,7 +643,7 @@ mod tests {
                         },
                         &material,
                         Vec3::splat(0.2),
-                        &lights,
+                        lights,
                         model,
                     );
                     let got = lane_terms(&lit, i, folded.ambient);
