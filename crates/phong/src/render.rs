@@ -15,7 +15,7 @@ use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles, raster_tile};
 use crate::pipeline::setup::{ScreenTri, WindowVertex, setup_triangle, setup_window, to_window};
 use crate::pipeline::vertex::transform_into;
 use crate::shading::batch::{
-    FoldedMaterial, LANES, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
+    FoldedMaterial, LANES, Lane, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
 };
 use crate::shading::{Material, ShadePoint, Shading, Terms, shade};
 use crate::target::{Aov, Frame, pack_rgba};
@@ -616,11 +616,17 @@ fn shade_tile(ctx: &ShadeCtx, list: &[u32], s: &mut TileScratch, seg: &mut Segme
                 x += 1;
                 continue;
             }
-            if x + LANES <= w && ids[x..x + LANES].iter().all(|&i| i == id) {
-                // A run of one triangle: every lane shares its planes.
-                span.set_span(id, out_row + x, px, py);
+            // (No closures here: they would not be compiled for AVX2, nor inlined.)
+            let run = match <&[u32; LANES]>::try_from(ids.get(x..x + LANES).unwrap_or(&[])) {
+                Ok(run) => two_triangle_run(id, run),
+                Err(_) => None,
+            };
+            if let Some(run) = run {
+                // A run of at most two triangles (and the background): each triangle's
+                // planes are evaluated for every lane at once and kept where it won.
+                span.set_span(id, run, out_row + x, px, py);
                 span.flush(ctx, &s.planes, seg);
-                shaded += LANES as u64;
+                shaded += run.covered.count_ones() as u64;
                 x += LANES;
                 continue;
             }
@@ -694,12 +700,48 @@ impl Segment<'_> {
     }
 }
 
+/// Which lanes of a run of [`LANES`] pixels show which of (at most) two triangles.
+#[derive(Clone, Copy)]
+struct TwoTriangleRun {
+    /// Bit k: pixel k is covered.
+    covered: u32,
+    /// The second triangle (plane slot), or [`NO_TRIANGLE`] when there is one.
+    second: u32,
+    /// Bit k: pixel k shows the second triangle.
+    second_lanes: u32,
+}
+
+/// For the run `ids` whose first pixel shows `first`: the run's layout, if it shows no third
+/// triangle.
+#[inline(always)]
+fn two_triangle_run(first: u32, ids: &[u32; LANES]) -> Option<TwoTriangleRun> {
+    {
+        let mut second = NO_TRIANGLE;
+        let (mut covered, mut second_lanes, mut third) = (0u32, 0u32, false);
+        for (k, &id) in ids.iter().enumerate() {
+            if id != first && id != NO_TRIANGLE && second == NO_TRIANGLE {
+                second = id;
+            }
+            covered |= ((id != NO_TRIANGLE) as u32) << k;
+            second_lanes |= ((id == second && id != first) as u32) << k;
+            third |= id != first && id != second && id != NO_TRIANGLE;
+        }
+        (!third).then_some(TwoTriangleRun {
+            covered,
+            second,
+            second_lanes,
+        })
+    }
+}
+
 /// Up to [`LANES`] Phong-shaded pixels gathered for one pass of the batch kernel.
 #[derive(Default)]
 struct Packet {
     count: usize,
-    /// Set by [`Packet::set_span`]: lane k is pixel (x + k, y) of triangle `id[0]`.
+    /// Set by [`Packet::set_span`]: lane k is pixel (x + k, y) of triangle `id[0]`, or of
+    /// `run.second` where `run.second_lanes` says so, and the background where not covered.
     span: bool,
+    run: Option<TwoTriangleRun>,
     index: [usize; LANES],
     material: [u32; LANES],
     id: [u32; LANES],
@@ -749,9 +791,10 @@ impl Packet {
     /// Fills every lane with consecutive pixels of one row, all covered by slot `id`, from
     /// output pixel `i` at (x, y).
     #[inline(always)]
-    fn set_span(&mut self, id: u32, i: usize, x: i32, y: i32) {
+    fn set_span(&mut self, id: u32, run: TwoTriangleRun, i: usize, x: i32, y: i32) {
         self.count = LANES;
         self.span = true;
+        self.run = Some(run);
         self.id[0] = id;
         self.xy[0] = [x, y];
         for k in 0..LANES {
@@ -763,32 +806,50 @@ impl Packet {
     /// is the same and vectorises.
     #[inline(always)]
     fn interpolate_span(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
-        let t = &tris[self.id[0] as usize];
-        let pl = &t.planes;
-        let dy = (self.xy[0][1] - pl.origin[1]) as f32;
-        let x0 = self.xy[0][0] - pl.origin[0];
-        let m = &folded[t.material as usize];
-        // The same arithmetic as set_lane, written lane-parallel.
-        // (Plain loops: `array::from_fn` is not always inlined, and then not vectorised.)
-        let mut dx = [0.0; LANES];
-        let mut inv = [0.0; LANES];
-        for k in 0..LANES {
-            dx[k] = (x0 + k as i32) as f32;
-            inv[k] = 1.0 / (pl.q[0] + pl.q[1] * dx[k] + pl.q[2] * dy);
-        }
+        let run = self.run.expect("a span has its run");
+        let (x, y) = (self.xy[0][0], self.xy[0][1]);
+        let first = &tris[self.id[0] as usize];
+        fill_lanes(first, x, y, &mut self.p, &mut self.n);
+        let m = &folded[first.material as usize];
         for c in 0..3 {
-            let (a, b) = (&pl.a[c], &pl.a[c + 3]);
-            for k in 0..LANES {
-                self.p[c][k] = (a[0] + a[1] * dx[k] + a[2] * dy) * inv[k];
-                self.n[c][k] = (b[0] + b[1] * dx[k] + b[2] * dy) * inv[k];
-            }
             self.ambient[c] = [m.ambient[c]; LANES];
             self.m.kd_cd[c] = [m.kd_cd[c]; LANES];
             self.m.ks_cs[c] = [m.ks_cs[c]; LANES];
         }
         self.m.shininess = [m.shininess; LANES];
-        self.sign = [t.sign; LANES];
-        self.material = [t.material; LANES];
+        self.sign = [first.sign; LANES];
+        self.material = [first.material; LANES];
+        if run.second == NO_TRIANGLE {
+            return;
+        }
+        // The second triangle's lanes, kept where it won (bit masks compile to selects).
+        let t = &tris[run.second as usize];
+        let m = &folded[t.material as usize];
+        let (mut p, mut n) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+        fill_lanes(t, x, y, &mut p, &mut n);
+        let mut mine = [0u32; LANES];
+        for (k, bits) in mine.iter_mut().enumerate() {
+            *bits = 0u32.wrapping_sub((run.second_lanes >> k) & 1);
+        }
+        #[inline(always)]
+        fn pick(dst: &mut Lane, src: &Lane, mine: &[u32; LANES]) {
+            for k in 0..LANES {
+                dst[k] =
+                    f32::from_bits((src[k].to_bits() & mine[k]) | (dst[k].to_bits() & !mine[k]));
+            }
+        }
+        for c in 0..3 {
+            pick(&mut self.p[c], &p[c], &mine);
+            pick(&mut self.n[c], &n[c], &mine);
+            pick(&mut self.ambient[c], &[m.ambient[c]; LANES], &mine);
+            pick(&mut self.m.kd_cd[c], &[m.kd_cd[c]; LANES], &mine);
+            pick(&mut self.m.ks_cs[c], &[m.ks_cs[c]; LANES], &mine);
+        }
+        pick(&mut self.m.shininess, &[m.shininess; LANES], &mine);
+        pick(&mut self.sign, &[t.sign; LANES], &mine);
+        for (material, &mine) in self.material.iter_mut().zip(&mine) {
+            *material = (t.material & mine) | (*material & !mine);
+        }
     }
 
     /// Lane `k` at offset (dx, dy) from the origin of `t`'s planes.
@@ -846,6 +907,14 @@ impl Packet {
             }
             if self.span {
                 // Consecutive pixels of one row: one 8-word store.
+                let covered = match self.run {
+                    Some(run) => run.covered,
+                    None => u32::MAX,
+                };
+                for (k, word) in words.iter_mut().enumerate() {
+                    let keep = 0u32.wrapping_sub((covered >> k) & 1);
+                    *word = (*word & keep) | (ctx.background & !keep);
+                }
                 let i = self.index[0];
                 let x = i % TILE;
                 band.rgb[i / TILE][x..x + LANES].copy_from_slice(&words);
@@ -856,6 +925,14 @@ impl Packet {
             }
         } else {
             for k in 0..self.count {
+                let shown = match self.run {
+                    Some(run) => (run.covered >> k) & 1 == 1,
+                    None => true,
+                };
+                if !shown {
+                    // The background, already written.
+                    continue;
+                }
                 let material = self.material[k] as usize;
                 let s = Sample {
                     terms: lane_terms(&lit, k, ctx.folded[material].ambient),
@@ -866,6 +943,29 @@ impl Packet {
             }
         }
         self.count = 0;
+    }
+}
+
+/// Position and unnormalised normal of `t`'s planes for the consecutive pixels from (x, y):
+/// the same arithmetic as [`Packet::set_lane`], lane-parallel.
+#[inline(always)]
+fn fill_lanes(t: &PhongTri, x: i32, y: i32, p: &mut Lane3, n: &mut Lane3) {
+    let pl = &t.planes;
+    let dy = (y - pl.origin[1]) as f32;
+    let x0 = x - pl.origin[0];
+    // (Plain loops: `array::from_fn` is not always inlined, and then not vectorised.)
+    let mut dx = [0.0; LANES];
+    let mut inv = [0.0; LANES];
+    for k in 0..LANES {
+        dx[k] = (x0 + k as i32) as f32;
+        inv[k] = 1.0 / (pl.q[0] + pl.q[1] * dx[k] + pl.q[2] * dy);
+    }
+    for c in 0..3 {
+        let (a, b) = (&pl.a[c], &pl.a[c + 3]);
+        for k in 0..LANES {
+            p[c][k] = (a[0] + a[1] * dx[k] + a[2] * dy) * inv[k];
+            n[c][k] = (b[0] + b[1] * dx[k] + b[2] * dy) * inv[k];
+        }
     }
 }
 
