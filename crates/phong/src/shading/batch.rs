@@ -128,6 +128,17 @@ pub const MAX_INT_SHININESS: u32 = 64;
 /// most doubles the relative error, so it stays below `n · 2⁻²³` (< 8e-6 for n ≤ 64, tested).
 #[inline(always)]
 pub fn pow_int_lanes(x: &Lane, n: u32) -> Lane {
+    if n.is_power_of_two() {
+        // The same squarings as below (whose one multiplication is by 1, exact), as a counted
+        // loop without a test per bit.
+        let mut base = *x;
+        for _ in 0..n.trailing_zeros() {
+            for b in base.iter_mut() {
+                *b *= *b;
+            }
+        }
+        return base;
+    }
     let mut result = [1.0; LANES];
     let mut base = *x;
     let mut n = n;
