@@ -151,21 +151,25 @@ pub fn raster_tile<T: Triangles + ?Sized>(
             });
             continue;
         }
-        fragments += raster_chunks(
-            buffers,
-            ChunkWalk {
-                origin: [rx, ry],
-                x: [x0, x1, cx0],
-                y: [y0, y1],
-                lane0,
-                sx,
-                sy,
-                z_plane: t.z_plane,
-                z_origin: [t.bbox[0], t.bbox[1]],
-                slot: slot as u32,
-                rank,
-            },
-        );
+        let walk = ChunkWalk {
+            origin: [rx, ry],
+            x: [x0, x1, cx0],
+            y: [y0, y1],
+            lane0,
+            sx,
+            sy,
+            z_plane: t.z_plane,
+            z_origin: [t.bbox[0], t.bbox[1]],
+            slot: slot as u32,
+            rank,
+        };
+        // Skipping chunks outside the triangle is worth its test only where rows are several
+        // chunks long, not for small triangles.
+        fragments += if x1 - cx0 >= 2 * CHUNK as i32 {
+            raster_chunks::<true>(buffers, walk)
+        } else {
+            raster_chunks::<false>(buffers, walk)
+        };
     }
     fragments
 }
@@ -189,7 +193,7 @@ struct ChunkWalk {
 }
 
 #[inline(always)]
-fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
+fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
     let TileBuffers { depth, ids, ranks } = buffers;
     let [x0, x1, cx0] = w.x;
     let [zc, zx, zy] = w.z_plane;
@@ -200,6 +204,9 @@ fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
         }
     }
     let chunk_step = w.sx.map(|s| s.wrapping_mul(CHUNK as i32));
+    // Each edge's largest lane offset (at one end of the chunk: the values are linear).
+    let lane_max = lanes.map(|l| l[0].max(l[CHUNK - 1]));
+
     let mut fragments = 0u64;
     let mut row = [0i32; 3];
     for y in w.y[0]..=w.y[1] {
@@ -207,7 +214,28 @@ fn raster_chunks(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
         let mut e = row;
         let mut cx = cx0;
         let line = (y - w.origin[1]) as usize * TILE;
+        let mut entered = false;
         while cx <= x1 {
+            // A chunk outside one edge in every lane is skipped with three additions. A row's
+            // covered pixels are one interval, so the first such chunk after one that was not
+            // ends the row: the edge that rejects it rejects every chunk on one side of it,
+            // and the earlier chunk showed that this is the far side.
+            let rejected = SKIP
+                && (e[0].wrapping_add(lane_max[0])
+                    | e[1].wrapping_add(lane_max[1])
+                    | e[2].wrapping_add(lane_max[2]))
+                    < 0;
+            if rejected {
+                if entered {
+                    break;
+                }
+                cx += CHUNK as i32;
+                for (e, s) in e.iter_mut().zip(chunk_step) {
+                    *e = e.wrapping_add(s);
+                }
+                continue;
+            }
+            entered = true;
             let base = line + (cx - w.origin[0]) as usize;
             let d: &mut [f32; CHUNK] = (&mut depth[base..base + CHUNK]).try_into().unwrap();
             let id: &mut [u32; CHUNK] = (&mut ids[base..base + CHUNK]).try_into().unwrap();
