@@ -209,10 +209,12 @@ fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
         next[i] = t[(k + 1) % 3];
         prev[i] = t[(k + 2) % 3];
     }
-    let (next, prev) = (&mut next[..fs.len()], &mut prev[..fs.len()]);
-    next.sort_unstable();
-    prev.sort_unstable();
-    next == prev && next.windows(2).all(|w| w[0] < w[1])
+    // `next` distinct and each of its values in `prev` (of the same length): then `prev` is
+    // a permutation of `next`. Pairwise tests beat sorting at these sizes.
+    let (next, prev) = (&next[..fs.len()], &prev[..fs.len()]);
+    next.iter()
+        .enumerate()
+        .all(|(i, v)| !next[..i].contains(v) && prev.contains(v))
 }
 
 /// The live vertices (in input order) and faces (in input order) as a mesh.
