@@ -715,23 +715,21 @@ struct TwoTriangleRun {
 /// triangle.
 #[inline(always)]
 fn two_triangle_run(first: u32, ids: &[u32; LANES]) -> Option<TwoTriangleRun> {
-    {
-        let mut second = NO_TRIANGLE;
-        let (mut covered, mut second_lanes, mut third) = (0u32, 0u32, false);
-        for (k, &id) in ids.iter().enumerate() {
-            if id != first && id != NO_TRIANGLE && second == NO_TRIANGLE {
-                second = id;
-            }
-            covered |= ((id != NO_TRIANGLE) as u32) << k;
-            second_lanes |= ((id == second && id != first) as u32) << k;
-            third |= id != first && id != second && id != NO_TRIANGLE;
+    let mut second = NO_TRIANGLE;
+    let (mut covered, mut second_lanes, mut third) = (0u32, 0u32, false);
+    for (k, &id) in ids.iter().enumerate() {
+        if id != first && id != NO_TRIANGLE && second == NO_TRIANGLE {
+            second = id;
         }
-        (!third).then_some(TwoTriangleRun {
-            covered,
-            second,
-            second_lanes,
-        })
+        covered |= ((id != NO_TRIANGLE) as u32) << k;
+        second_lanes |= ((id == second && id != first) as u32) << k;
+        third |= id != first && id != second && id != NO_TRIANGLE;
     }
+    (!third).then_some(TwoTriangleRun {
+        covered,
+        second,
+        second_lanes,
+    })
 }
 
 /// Up to [`LANES`] Phong-shaded pixels gathered for one pass of the batch kernel.
@@ -740,7 +738,6 @@ struct Packet {
     count: usize,
     /// Set by [`Packet::set_span`]: lane k is pixel (x + k, y) of triangle `id[0]`, or of
     /// `run.second` where `run.second_lanes` says so, and the background where not covered.
-    span: bool,
     run: Option<TwoTriangleRun>,
     index: [usize; LANES],
     material: [u32; LANES],
@@ -793,7 +790,6 @@ impl Packet {
     #[inline(always)]
     fn set_span(&mut self, id: u32, run: TwoTriangleRun, i: usize, x: i32, y: i32) {
         self.count = LANES;
-        self.span = true;
         self.run = Some(run);
         self.id[0] = id;
         self.xy[0] = [x, y];
@@ -805,8 +801,12 @@ impl Packet {
     /// [`Packet::interpolate`] for a span: the planes are shared, so every lane's arithmetic
     /// is the same and vectorises.
     #[inline(always)]
-    fn interpolate_span(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
-        let run = self.run.expect("a span has its run");
+    fn interpolate_span(
+        &mut self,
+        run: TwoTriangleRun,
+        tris: &[PhongTri],
+        folded: &[FoldedMaterial],
+    ) {
         let (x, y) = (self.xy[0][0], self.xy[0][1]);
         let first = &tris[self.id[0] as usize];
         fill_lanes(first, x, y, &mut self.p, &mut self.n);
@@ -871,8 +871,8 @@ impl Packet {
     /// Evaluates each lane's planes: position, unnormalised normal, facing and material.
     #[inline(always)]
     fn interpolate(&mut self, tris: &[PhongTri], folded: &[FoldedMaterial]) {
-        if self.span {
-            return self.interpolate_span(tris, folded);
+        if let Some(run) = self.run {
+            return self.interpolate_span(run, tris, folded);
         }
         for k in 0..self.count {
             let t = &tris[self.id[k] as usize];
@@ -905,14 +905,10 @@ impl Packet {
             for (k, w) in words.iter_mut().enumerate() {
                 *w = pack_rgba(codes[0][k], codes[1][k], codes[2][k]);
             }
-            if self.span {
+            if let Some(run) = self.run {
                 // Consecutive pixels of one row: one 8-word store.
-                let covered = match self.run {
-                    Some(run) => run.covered,
-                    None => u32::MAX,
-                };
                 for (k, word) in words.iter_mut().enumerate() {
-                    let keep = 0u32.wrapping_sub((covered >> k) & 1);
+                    let keep = 0u32.wrapping_sub((run.covered >> k) & 1);
                     *word = (*word & keep) | (ctx.background & !keep);
                 }
                 let i = self.index[0];

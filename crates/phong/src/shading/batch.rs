@@ -363,9 +363,23 @@ fn spec_power(base: &Lane, int_shininess: Option<u32>, shininess: &Lane) -> Lane
 /// `Σ Ip·f_att·max(L·n, 0)` and `Σ Ip·f_att·spec` per lane, before the material's colours.
 type Sums = (Lane3, Lane3);
 
-/// Adds one light's weights `dw` (diffuse) and `sw` (specular) times its radiance `e`.
+/// Adds one light of radiance `e`: `w` is `f_att` where the light reaches (0 elsewhere),
+/// `n_dot_l` is `max(L·n, 0)` and `base` the clamped lobe, raised to the shininess here.
 #[inline(always)]
-fn accumulate(sums: &mut Sums, e: Vec3, dw: &Lane, sw: &Lane) {
+fn add_light(
+    sums: &mut Sums,
+    e: Vec3,
+    [w, n_dot_l, base]: [&Lane; 3],
+    int_shininess: Option<u32>,
+    shininess: &Lane,
+) {
+    let spec = spec_power(base, int_shininess, shininess);
+    let mut dw = [0.0; LANES];
+    let mut sw = [0.0; LANES];
+    for i in 0..LANES {
+        dw[i] = w[i] * n_dot_l[i];
+        sw[i] = w[i] * spec[i];
+    }
     for c in 0..3 {
         let e = e[c];
         for i in 0..LANES {
@@ -420,14 +434,8 @@ fn window_points<const BLINN: bool>(
             n_dot_l[i] = ndl.max(0.0);
             base[i] = lobe.max(0.0);
         }
-        let spec = spec_power(&base, int_shininess, &m.shininess);
-        let mut dw = [0.0; LANES];
-        let mut sw = [0.0; LANES];
-        for i in 0..LANES {
-            dw[i] = w[i] * n_dot_l[i];
-            sw[i] = w[i] * spec[i];
-        }
-        accumulate(sums, light.radiance, &dw, &sw);
+        let lanes = [&w, &n_dot_l, &base];
+        add_light(sums, light.radiance, lanes, int_shininess, &m.shininess);
     }
 }
 
@@ -449,21 +457,17 @@ fn any_lights(
             n_dot_l[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
         }
         let lobe = lobe_lanes(ctx.specular, n, &l, v, &n_dot_l);
+        let mut w = [0.0; LANES];
         let mut base = [0.0; LANES];
-        for i in 0..LANES {
-            base[i] = lobe[i].max(0.0);
-        }
-        let spec = spec_power(&base, int_shininess, &m.shininess);
-        let mut dw = [0.0; LANES];
-        let mut sw = [0.0; LANES];
         for i in 0..LANES {
             // `&`, not `&&`: a lane mask, not a branch per lane.
             let lit = (n_dot_l[i] > 0.0) & (f_att[i] > 0.0) & (f_att[i] < f32::INFINITY);
-            let w = if lit { f_att[i] } else { 0.0 };
-            dw[i] = w * n_dot_l[i].max(0.0);
-            sw[i] = w * spec[i];
+            w[i] = if lit { f_att[i] } else { 0.0 };
+            n_dot_l[i] = n_dot_l[i].max(0.0);
+            base[i] = lobe[i].max(0.0);
         }
-        accumulate(sums, light.radiance, &dw, &sw);
+        let lanes = [&w, &n_dot_l, &base];
+        add_light(sums, light.radiance, lanes, int_shininess, &m.shininess);
     }
 }
 
