@@ -5,13 +5,22 @@
 //!
 //! This module holds the mesh being edited and the per-collapse tests; the order is in
 //! [`super::passes`]. Data structures, chosen for speed on million-triangle meshes:
-//! - the compact vertex → face [`Adjacency`], kept free of dead faces;
+//! - the faces and the CSR vertex → face [`Adjacency`] are read-only within a pass and
+//!   rebuilt between passes ([`State::compact`], streaming). A vertex takes part in at most
+//!   one collapse per pass, so a collapse only records `remove → keep` in a remap and moves
+//!   `keep`: the faces around a vertex that no collapse of the pass has touched are its
+//!   adjacency list, with corners read through the remap, minus those that became degenerate;
+//! - so collapses in disjoint vertex ranges touch disjoint data, and a pass's collapses run
+//!   in [`Block`]s of vertices in parallel; a collapse whose neighbourhood leaves its block is
+//!   deferred to a sequential run over the whole mesh. The blocks depend on the data only, so
+//!   the result does not depend on the thread count;
 //! - a per-vertex mark array with a running stamp for the link condition (no hashing).
 
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
 /// nearly singular system) and replaced by the best point on the edge.
@@ -59,29 +68,92 @@ pub(crate) fn pack_direction(n: Vec3) -> [i8; 3] {
     if !(m > 0.0 && m.is_finite()) {
         return [0; 3];
     }
-    (n * (127.0 / m)).round().to_array().map(|c| c as i8)
+    // Rounded half away from zero by hand: `f32::round` is a library call without SSE4.1.
+    (n * (127.0 / m))
+        .to_array()
+        .map(|c| (c + 0.5f32.copysign(c)) as i8)
 }
 
-/// The mutable mesh being simplified.
+/// One end of an edge, for [`plan_edge`].
+#[derive(Clone, Copy)]
+struct End<'a> {
+    id: u32,
+    quad: &'a Quadric,
+    pos: Vec3,
+    boundary: bool,
+}
+
+/// The cheapest way to collapse the edge between `a` and `b`, or `None` when the boundary lock
+/// forbids it.
+fn plan_edge(a: End, b: End, lock_boundary: bool) -> Option<Plan> {
+    let q = a.quad.sum(*b.quad);
+    let (pa, pb) = (dvec(a.pos), dvec(b.pos));
+    let length_term = LENGTH_WEIGHT * q.weight * pa.distance_squared(pb);
+    let plan = |keep: u32, remove: u32, pos: Vec3| {
+        let cost = q.eval(dvec(pos));
+        Some(Plan {
+            keep,
+            remove,
+            pos,
+            cost,
+            weight: q.weight,
+            priority: cost + length_term,
+        })
+    };
+    if lock_boundary && (a.boundary || b.boundary) {
+        return match (a.boundary, b.boundary) {
+            (true, true) => None,
+            (true, false) => plan(a.id, b.id, a.pos),
+            _ => plan(b.id, a.id, b.pos),
+        };
+    }
+    let mid = (pa + pb) * 0.5;
+    let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
+    let p = match q.optimum() {
+        Some(x) if x.distance_squared(mid) <= limit => x,
+        _ => q.best_on_segment(pa, pb).0,
+    };
+    plan(a.id.min(b.id), a.id.max(b.id), p.as_vec3())
+}
+
+/// The mesh being simplified.
 pub(crate) struct State {
     pub pos: Vec<Vec3>,
     pub quad: Vec<Quadric>,
     pub boundary: Vec<bool>,
+    /// The faces at the start of the pass (all live then), in input order.
     pub faces: Vec<[u32; 3]>,
     /// Each face's normal in the input, which it must never turn away from, packed by
     /// [`pack_direction`] (3 bytes instead of 12: this array is read for every face a check
     /// visits, and was one of its main cache misses).
     pub face_normal0: Vec<[i8; 3]>,
-    pub face_alive: Vec<bool>,
     pub vertex_alive: Vec<bool>,
+    /// `remove → keep` for this pass's collapses (identity elsewhere; see the module docs).
+    remap: Vec<u32>,
     pub adj: Adjacency,
     pub lock_boundary: bool,
     pub live_faces: usize,
     pub live_vertices: usize,
     mark: Vec<u32>,
     stamp: u32,
-    scratch: Vec<u32>,
-    scratch2: Vec<u32>,
+}
+
+/// What a [`Block`] did, for [`State::absorb`].
+pub(crate) struct BlockSummary {
+    removed_faces: usize,
+    removed_vertices: usize,
+    stamp: u32,
+}
+
+/// The verdict on one collapse (see [`Block::check`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Verdict {
+    /// Allowed, with this factor on its priority for the shape of what it leaves.
+    Allow(f64),
+    /// Not allowed now.
+    Reject,
+    /// Its neighbourhood leaves the block: decide it in the sequential run.
+    Defer,
 }
 
 impl State {
@@ -95,7 +167,7 @@ impl State {
         lock_boundary: bool,
     ) -> State {
         let n = pos.len();
-        let used = (0..n as u32).filter(|&v| !adj.faces(v).is_empty()).count();
+        let vertex_alive: Vec<bool> = (0..n as u32).map(|v| !adj.faces(v).is_empty()).collect();
         let face_normal0 = faces
             .par_iter()
             .with_min_len(super::passes::MIN_TASK)
@@ -105,15 +177,13 @@ impl State {
             })
             .collect();
         State {
-            vertex_alive: (0..n as u32).map(|v| !adj.faces(v).is_empty()).collect(),
+            live_vertices: vertex_alive.iter().filter(|&&a| a).count(),
+            vertex_alive,
             live_faces: faces.len(),
-            live_vertices: used,
-            face_alive: vec![true; faces.len()],
             face_normal0,
+            remap: (0..n as u32).collect(),
             mark: vec![0; n],
             stamp: 0,
-            scratch: Vec::new(),
-            scratch2: Vec::new(),
             pos,
             quad,
             boundary,
@@ -125,58 +195,204 @@ impl State {
 
     /// The cheapest way to collapse edge `(a, b)`, or `None` when the boundary lock forbids it.
     pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
-        let q = self.quad[a as usize].sum(self.quad[b as usize]);
-        let (ba, bb) = (self.boundary[a as usize], self.boundary[b as usize]);
-        let (pa, pb) = (dvec(self.pos[a as usize]), dvec(self.pos[b as usize]));
-        let length_term = LENGTH_WEIGHT * q.weight * pa.distance_squared(pb);
-        let plan = |keep: u32, remove: u32, pos: Vec3| {
-            let cost = q.eval(dvec(pos));
-            let priority = cost + length_term;
-            Some(Plan {
-                keep,
-                remove,
-                pos,
-                cost,
-                weight: q.weight,
-                priority,
-            })
+        let end = |v: u32| End {
+            id: v,
+            quad: &self.quad[v as usize],
+            pos: self.pos[v as usize],
+            boundary: self.boundary[v as usize],
         };
-        if self.lock_boundary && (ba || bb) {
-            return match (ba, bb) {
-                (true, true) => None,
-                (true, false) => plan(a, b, self.pos[a as usize]),
-                _ => plan(b, a, self.pos[b as usize]),
-            };
-        }
-        let mid = (pa + pb) * 0.5;
-        let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
-        let p = match q.optimum() {
-            Some(x) if x.distance_squared(mid) <= limit => x,
-            _ => q.best_on_segment(pa, pb).0,
-        };
-        plan(a.min(b), a.max(b), p.as_vec3())
+        plan_edge(end(a), end(b), self.lock_boundary)
     }
 
-    /// Whether `plan` keeps the mesh manifold (the link condition: the ends' common neighbours
-    /// are exactly the apexes of the faces on the edge; no interior edge joins two boundary
-    /// vertices) and no surviving face flips or degenerates ;
-    /// if so, how much to raise its priority for the shape of the triangles it leaves: 1 when
-    /// none falls below [`QUALITY_THRESHOLD`] or below the worst one it replaces.
-    pub fn check(&mut self, plan: &Plan) -> Option<f64> {
-        let (k, r) = (plan.keep, plan.remove);
-        if self.live_vertices <= 4 {
-            return None;
+    /// Applies this pass's collapses to the faces (dropping those they made degenerate, keeping
+    /// the order of the rest) and, with `adjacency`, rebuilds the adjacency.
+    pub fn compact(&mut self, adjacency: bool) {
+        let mut w = 0;
+        for i in 0..self.faces.len() {
+            let t = self.faces[i].map(|v| self.remap[v as usize]);
+            if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+                self.faces[w] = t;
+                self.face_normal0[w] = self.face_normal0[i];
+                w += 1;
+            }
         }
+        self.faces.truncate(w);
+        self.face_normal0.truncate(w);
+        debug_assert_eq!(w, self.live_faces);
+        if adjacency {
+            self.adj.rebuild(self.pos.len(), &self.faces);
+        }
+    }
+
+    /// The vertices cut at `cuts` (increasing, inside `0..n`) into blocks that can run at the
+    /// same time; one block over everything when `cuts` is empty. `track_vertices`: the block
+    /// refuses collapses that would leave fewer than five vertices (only sensible for one block).
+    pub fn blocks(&mut self, cuts: &[u32], track_vertices: bool) -> Vec<Block<'_>> {
+        if self.stamp > u32::MAX / 2 {
+            self.mark.fill(0);
+            self.stamp = 0;
+        }
+        let n = self.pos.len() as u32;
+        let mut out = Vec::with_capacity(cuts.len() + 1);
+        let (mut pos, mut quad, mut boundary) = (
+            &mut self.pos[..],
+            &mut self.quad[..],
+            &mut self.boundary[..],
+        );
+        let (mut alive, mut remap, mut mark) = (
+            &mut self.vertex_alive[..],
+            &mut self.remap[..],
+            &mut self.mark[..],
+        );
+        let mut lo = 0;
+        for hi in cuts.iter().copied().chain([n]) {
+            let len = (hi - lo) as usize;
+            let (p, p_rest) = pos.split_at_mut(len);
+            let (q, q_rest) = quad.split_at_mut(len);
+            let (b, b_rest) = boundary.split_at_mut(len);
+            let (a, a_rest) = alive.split_at_mut(len);
+            let (r, r_rest) = remap.split_at_mut(len);
+            let (m, m_rest) = mark.split_at_mut(len);
+            (pos, quad, boundary, alive, remap, mark) =
+                (p_rest, q_rest, b_rest, a_rest, r_rest, m_rest);
+            out.push(Block {
+                range: lo..hi,
+                pos: p,
+                quad: q,
+                boundary: b,
+                alive: a,
+                remap: r,
+                mark: m,
+                faces: &self.faces,
+                normal0: &self.face_normal0,
+                adj: &self.adj,
+                lock_boundary: self.lock_boundary,
+                stamp: self.stamp,
+                live_vertices: track_vertices.then_some(self.live_vertices),
+                removed_faces: 0,
+                removed_vertices: 0,
+                ring: Vec::new(),
+            });
+            lo = hi;
+        }
+        out
+    }
+
+    /// Takes in what the blocks of [`State::blocks`] did.
+    pub fn absorb(&mut self, summaries: &[BlockSummary]) {
+        for s in summaries {
+            self.live_faces -= s.removed_faces;
+            self.live_vertices -= s.removed_vertices;
+            self.stamp = self.stamp.max(s.stamp);
+        }
+    }
+}
+
+/// The vertices `range` of a [`State`] (their positions, quadrics, flags, remap and marks, for
+/// writing) with the pass's faces and adjacency (for reading): collapses whose neighbourhoods
+/// stay inside it (see [`Block::check`]).
+pub(crate) struct Block<'a> {
+    range: Range<u32>,
+    pos: &'a mut [Vec3],
+    quad: &'a mut [Quadric],
+    boundary: &'a mut [bool],
+    alive: &'a mut [bool],
+    remap: &'a mut [u32],
+    mark: &'a mut [u32],
+    faces: &'a [[u32; 3]],
+    normal0: &'a [[i8; 3]],
+    adj: &'a Adjacency,
+    lock_boundary: bool,
+    stamp: u32,
+    live_vertices: Option<usize>,
+    removed_faces: usize,
+    removed_vertices: usize,
+    /// The current faces around the two ends of the edge being checked: `(face, corners
+    /// relative to the block)`, `k`'s first.
+    ring: Vec<(u32, [u32; 3])>,
+}
+
+impl Block<'_> {
+    /// Whether `v` is one of this block's vertices.
+    pub fn owns(&self, v: u32) -> bool {
+        self.range.contains(&v)
+    }
+
+    /// `v` relative to the block (`v` must be [owned](Block::owns)).
+    fn local(&self, v: u32) -> usize {
+        (v - self.range.start) as usize
+    }
+
+    /// The cheapest way to collapse edge `(a, b)` (both owned), or `None` when the boundary
+    /// lock forbids it.
+    pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
+        let end = |v: u32| {
+            let l = self.local(v);
+            End {
+                id: v,
+                quad: &self.quad[l],
+                pos: self.pos[l],
+                boundary: self.boundary[l],
+            }
+        };
+        plan_edge(end(a), end(b), self.lock_boundary)
+    }
+
+    /// Collects the current faces around `v` (untouched in this pass) into `ring`, corners
+    /// relative to the block; false when a corner is not the block's.
+    fn gather(&mut self, v: u32) -> bool {
+        let (lo, n) = (self.range.start, self.range.len() as u32);
+        for &f in self.adj.faces(v) {
+            let mut t = [0u32; 3];
+            for (c, &x) in t.iter_mut().zip(&self.faces[f as usize]) {
+                let l = x.wrapping_sub(lo);
+                if l >= n {
+                    return false;
+                }
+                let y = self.remap[l as usize].wrapping_sub(lo);
+                if y >= n {
+                    return false;
+                }
+                *c = y;
+            }
+            if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+                self.ring.push((f, t));
+            }
+        }
+        true
+    }
+
+    /// Whether `plan` (ends owned and untouched in this pass) keeps the mesh manifold (the link
+    /// condition: the ends' common neighbours are exactly the apexes of the faces on the edge;
+    /// no interior edge joins two boundary vertices) and no surviving face flips or
+    /// degenerates; if so, how much to raise its priority for the shape of the triangles it
+    /// leaves: 1 when none falls below [`QUALITY_THRESHOLD`] or below the worst one it
+    /// replaces. Also returns the number of faces on the edge.
+    pub fn check(&mut self, plan: &Plan) -> (Verdict, usize) {
+        if self
+            .live_vertices
+            .is_some_and(|n| n - self.removed_vertices <= 4)
+        {
+            return (Verdict::Reject, 0);
+        }
+        self.ring.clear();
+        if !self.gather(plan.keep) {
+            return (Verdict::Defer, 0);
+        }
+        let split = self.ring.len();
+        if !self.gather(plan.remove) {
+            return (Verdict::Defer, 0);
+        }
+        let (k, r) = (self.local(plan.keep) as u32, self.local(plan.remove) as u32);
         self.stamp = self.stamp.wrapping_add(2);
         let (s, s2) = (self.stamp, self.stamp.wrapping_add(1));
-        for &f in self.adj.faces(k) {
-            for v in self.faces[f as usize] {
+        for &(_, t) in &self.ring[..split] {
+            for v in t {
                 self.mark[v as usize] = s;
             }
         }
         let (mut shared, mut common) = (0, 0);
-        for &f in self.adj.faces(r) {
-            let t = self.faces[f as usize];
+        for &(_, t) in &self.ring[split..] {
             if t.contains(&k) {
                 shared += 1;
             }
@@ -188,98 +404,79 @@ impl State {
             }
         }
         if shared == 0 || common != shared {
-            return None;
+            return (Verdict::Reject, shared);
         }
         if shared == 2 && self.boundary[k as usize] && self.boundary[r as usize] {
-            return None;
+            return (Verdict::Reject, shared);
         }
         // Squared qualities (no square roots); the faces' quality before the collapse is only
         // needed when one after it is poor.
         let mut after2 = f32::INFINITY;
-        for (v, other) in [(k, r), (r, k)] {
-            for &f in self.adj.faces(v) {
-                let t = self.faces[f as usize];
-                if t.contains(&other) {
-                    continue;
-                }
-                let q = t.map(|i| self.pos[i as usize]);
-                let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
-                let mut m = q;
-                for c in 0..3 {
-                    if t[c] == v {
-                        m[c] = plan.pos;
-                    }
-                }
-                let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
-                let n1 = m0.cross(m2);
-                // The normal turns by less than 90° from now and from the input (so that a face
-                // cannot turn over in several small steps either).
-                let input = self.face_normal0[f as usize].map(f32::from);
-                if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
-                    return None;
-                }
-                after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
+        for (i, &(f, t)) in self.ring.iter().enumerate() {
+            let (v, other) = if i < split { (k, r) } else { (r, k) };
+            if t.contains(&other) {
+                continue;
             }
+            let q = t.map(|i| self.pos[i as usize]);
+            let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
+            let mut m = q;
+            for c in 0..3 {
+                if t[c] == v {
+                    m[c] = plan.pos;
+                }
+            }
+            let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
+            let n1 = m0.cross(m2);
+            // The normal turns by less than 90° from now and from the input (so that a face
+            // cannot turn over in several small steps either).
+            let input = self.normal0[f as usize].map(f32::from);
+            if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
+                return (Verdict::Reject, shared);
+            }
+            after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
         }
         if after2 >= QUALITY_THRESHOLD * QUALITY_THRESHOLD {
-            return Some(1.0);
+            return (Verdict::Allow(1.0), shared);
         }
         let mut before2 = f32::INFINITY;
-        for v in [k, r] {
-            for &f in self.adj.faces(v) {
-                let q = self.faces[f as usize].map(|i| self.pos[i as usize]);
-                let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
-                before2 = before2.min(quality2(e0.cross(e2), e0, q[2] - q[1], e2));
-            }
+        for &(_, t) in &self.ring {
+            let q = t.map(|i| self.pos[i as usize]);
+            let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
+            before2 = before2.min(quality2(e0.cross(e2), e0, q[2] - q[1], e2));
         }
         if after2 >= before2 {
-            return Some(1.0);
+            return (Verdict::Allow(1.0), shared);
         }
         let after = after2.sqrt();
         let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
-        Some(ratio * ratio)
+        (Verdict::Allow(ratio * ratio), shared)
     }
 
-    /// Performs `plan`: removes the faces on the edge, hands the other faces of `remove` to
-    /// `keep`, merges the quadrics and moves `keep`.
-    pub fn collapse(&mut self, plan: &Plan) {
-        let (k, r) = (plan.keep, plan.remove);
-        self.scratch.clear();
-        self.scratch2.clear();
-        for &f in self.adj.faces(k) {
-            if !self.faces[f as usize].contains(&r) {
-                self.scratch.push(f);
-            }
+    /// Performs `plan` (checked, with `shared` faces on the edge): `remove` merges into
+    /// `keep`, which moves to the plan's point.
+    pub fn collapse(&mut self, plan: &Plan, shared: usize) {
+        let (k, r) = (self.local(plan.keep), self.local(plan.remove));
+        let qr = self.quad[r];
+        self.quad[k] += qr;
+        self.pos[k] = plan.pos;
+        self.boundary[k] |= self.boundary[r];
+        self.alive[r] = false;
+        self.remap[r] = plan.keep;
+        self.removed_faces += shared;
+        self.removed_vertices += 1;
+    }
+
+    /// The live face count of the whole state, were this block's collapses the only ones.
+    pub fn removed_faces(&self) -> usize {
+        self.removed_faces
+    }
+
+    /// What this block did (see [`State::absorb`]).
+    pub fn summary(&self) -> BlockSummary {
+        BlockSummary {
+            removed_faces: self.removed_faces,
+            removed_vertices: self.removed_vertices,
+            stamp: self.stamp,
         }
-        self.scratch2.extend_from_slice(self.adj.faces(r));
-        for i in 0..self.scratch2.len() {
-            let f = self.scratch2[i];
-            let t = &mut self.faces[f as usize];
-            if t.contains(&k) {
-                let apex = t.iter().copied().find(|&v| v != k && v != r);
-                self.face_alive[f as usize] = false;
-                self.live_faces -= 1;
-                if let Some(c) = apex {
-                    self.adj.remove(c, f);
-                }
-            } else {
-                for v in t.iter_mut() {
-                    if *v == r {
-                        *v = k;
-                    }
-                }
-                self.scratch.push(f);
-            }
-        }
-        let list = std::mem::take(&mut self.scratch);
-        self.adj.set(k, &list);
-        self.scratch = list;
-        self.adj.clear(r);
-        let qr = self.quad[r as usize];
-        self.quad[k as usize] += qr;
-        self.pos[k as usize] = plan.pos;
-        self.boundary[k as usize] |= self.boundary[r as usize];
-        self.vertex_alive[r as usize] = false;
-        self.live_vertices -= 1;
     }
 }

@@ -7,17 +7,19 @@
 //!    planes perpendicular to its boundary edges (weighted by edge length squared).
 //! 3. Each edge is costed at its optimal point (the 3×3 solve of `quadric.rs`, in `f64`, with a
 //!    condition check; otherwise the best point on the edge) and the cheapest valid collapses
-//!    are performed (`collapse.rs`) in passes (`passes.rs`): each pass costs every edge, sorts,
-//!    and performs the cheapest collapses whose ends no other collapse of the pass touched, up
-//!    to a limit that follows the target, until the triangle target is met. The priority adds a
-//!    tiny edge-length term to the quadric error, and collapses that would leave slivers wait
-//!    for a pass whose limit covers their raised priority.
+//!    are performed (`collapse.rs`) in passes (`passes.rs`): each pass costs the edges that
+//!    changed, sorts, and performs the cheapest collapses whose ends no other collapse of the
+//!    pass touched, up to a limit that follows the target, until the triangle target is met
+//!    (in parallel blocks of vertices; faces and adjacency are rebuilt between passes). The
+//!    priority adds a tiny edge-length term to the quadric error, and collapses that would
+//!    leave slivers wait for a pass whose limit covers their raised priority.
 //! 4. A collapse is rejected when it would break the link condition (non-manifold result), join
 //!    two boundary vertices through the interior, or flip or degenerate a surviving face; with
 //!    `lock_boundary` boundary vertices neither move nor disappear.
 //!
-//! The result is deterministic: the same input gives the same output bytes (sorting is stable
-//! over the edges in face order; the parallel steps only map, in a fixed order).
+//! The result is deterministic: the same input gives the same output bytes, for any number of
+//! threads (sorting is stable; the parallel steps map in a fixed order, and the blocks of
+//! collapses are cut by the data alone).
 //!
 //! ```
 //! use phong::simplify::{SimplifyOptions, simplify};
@@ -77,6 +79,12 @@ pub struct SimplifyResult {
 
 /// Simplifies `mesh` to at most `opts.target_triangles` triangles (see the module docs).
 pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
+    // On a thread of the pool, so that the serial steps run where the parallel ones do (the
+    // data stays in that core's caches).
+    rayon::scope(|_| simplify_here(mesh, opts))
+}
+
+fn simplify_here(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
     let mut state = prepare(mesh, opts.lock_boundary);
     let max_error = opts.max_error.map(|e| f64::from(e) * diag);
@@ -107,25 +115,28 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     let (pos, faces) = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
-    // Each face's plane once (40 bytes, against 88 for its quadric), summed by each vertex.
-    let planes: Vec<Plane> = faces
-        .par_iter()
+    // Each face's plane added to its corners' quadrics, in face order (so each vertex sums its
+    // planes in the order of its adjacency list); one pass, with no array of planes.
+    let mut quad = vec![Quadric::default(); pos.len()];
+    for t in &faces {
+        let p = face_plane(t.map(|i| pos[i as usize]));
+        let q = Quadric::from_nd(p.n, p.d, p.weight);
+        for &v in t {
+            quad[v as usize] += q;
+        }
+    }
+    let boundary: Vec<bool> = quad
+        .par_iter_mut()
         .with_min_len(passes::MIN_TASK)
-        .map(|t| face_plane(t.map(|i| pos[i as usize])))
-        .collect();
-    let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
-        .into_par_iter()
-        .with_min_len(passes::MIN_TASK)
-        .map(|v| {
-            let mut q = Quadric::default();
-            for &f in adj.faces(v) {
-                let p = &planes[f as usize];
-                q.add_plane(p.n, p.d, p.weight);
+        .enumerate()
+        .map(|(v, q)| {
+            let (pen, on_boundary) = boundary_penalty(v as u32, &pos, &faces, &adj);
+            if on_boundary {
+                *q += pen;
             }
-            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
-            (q.sum(pen), on_boundary)
+            on_boundary
         })
-        .unzip();
+        .collect();
     State::new(pos, quad, boundary, faces, adj, lock_boundary)
 }
 
@@ -217,7 +228,8 @@ fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
         .all(|(i, v)| !next[..i].contains(v) && prev.contains(v))
 }
 
-/// The live vertices (in input order) and faces (in input order) as a mesh.
+/// The live vertices (in input order) and faces (in input order; [`State::compact`]ed) as a
+/// mesh.
 fn compact(state: &State) -> Mesh {
     let mut new_id = vec![u32::MAX; state.pos.len()];
     let mut positions = Vec::with_capacity(state.live_vertices);
@@ -230,9 +242,7 @@ fn compact(state: &State) -> Mesh {
     let indices = state
         .faces
         .iter()
-        .zip(&state.face_alive)
-        .filter(|(_, alive)| **alive)
-        .map(|(t, _)| t.map(|i| new_id[i as usize]))
+        .map(|t| t.map(|i| new_id[i as usize]))
         .collect();
     Mesh {
         positions,

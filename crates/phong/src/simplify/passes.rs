@@ -5,26 +5,34 @@
 //! re-costing. Here each pass instead
 //!
 //! 1. costs the edges of the current mesh (in parallel; a plan depends only on the quadrics,
-//!    positions and boundary flags of its two ends, so only edges at a vertex that the last
-//!    pass changed are costed again, the others keep their plans),
+//!    positions and boundary flags of its two ends, so only the edges at the survivors of the
+//!    last pass's collapses are costed again, the others keep their plans),
 //! 2. sorts the new plans by priority and merges them into the kept ones (stable, ties by edge
 //!    order, so the result is deterministic), and
 //! 3. picks, cheapest first, the collapses whose two ends no earlier pick of the pass has —
 //!    so each plan is exactly what a heap would compute for that edge now — and performs them
-//!    in vertex (Morton) order, for locality, each checked against the mesh as it is then
-//!    (link condition, flips); a rejected pick frees its ends for a second round of picking.
+//!    (see [`apply_round`]), each checked against the mesh as it is then (link condition,
+//!    flips); a rejected pick frees its ends for a second round of picking.
+//!
+//! The picks of a round run in vertex (Morton) order, for locality, in up to eight blocks of
+//! vertex ids in parallel ([`super::collapse::Block`]): collapses whose neighbourhoods stay in
+//! their block touch nothing another block reads. Each block stops at its share of the faces
+//! still to remove. Those whose neighbourhood crosses a cut run next, in blocks cut half a
+//! block further on, and the few left after that one after another. The cuts follow the picks
+//! (equal shares), never the thread count, so the output is the same for any number of
+//! threads.
 //!
 //! The limit is 1.5 times the priority of the plan at which all cheaper collapses would meet
 //! the target, but never below the worst priority already performed, and picking goes on past
 //! it until a sixth of what the pass could do is picked (meshoptimizer's rule). A collapse that
-//! would leave a sliver (see [`State::check`]) counts at its raised priority, so it waits for a
+//! would leave a sliver (see [`Block::check`]) counts at its raised priority, so it waits for a
 //! pass whose limit reaches that. A pass that removes under an eighth of the faces still to go
 //! (the cheap collapses left are mostly such waiting ones) multiplies the next limit by 4, so
 //! the waiting ones are reached in priority order instead of stalling pass after pass. A pass
 //! that performs nothing is followed by one without limit; when that one performs nothing
 //! either, no allowed collapse is left.
 
-use super::collapse::State;
+use super::collapse::{Block, BlockSummary, State, Verdict};
 use rayon::prelude::*;
 
 /// How far past the priority that would meet the target a pass may go.
@@ -54,19 +62,42 @@ fn has_half_edge(state: &State, from: u32, to: u32) -> bool {
     })
 }
 
-/// The edges of face `f`, each once over the mesh: the directed edge `a → b` counts when
-/// `a < b`, or when `b → a` does not exist (a boundary edge seen from its one face).
-fn face_edges(state: &State, f: u32) -> impl Iterator<Item = (u32, u32)> + '_ {
-    let t = state.faces[f as usize];
-    (0..3).filter_map(move |k| {
-        let (a, b) = (t[k], t[(k + 1) % 3]);
-        let keep = a < b
-            || (state.boundary[a as usize]
-                && state.boundary[b as usize]
-                && !has_half_edge(state, b, a));
-        keep.then_some((a, b))
-    })
+/// Pushes the plans of the edges at `v` onto `out`, each edge of the mesh once over the
+/// vertices for which `changed` holds: an edge to a vertex that is not `changed`, or to a
+/// higher one. An edge is found from the face where it runs out of `v` (`v → w`), or, when
+/// there is none (a boundary edge), from its one face.
+fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut Vec<Cand>) {
+    let on_boundary = state.boundary[v as usize];
+    for &f in state.adj.faces(v) {
+        let t = state.faces[f as usize];
+        let k = if t[0] == v {
+            0
+        } else if t[1] == v {
+            1
+        } else {
+            2
+        };
+        let (next, prev) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+        let mut emit = |w: u32| {
+            if v < w || !changed(w) {
+                if let Some(p) = state.plan(v, w) {
+                    out.push(Cand {
+                        prio: bits(p.priority),
+                        a: v,
+                        b: w,
+                    });
+                }
+            }
+        };
+        emit(next);
+        if on_boundary && state.boundary[prev as usize] && !has_half_edge(state, v, prev) {
+            emit(prev);
+        }
+    }
 }
+
+/// Vertices per parallel task when planning.
+const PLAN_CHUNK: usize = 1024;
 
 /// What the loop did, for [`super::SimplifyResult`].
 pub(crate) struct Outcome {
@@ -141,33 +172,178 @@ fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
     }
 }
 
-/// Performs the collapse of edge `(a, b)` when it is within `max_error`, allowed, and, with the
-/// sliver penalty, within `limit` (`u32::MAX`: no limit, no penalty); whether it did.
+/// Decides and, when allowed, performs the collapse of edge `(a, b)` (both owned by `block`):
+/// within `max_error`, allowed by [`Block::check`], and, with the sliver penalty, within `limit`
+/// (`u32::MAX`: no limit, no penalty).
 fn try_collapse(
-    state: &mut State,
+    block: &mut Block,
     a: u32,
     b: u32,
     limit: u32,
     max_error: Option<f64>,
-    out: &mut Outcome,
-) -> bool {
-    let Some(plan) = state.plan(a, b) else {
-        return false;
+    acc: &mut Acc,
+) -> Verdict {
+    let Some(plan) = block.plan(a, b) else {
+        return Verdict::Reject;
     };
     let err = (plan.cost / plan.weight.max(f64::MIN_POSITIVE)).sqrt();
     if max_error.is_some_and(|m| err > m) {
-        out.skipped_for_error = true;
-        return false;
+        acc.skipped_for_error = true;
+        return Verdict::Reject;
     }
-    let Some(factor) = state.check(&plan) else {
-        return false;
+    let (verdict, shared) = block.check(&plan);
+    let Verdict::Allow(factor) = verdict else {
+        return verdict;
     };
     if limit != u32::MAX && factor > 1.0 && bits(plan.priority * factor) > limit {
-        return false;
+        return Verdict::Reject;
     }
-    state.collapse(&plan);
-    out.worst_error = out.worst_error.max(err);
-    true
+    block.collapse(&plan, shared);
+    acc.worst_error = acc.worst_error.max(err);
+    verdict
+}
+
+/// The worst error and whether the error bound refused a collapse, per block.
+#[derive(Clone, Copy, Default)]
+struct Acc {
+    worst_error: f64,
+    skipped_for_error: bool,
+}
+
+/// Picks per block at least, for the parallel run of a round's picks.
+const BLOCK_PICKS: usize = 512;
+/// Blocks at most (a constant, not the thread count, so that the result is the same for any).
+const MAX_BLOCKS: usize = 8;
+
+/// Runs one round's picks (sorted by their ends) up to the target: whether each was performed.
+/// With many picks, in blocks of vertices (cut between picks, so each holds an equal share) in
+/// parallel, each up to its share of the faces still to remove; those whose neighbourhood left
+/// their block then run in blocks cut half a block further on; what is left after that, one
+/// after another.
+fn apply_round(
+    state: &mut State,
+    picks: &[(u32, u32, u32)],
+    target: usize,
+    limit: u32,
+    max_error: Option<f64>,
+    out: &mut Outcome,
+) -> Vec<bool> {
+    let blocks = (picks.len() / BLOCK_PICKS).min(MAX_BLOCKS);
+    // In parallel only while even all picks together (one vertex each) cannot reach the
+    // five-vertex floor.
+    let parallel = blocks >= 2 && state.live_vertices > 4 + picks.len();
+    let mut verdicts = vec![Verdict::Defer; picks.len()];
+    let mut accs = Vec::new();
+    let ctx = Ctx {
+        target,
+        limit,
+        max_error,
+    };
+    if parallel {
+        let at = |num: usize, den: usize| picks[num * picks.len() / den].0;
+        let cuts: Vec<u32> = (1..blocks).map(|i| at(i, blocks)).collect();
+        run_blocks(state, picks, &mut verdicts, &cuts, &ctx, &mut accs);
+        let deferred: Vec<usize> = (0..picks.len())
+            .filter(|&i| verdicts[i] == Verdict::Defer)
+            .collect();
+        let again: Vec<(u32, u32, u32)> = deferred.iter().map(|&i| picks[i]).collect();
+        let mut second = vec![Verdict::Defer; again.len()];
+        let cuts: Vec<u32> = (0..blocks).map(|i| at(2 * i + 1, 2 * blocks)).collect();
+        run_blocks(state, &again, &mut second, &cuts, &ctx, &mut accs);
+        for (&i, v) in deferred.iter().zip(second) {
+            verdicts[i] = v;
+        }
+    }
+    // The rest (all picks when not parallel), in order, up to the target.
+    let live = state.live_faces;
+    let mut whole = state.blocks(&[], true);
+    let block = &mut whole[0];
+    let mut acc = Acc::default();
+    for (&(a, b, _), v) in picks.iter().zip(verdicts.iter_mut()) {
+        if *v != Verdict::Defer {
+            continue;
+        }
+        if live - block.removed_faces() <= target {
+            *v = Verdict::Reject;
+            continue;
+        }
+        *v = try_collapse(block, a, b, ctx.limit, ctx.max_error, &mut acc);
+    }
+    accs.push(acc);
+    let summary = block.summary();
+    drop(whole);
+    state.absorb(&[summary]);
+    for acc in accs {
+        out.worst_error = out.worst_error.max(acc.worst_error);
+        out.skipped_for_error |= acc.skipped_for_error;
+    }
+    verdicts
+        .iter()
+        .map(|v| matches!(v, Verdict::Allow(_)))
+        .collect()
+}
+
+/// The bounds of a round's collapses.
+struct Ctx {
+    target: usize,
+    limit: u32,
+    max_error: Option<f64>,
+}
+
+/// Runs `picks` (sorted by their lower end) in parallel in the blocks of vertices cut at `cuts`
+/// (increasing), each block up to its share (by picks) of the faces still to remove, setting
+/// their `verdicts`; a pick whose neighbourhood leaves its block stays [`Verdict::Defer`].
+fn run_blocks(
+    state: &mut State,
+    picks: &[(u32, u32, u32)],
+    verdicts: &mut [Verdict],
+    cuts: &[u32],
+    ctx: &Ctx,
+    accs: &mut Vec<Acc>,
+) {
+    if picks.is_empty() {
+        return;
+    }
+    let mut cuts = cuts.to_vec();
+    cuts.dedup();
+    let to_remove = state.live_faces.saturating_sub(ctx.target);
+    // Each block's picks are a contiguous run of `picks`.
+    let bounds: Vec<usize> = std::iter::once(0)
+        .chain(cuts.iter().map(|&c| picks.partition_point(|p| p.0 < c)))
+        .chain([picks.len()])
+        .collect();
+    let mut runs = Vec::with_capacity(bounds.len() - 1);
+    let mut rest = verdicts;
+    for w in bounds.windows(2) {
+        let (mine, tail) = rest.split_at_mut(w[1] - w[0]);
+        runs.push((w[0], mine));
+        rest = tail;
+    }
+    let mut bs = state.blocks(&cuts, false);
+    let results: Vec<(Acc, BlockSummary)> = bs
+        .par_iter_mut()
+        .zip(runs)
+        .map(|(block, (first, mine))| {
+            let mut acc = Acc::default();
+            let budget = to_remove * mine.len() / picks.len();
+            for (v, &(a, b, _)) in mine.iter_mut().zip(&picks[first..]) {
+                if block.removed_faces() >= budget {
+                    *v = Verdict::Reject;
+                } else if block.owns(b) {
+                    // A pick with its upper end in a later block is deferred.
+                    *v = try_collapse(block, a, b, ctx.limit, ctx.max_error, &mut acc);
+                }
+            }
+            (acc, block.summary())
+        })
+        .collect();
+    drop(bs);
+    let mut summaries = Vec::with_capacity(results.len());
+    for (acc, summary) in results {
+        accs.push(acc);
+        summaries.push(summary);
+    }
+    state.absorb(&summaries);
 }
 
 /// Collapses edges of `state` until it has at most `target` faces or no allowed collapse within
@@ -177,9 +353,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         worst_error: 0.0,
         skipped_for_error: false,
     };
-    let mut live: Vec<u32> = (0..state.faces.len() as u32)
-        .filter(|&f| state.face_alive[f as usize])
-        .collect();
     let mut touched = vec![0u32; state.pos.len()];
     let mut pass = 0u32;
     let mut unlimited = false;
@@ -188,9 +361,14 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
     let (mut cands, mut fresh, mut tmp): (Vec<Cand>, Vec<Cand>, Vec<Cand>) =
         (Vec::new(), Vec::new(), Vec::new());
     let mut selected: Vec<(u32, u32, u32)> = Vec::new();
+    // The vertices whose edges need plans: the survivors of the last pass's collapses.
+    let mut changed_list: Vec<u32> = Vec::new();
+    let mut found: Vec<Vec<Cand>> = Vec::new();
     while state.live_faces > target {
         pass += 1;
-        live.retain(|&f| state.face_alive[f as usize]);
+        if pass > 1 {
+            state.compact(true);
+        }
         // A plan depends only on its two ends, so the plans of edges whose ends no collapse of
         // the last pass changed are carried over (still sorted); the others are computed anew,
         // sorted and merged in.
@@ -201,18 +379,32 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             !changed(c.a) && !changed(c.b)
         });
         let st: &State = state;
+        if prev == 0 {
+            changed_list.clear();
+            changed_list.extend((0..st.pos.len() as u32).filter(|&v| st.vertex_alive[v as usize]));
+        }
+        changed_list.sort_unstable();
+        // Into one buffer per chunk of vertices, kept from pass to pass (fresh memory costs a
+        // page fault per 4 KiB).
+        let chunks = changed_list.len().div_ceil(PLAN_CHUNK);
+        if found.len() < chunks {
+            found.resize_with(chunks, Vec::new);
+        }
+        changed_list
+            .par_chunks(PLAN_CHUNK)
+            .zip(found[..chunks].par_iter_mut())
+            .for_each(|(vs, out)| {
+                out.clear();
+                let changed = |w: u32| prev == 0 || touched[w as usize] == prev;
+                for &v in vs {
+                    vertex_edges(st, v, &changed, out);
+                }
+            });
         fresh.clear();
-        fresh.par_extend(live.par_iter().with_min_len(MIN_TASK).flat_map_iter(|&f| {
-            face_edges(st, f)
-                .filter(|&(a, b)| prev == 0 || changed(a) || changed(b))
-                .filter_map(|(a, b)| {
-                    st.plan(a, b).map(|p| Cand {
-                        prio: bits(p.priority),
-                        a,
-                        b,
-                    })
-                })
-        }));
+        for f in &found[..chunks] {
+            fresh.extend_from_slice(f);
+        }
+        changed_list.clear();
         radix_sort(&mut fresh, &mut tmp);
         merge(&cands, &fresh, &mut tmp);
         std::mem::swap(&mut cands, &mut tmp);
@@ -259,16 +451,13 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 break;
             }
             selected.sort_unstable_by_key(|s| (s.0, s.1));
+            let done = apply_round(state, &selected, target, limit, max_error, &mut out);
             let mut rejected = 0;
-            for &(a, b, prio) in &selected {
-                if state.live_faces <= target {
-                    break;
-                }
-                let ok = try_collapse(state, a, b, limit, max_error, &mut out);
+            for (&(a, b, prio), ok) in selected.iter().zip(done) {
                 if ok {
                     worst_priority = worst_priority.max(prio);
-                }
-                if !ok {
+                    changed_list.push(if state.vertex_alive[a as usize] { a } else { b });
+                } else {
                     touched[a as usize] = 0;
                     touched[b as usize] = 0;
                     rejected += 1;
@@ -289,5 +478,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             1.0
         };
     }
+    state.compact(false);
     out
 }

@@ -41,14 +41,9 @@ impl Quadric {
         Quadric::from_nd(n, -n.dot(point), weight)
     }
 
-    /// Adds `weight · (n·x + d)²` (the same sums as `+= from_plane`, without the temporary).
-    pub fn add_plane(&mut self, n: DVec3, d: f64, weight: f64) {
-        *self += Quadric::from_nd(n, d, weight);
-    }
-
     /// `weight · (n·x + d)²`.
     #[inline]
-    fn from_nd(n: DVec3, d: f64, weight: f64) -> Quadric {
+    pub fn from_nd(n: DVec3, d: f64, weight: f64) -> Quadric {
         let w = weight;
         Quadric {
             a: [

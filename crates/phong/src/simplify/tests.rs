@@ -219,3 +219,23 @@ fn same_input_same_output() {
     let b = simplify(&torus, &to(700));
     assert_eq!(a, b);
 }
+
+#[test]
+fn same_output_for_any_thread_count() {
+    // Large enough for the passes to run their picks in parallel blocks (see `passes.rs`).
+    let sphere = welded(&shapes::sphere(128));
+    let target = sphere.indices.len() / 10;
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool")
+            .install(|| simplify(&sphere, &to(target)))
+    };
+    let one = run(1);
+    assert_near_target(&one, target);
+    assert_eq!(manifold_report(&one.mesh), ManifoldReport::default());
+    for threads in [2, 3, 4] {
+        assert_eq!(run(threads), one, "{threads} threads");
+    }
+}

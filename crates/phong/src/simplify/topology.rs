@@ -1,10 +1,10 @@
 //! Connectivity for the simplifier: welding by position, a compact vertex → face adjacency
 //! that edits in place, and a manifoldness report.
 //!
-//! The adjacency is one pool of face ids with a `(start, len, cap)` slot per vertex, filled
-//! CSR-style (a counting sort of the faces' corners). A collapse rewrites the kept vertex's list
-//! in its slot when it fits and at the end of the pool when it does not, so the hot loop never
-//! allocates or hashes.
+//! The adjacency is CSR: one pool of face ids and a start per vertex, filled by a counting
+//! sort of the faces' corners. It is rebuilt between the simplifier's passes and read-only
+//! within one (collapses are recorded in a remap until then), so the hot loop never allocates,
+//! edits lists or hashes.
 
 use crate::mesh::Mesh;
 use glam::Vec3;
@@ -181,80 +181,57 @@ fn morton(x: u32, y: u32, z: u32) -> u64 {
     spread(x) | (spread(y) << 1) | (spread(z) << 2)
 }
 
-/// Vertex → incident faces, editable in place (see the module docs).
+/// Vertex → incident faces, in CSR form (rebuilt between passes, read-only within one).
+#[derive(Default)]
 pub(crate) struct Adjacency {
+    /// `start[v]..start[v + 1]` is `v`'s range of `pool`.
     start: Vec<u32>,
-    len: Vec<u32>,
-    cap: Vec<u32>,
     pool: Vec<u32>,
 }
 
 impl Adjacency {
     /// The faces around each of `vertex_count` vertices, in increasing face order.
     pub fn build(vertex_count: usize, faces: &[[u32; 3]]) -> Adjacency {
-        let mut len = vec![0u32; vertex_count];
+        let mut adj = Adjacency::default();
+        adj.rebuild(vertex_count, faces);
+        adj
+    }
+
+    /// Rebuilds for `faces` (reusing the allocations): a counting sort of the corners.
+    pub fn rebuild(&mut self, vertex_count: usize, faces: &[[u32; 3]]) {
+        let start = &mut self.start;
+        start.clear();
+        start.resize(vertex_count + 1, 0);
         for f in faces {
             for &v in f {
-                len[v as usize] += 1;
+                start[v as usize + 1] += 1;
             }
         }
-        let mut start = Vec::with_capacity(vertex_count);
-        let mut total = 0u32;
-        for &l in &len {
-            start.push(total);
-            total += l;
+        for v in 0..vertex_count {
+            start[v + 1] += start[v];
         }
-        let mut pool = vec![0u32; total as usize];
-        let mut fill = start.clone();
+        self.pool.clear();
+        self.pool.resize(faces.len() * 3, 0);
+        // Fill through `start` shifted by one (each slot ends where the next begins), then
+        // shift it back.
         for (fi, f) in faces.iter().enumerate() {
             for &v in f {
-                pool[fill[v as usize] as usize] = fi as u32;
-                fill[v as usize] += 1;
+                let slot = &mut start[v as usize];
+                self.pool[*slot as usize] = fi as u32;
+                *slot += 1;
             }
         }
-        let cap = len.clone();
-        Adjacency {
-            start,
-            len,
-            cap,
-            pool,
+        for v in (1..=vertex_count).rev() {
+            start[v] = start[v - 1];
         }
+        start[0] = 0;
     }
 
     /// The faces around `v`.
     #[inline]
     pub fn faces(&self, v: u32) -> &[u32] {
-        let s = self.start[v as usize] as usize;
-        &self.pool[s..s + self.len[v as usize] as usize]
-    }
-
-    /// Removes face `f` from `v`'s list (order is not kept).
-    pub fn remove(&mut self, v: u32, f: u32) {
-        let s = self.start[v as usize] as usize;
-        let l = self.len[v as usize] as usize;
-        if let Some(i) = self.pool[s..s + l].iter().position(|&g| g == f) {
-            self.pool.swap(s + i, s + l - 1);
-            self.len[v as usize] -= 1;
-        }
-    }
-
-    /// Replaces `v`'s list with `list`, moving it to the end of the pool if it does not fit.
-    pub fn set(&mut self, v: u32, list: &[u32]) {
-        let vi = v as usize;
-        if list.len() as u32 > self.cap[vi] {
-            self.start[vi] = self.pool.len() as u32;
-            self.cap[vi] = list.len() as u32 + 4;
-            self.pool
-                .resize(self.pool.len() + self.cap[vi] as usize, u32::MAX);
-        }
-        let s = self.start[vi] as usize;
-        self.pool[s..s + list.len()].copy_from_slice(list);
-        self.len[vi] = list.len() as u32;
-    }
-
-    /// Empties `v`'s list.
-    pub fn clear(&mut self, v: u32) {
-        self.len[v as usize] = 0;
+        let v = v as usize;
+        &self.pool[self.start[v] as usize..self.start[v + 1] as usize]
     }
 }
 
@@ -355,14 +332,16 @@ mod tests {
     }
 
     #[test]
-    fn adjacency_edits_in_place_and_grows() {
+    fn adjacency_lists_faces_in_order_and_rebuilds() {
         let faces = [[0, 1, 2], [0, 2, 3], [0, 3, 1]];
-        let mut adj = Adjacency::build(4, &faces);
+        let mut adj = Adjacency::build(5, &faces);
         assert_eq!(adj.faces(0), &[0, 1, 2]);
-        adj.remove(0, 1);
-        assert_eq!(adj.faces(0).len(), 2);
-        adj.set(1, &[7, 8, 9, 10]);
-        assert_eq!(adj.faces(1), &[7, 8, 9, 10]);
-        assert_eq!(adj.faces(2), &[0, 1]);
+        assert_eq!(adj.faces(1), &[0, 2]);
+        assert_eq!(adj.faces(3), &[1, 2]);
+        assert!(adj.faces(4).is_empty());
+        adj.rebuild(5, &[[4, 2, 3]]);
+        assert_eq!(adj.faces(0), &[] as &[u32]);
+        assert_eq!(adj.faces(4), &[0]);
+        assert_eq!(adj.faces(2), &[0]);
     }
 }
