@@ -12,8 +12,9 @@
 //!   adjacency list, with corners read through the remap, minus those that became degenerate;
 //! - so collapses in disjoint vertex ranges touch disjoint data, and a pass's collapses run
 //!   in [`Block`]s of vertices in parallel; a collapse whose neighbourhood leaves its block is
-//!   deferred to a sequential run over the whole mesh. The blocks depend on the data only, so
-//!   the result does not depend on the thread count;
+//!   deferred (to blocks cut elsewhere, then to one block over the whole mesh; see
+//!   [`super::passes`]). The blocks depend on the data only, so the result does not depend on
+//!   the thread count;
 //! - a per-vertex mark array with a running stamp for the link condition (no hashing).
 
 use super::quadric::{Quadric, dvec};
@@ -74,20 +75,23 @@ pub(crate) fn pack_direction(n: Vec3) -> [i8; 3] {
         .map(|c| (c + 0.5f32.copysign(c)) as i8)
 }
 
-/// One end of an edge, for [`plan_edge`].
-#[derive(Clone, Copy)]
-struct End<'a> {
-    id: u32,
-    quad: &'a Quadric,
-    pos: Vec3,
-    boundary: bool,
+/// The per-vertex data that [`plan_edge`] reads, for vertices `offset..` (a whole [`State`] or a
+/// [`Block`]).
+struct Ends<'a> {
+    offset: u32,
+    quad: &'a [Quadric],
+    pos: &'a [Vec3],
+    boundary: &'a [bool],
+    lock_boundary: bool,
 }
 
-/// The cheapest way to collapse the edge between `a` and `b`, or `None` when the boundary lock
+/// The cheapest way to collapse edge `(a, b)` (both in `ends`), or `None` when the boundary lock
 /// forbids it.
-fn plan_edge(a: End, b: End, lock_boundary: bool) -> Option<Plan> {
-    let q = a.quad.sum(*b.quad);
-    let (pa, pb) = (dvec(a.pos), dvec(b.pos));
+fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
+    let (la, lb) = ((a - ends.offset) as usize, (b - ends.offset) as usize);
+    let q = ends.quad[la].sum(ends.quad[lb]);
+    let (pos_a, pos_b) = (ends.pos[la], ends.pos[lb]);
+    let (pa, pb) = (dvec(pos_a), dvec(pos_b));
     let length_term = LENGTH_WEIGHT * q.weight * pa.distance_squared(pb);
     let plan = |keep: u32, remove: u32, pos: Vec3| {
         let cost = q.eval(dvec(pos));
@@ -100,11 +104,12 @@ fn plan_edge(a: End, b: End, lock_boundary: bool) -> Option<Plan> {
             priority: cost + length_term,
         })
     };
-    if lock_boundary && (a.boundary || b.boundary) {
-        return match (a.boundary, b.boundary) {
+    let (ba, bb) = (ends.boundary[la], ends.boundary[lb]);
+    if ends.lock_boundary && (ba || bb) {
+        return match (ba, bb) {
             (true, true) => None,
-            (true, false) => plan(a.id, b.id, a.pos),
-            _ => plan(b.id, a.id, b.pos),
+            (true, false) => plan(a, b, pos_a),
+            _ => plan(b, a, pos_b),
         };
     }
     let mid = (pa + pb) * 0.5;
@@ -113,7 +118,7 @@ fn plan_edge(a: End, b: End, lock_boundary: bool) -> Option<Plan> {
         Some(x) if x.distance_squared(mid) <= limit => x,
         _ => q.best_on_segment(pa, pb).0,
     };
-    plan(a.id.min(b.id), a.id.max(b.id), p.as_vec3())
+    plan(a.min(b), a.max(b), p.as_vec3())
 }
 
 /// The mesh being simplified.
@@ -195,13 +200,14 @@ impl State {
 
     /// The cheapest way to collapse edge `(a, b)`, or `None` when the boundary lock forbids it.
     pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
-        let end = |v: u32| End {
-            id: v,
-            quad: &self.quad[v as usize],
-            pos: self.pos[v as usize],
-            boundary: self.boundary[v as usize],
+        let ends = Ends {
+            offset: 0,
+            quad: &self.quad,
+            pos: &self.pos,
+            boundary: &self.boundary,
+            lock_boundary: self.lock_boundary,
         };
-        plan_edge(end(a), end(b), self.lock_boundary)
+        plan_edge(&ends, a, b)
     }
 
     /// Applies this pass's collapses to the faces (dropping those they made degenerate, keeping
@@ -326,16 +332,14 @@ impl Block<'_> {
     /// The cheapest way to collapse edge `(a, b)` (both owned), or `None` when the boundary
     /// lock forbids it.
     pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
-        let end = |v: u32| {
-            let l = self.local(v);
-            End {
-                id: v,
-                quad: &self.quad[l],
-                pos: self.pos[l],
-                boundary: self.boundary[l],
-            }
+        let ends = Ends {
+            offset: self.range.start,
+            quad: self.quad,
+            pos: self.pos,
+            boundary: self.boundary,
+            lock_boundary: self.lock_boundary,
         };
-        plan_edge(end(a), end(b), self.lock_boundary)
+        plan_edge(&ends, a, b)
     }
 
     /// Collects the current faces around `v` (untouched in this pass) into `ring`, corners

@@ -99,12 +99,21 @@ fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut
 /// Vertices per parallel task when planning.
 const PLAN_CHUNK: usize = 1024;
 
-/// What the loop did, for [`super::SimplifyResult`].
+/// What the loop did, for [`super::SimplifyResult`] (also per block, then merged).
+#[derive(Clone, Copy, Default)]
 pub(crate) struct Outcome {
     /// The largest error of a performed collapse (absolute RMS distance).
     pub worst_error: f64,
     /// Whether some collapse was refused for exceeding the error bound.
     pub skipped_for_error: bool,
+}
+
+impl Outcome {
+    /// Takes in what another part of the work did.
+    fn merge(&mut self, o: Outcome) {
+        self.worst_error = self.worst_error.max(o.worst_error);
+        self.skipped_for_error |= o.skipped_for_error;
+    }
 }
 
 /// A candidate collapse: the edge `(a, b)` at priority `prio` (`f32` bits).
@@ -175,14 +184,10 @@ fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
 /// Decides and, when allowed, performs the collapse of edge `(a, b)` (both owned by `block`):
 /// within `max_error`, allowed by [`Block::check`], and, with the sliver penalty, within `limit`
 /// (`u32::MAX`: no limit, no penalty).
-fn try_collapse(
-    block: &mut Block,
-    a: u32,
-    b: u32,
-    limit: u32,
-    max_error: Option<f64>,
-    acc: &mut Acc,
-) -> Verdict {
+fn try_collapse(block: &mut Block, a: u32, b: u32, ctx: &Ctx, acc: &mut Outcome) -> Verdict {
+    let Ctx {
+        limit, max_error, ..
+    } = *ctx;
     let Some(plan) = block.plan(a, b) else {
         return Verdict::Reject;
     };
@@ -201,13 +206,6 @@ fn try_collapse(
     block.collapse(&plan, shared);
     acc.worst_error = acc.worst_error.max(err);
     verdict
-}
-
-/// The worst error and whether the error bound refused a collapse, per block.
-#[derive(Clone, Copy, Default)]
-struct Acc {
-    worst_error: f64,
-    skipped_for_error: bool,
 }
 
 /// Picks per block at least, for the parallel run of a round's picks.
@@ -233,7 +231,6 @@ fn apply_round(
     // five-vertex floor.
     let parallel = blocks >= 2 && state.live_vertices > 4 + picks.len();
     let mut verdicts = vec![Verdict::Defer; picks.len()];
-    let mut accs = Vec::new();
     let ctx = Ctx {
         target,
         limit,
@@ -242,14 +239,14 @@ fn apply_round(
     if parallel {
         let at = |num: usize, den: usize| picks[num * picks.len() / den].0;
         let cuts: Vec<u32> = (1..blocks).map(|i| at(i, blocks)).collect();
-        run_blocks(state, picks, &mut verdicts, &cuts, &ctx, &mut accs);
+        run_blocks(state, picks, &mut verdicts, &cuts, &ctx, out);
         let deferred: Vec<usize> = (0..picks.len())
             .filter(|&i| verdicts[i] == Verdict::Defer)
             .collect();
         let again: Vec<(u32, u32, u32)> = deferred.iter().map(|&i| picks[i]).collect();
         let mut second = vec![Verdict::Defer; again.len()];
         let cuts: Vec<u32> = (0..blocks).map(|i| at(2 * i + 1, 2 * blocks)).collect();
-        run_blocks(state, &again, &mut second, &cuts, &ctx, &mut accs);
+        run_blocks(state, &again, &mut second, &cuts, &ctx, out);
         for (&i, v) in deferred.iter().zip(second) {
             verdicts[i] = v;
         }
@@ -258,7 +255,7 @@ fn apply_round(
     let live = state.live_faces;
     let mut whole = state.blocks(&[], true);
     let block = &mut whole[0];
-    let mut acc = Acc::default();
+    let mut acc = Outcome::default();
     for (&(a, b, _), v) in picks.iter().zip(verdicts.iter_mut()) {
         if *v != Verdict::Defer {
             continue;
@@ -267,16 +264,12 @@ fn apply_round(
             *v = Verdict::Reject;
             continue;
         }
-        *v = try_collapse(block, a, b, ctx.limit, ctx.max_error, &mut acc);
+        *v = try_collapse(block, a, b, &ctx, &mut acc);
     }
-    accs.push(acc);
+    out.merge(acc);
     let summary = block.summary();
     drop(whole);
     state.absorb(&[summary]);
-    for acc in accs {
-        out.worst_error = out.worst_error.max(acc.worst_error);
-        out.skipped_for_error |= acc.skipped_for_error;
-    }
     verdicts
         .iter()
         .map(|v| matches!(v, Verdict::Allow(_)))
@@ -284,6 +277,7 @@ fn apply_round(
 }
 
 /// The bounds of a round's collapses.
+#[derive(Clone, Copy)]
 struct Ctx {
     target: usize,
     limit: u32,
@@ -299,7 +293,7 @@ fn run_blocks(
     verdicts: &mut [Verdict],
     cuts: &[u32],
     ctx: &Ctx,
-    accs: &mut Vec<Acc>,
+    out: &mut Outcome,
 ) {
     if picks.is_empty() {
         return;
@@ -320,18 +314,18 @@ fn run_blocks(
         rest = tail;
     }
     let mut bs = state.blocks(&cuts, false);
-    let results: Vec<(Acc, BlockSummary)> = bs
+    let results: Vec<(Outcome, BlockSummary)> = bs
         .par_iter_mut()
         .zip(runs)
         .map(|(block, (first, mine))| {
-            let mut acc = Acc::default();
+            let mut acc = Outcome::default();
             let budget = to_remove * mine.len() / picks.len();
             for (v, &(a, b, _)) in mine.iter_mut().zip(&picks[first..]) {
                 if block.removed_faces() >= budget {
                     *v = Verdict::Reject;
                 } else if block.owns(b) {
                     // A pick with its upper end in a later block is deferred.
-                    *v = try_collapse(block, a, b, ctx.limit, ctx.max_error, &mut acc);
+                    *v = try_collapse(block, a, b, ctx, &mut acc);
                 }
             }
             (acc, block.summary())
@@ -340,7 +334,7 @@ fn run_blocks(
     drop(bs);
     let mut summaries = Vec::with_capacity(results.len());
     for (acc, summary) in results {
-        accs.push(acc);
+        out.merge(acc);
         summaries.push(summary);
     }
     state.absorb(&summaries);
@@ -349,10 +343,7 @@ fn run_blocks(
 /// Collapses edges of `state` until it has at most `target` faces or no allowed collapse within
 /// `max_error` (absolute RMS distance) is left.
 pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> Outcome {
-    let mut out = Outcome {
-        worst_error: 0.0,
-        skipped_for_error: false,
-    };
+    let mut out = Outcome::default();
     let mut touched = vec![0u32; state.pos.len()];
     let mut pass = 0u32;
     let mut unlimited = false;
