@@ -313,9 +313,10 @@ pub(crate) struct Block<'a> {
     live_vertices: Option<usize>,
     removed_faces: usize,
     removed_vertices: usize,
-    /// The current faces around the two ends of the edge being checked: `(face, corners
-    /// relative to the block)`, `k`'s first.
-    ring: Vec<(u32, [u32; 3])>,
+    /// The current faces around the two ends of the edge being checked, `keep`'s first:
+    /// `(face, [a, b])` where the face is `(end, a, b)` in its winding, corners relative to the
+    /// block.
+    ring: Vec<(u32, [u32; 2])>,
 }
 
 impl Block<'_> {
@@ -342,10 +343,12 @@ impl Block<'_> {
         plan_edge(&ends, a, b)
     }
 
-    /// Collects the current faces around `v` (untouched in this pass) into `ring`, corners
-    /// relative to the block; false when a corner is not the block's.
+    /// Collects the current faces around `v` (untouched in this pass) into `ring`, turned so
+    /// that `v` comes first (corners relative to the block); false when a corner is not the
+    /// block's.
     fn gather(&mut self, v: u32) -> bool {
         let (lo, n) = (self.range.start, self.range.len() as u32);
+        let lv = v - lo;
         for &f in self.adj.faces(v) {
             let mut t = [0u32; 3];
             for (c, &x) in t.iter_mut().zip(&self.faces[f as usize]) {
@@ -359,8 +362,12 @@ impl Block<'_> {
                 }
                 *c = y;
             }
-            if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
-                self.ring.push((f, t));
+            // `v` is untouched, so it is exactly one corner, and no other corner maps to it:
+            // the face is degenerate exactly when the other two have become one.
+            let at = usize::from(t[1] == lv) + 2 * usize::from(t[2] == lv);
+            let (a, b) = (t[(at + 1) % 3], t[(at + 2) % 3]);
+            if a != b {
+                self.ring.push((f, [a, b]));
             }
         }
         true
@@ -401,7 +408,7 @@ impl Block<'_> {
                 shared += 1;
             }
             for v in t {
-                if v != k && v != r && self.mark[v as usize] == s {
+                if v != k && self.mark[v as usize] == s {
                     self.mark[v as usize] = s2;
                     common += 1;
                 }
@@ -416,20 +423,19 @@ impl Block<'_> {
         // Squared qualities (no square roots); the faces' quality before the collapse is only
         // needed when one after it is poor.
         let mut after2 = f32::INFINITY;
-        for (i, &(f, t)) in self.ring.iter().enumerate() {
+        let p = plan.pos;
+        for (i, &(f, [a, b])) in self.ring.iter().enumerate() {
             let (v, other) = if i < split { (k, r) } else { (r, k) };
-            if t.contains(&other) {
+            if a == other || b == other {
                 continue;
             }
-            let q = t.map(|i| self.pos[i as usize]);
-            let n0 = (q[1] - q[0]).cross(q[2] - q[0]);
-            let mut m = q;
-            for c in 0..3 {
-                if t[c] == v {
-                    m[c] = plan.pos;
-                }
-            }
-            let (m0, m2) = (m[1] - m[0], m[2] - m[0]);
+            let (pv, pa, pb) = (
+                self.pos[v as usize],
+                self.pos[a as usize],
+                self.pos[b as usize],
+            );
+            let n0 = (pa - pv).cross(pb - pv);
+            let (m0, m2) = (pa - p, pb - p);
             let n1 = m0.cross(m2);
             // The normal turns by less than 90° from now and from the input (so that a face
             // cannot turn over in several small steps either).
@@ -437,16 +443,21 @@ impl Block<'_> {
             if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
                 return (Verdict::Reject, shared);
             }
-            after2 = after2.min(quality2(n1, m0, m[2] - m[1], m2));
+            after2 = after2.min(quality2(n1, m0, pb - pa, m2));
         }
         if after2 >= QUALITY_THRESHOLD * QUALITY_THRESHOLD {
             return (Verdict::Allow(1.0), shared);
         }
         let mut before2 = f32::INFINITY;
-        for &(_, t) in &self.ring {
-            let q = t.map(|i| self.pos[i as usize]);
-            let (e0, e2) = (q[1] - q[0], q[2] - q[0]);
-            before2 = before2.min(quality2(e0.cross(e2), e0, q[2] - q[1], e2));
+        for (i, &(_, [a, b])) in self.ring.iter().enumerate() {
+            let v = if i < split { k } else { r };
+            let (pv, pa, pb) = (
+                self.pos[v as usize],
+                self.pos[a as usize],
+                self.pos[b as usize],
+            );
+            let (e0, e2) = (pa - pv, pb - pv);
+            before2 = before2.min(quality2(e0.cross(e2), e0, pb - pa, e2));
         }
         if after2 >= before2 {
             return (Verdict::Allow(1.0), shared);

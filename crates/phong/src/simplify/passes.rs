@@ -151,17 +151,21 @@ fn merge(a: &[Cand], b: &[Cand], out: &mut Vec<Cand>) {
     out.extend_from_slice(&b[j..]);
 }
 
-/// Sorts `v` by the top 22 bits of `prio` (sign, exponent and 13 bits of mantissa: a relative
-/// resolution of about 1e-4, far finer than the passes' limits), stably (ties keep their
-/// order), by two 11-bit LSD radix passes through `tmp`; a pass whose digit is the same for all
-/// is skipped.
-fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
+/// Sorts `v` stably (ties keep their order) by `key`, of which only the low `bits` bits may be
+/// set, by LSD radix passes of 11 bits through `tmp`; a pass whose digit is the same for all is
+/// skipped.
+fn radix_sort<T: Copy + Default>(
+    v: &mut Vec<T>,
+    tmp: &mut Vec<T>,
+    bits: u32,
+    key: impl Fn(&T) -> u32,
+) {
     tmp.clear();
-    tmp.resize(v.len(), Cand::default());
-    for shift in [10u32, 21] {
+    tmp.resize(v.len(), T::default());
+    for shift in (0..bits).step_by(11) {
         let mut count = [0usize; 2048];
         for c in v.iter() {
-            count[((c.prio >> shift) & 2047) as usize] += 1;
+            count[((key(c) >> shift) & 2047) as usize] += 1;
         }
         if count.contains(&v.len()) {
             continue;
@@ -173,7 +177,7 @@ fn radix_sort(v: &mut Vec<Cand>, tmp: &mut Vec<Cand>) {
             sum += here;
         }
         for c in v.iter() {
-            let d = ((c.prio >> shift) & 2047) as usize;
+            let d = ((key(c) >> shift) & 2047) as usize;
             tmp[count[d]] = *c;
             count[d] += 1;
         }
@@ -351,7 +355,8 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
     let mut worst_priority = 0u32;
     let (mut cands, mut fresh, mut tmp): (Vec<Cand>, Vec<Cand>, Vec<Cand>) =
         (Vec::new(), Vec::new(), Vec::new());
-    let mut selected: Vec<(u32, u32, u32)> = Vec::new();
+    let (mut selected, mut selected_tmp): (Vec<(u32, u32, u32)>, Vec<_>) = (Vec::new(), Vec::new());
+    let vertex_bits = u32::BITS - (state.pos.len() as u32).leading_zeros();
     // The vertices whose edges need plans: the survivors of the last pass's collapses.
     let mut changed_list: Vec<u32> = Vec::new();
     let mut found: Vec<Vec<Cand>> = Vec::new();
@@ -396,7 +401,9 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             fresh.extend_from_slice(f);
         }
         changed_list.clear();
-        radix_sort(&mut fresh, &mut tmp);
+        // By the top 22 bits of the priority (sign, exponent and 13 bits of mantissa: a
+        // relative resolution of about 1e-4, far finer than the passes' limits).
+        radix_sort(&mut fresh, &mut tmp, 22, key);
         merge(&cands, &fresh, &mut tmp);
         std::mem::swap(&mut cands, &mut tmp);
         let goal_faces = state.live_faces - target;
@@ -441,7 +448,8 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             if selected.is_empty() {
                 break;
             }
-            selected.sort_unstable_by_key(|s| (s.0, s.1));
+            // By lower end, which is distinct between picks.
+            radix_sort(&mut selected, &mut selected_tmp, vertex_bits, |s| s.0);
             let done = apply_round(state, &selected, target, limit, max_error, &mut out);
             let mut rejected = 0;
             for (&(a, b, prio), ok) in selected.iter().zip(done) {
