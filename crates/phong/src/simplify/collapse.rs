@@ -20,7 +20,6 @@
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
 use glam::Vec3;
-use rayon::prelude::*;
 use std::ops::Range;
 
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
@@ -168,19 +167,12 @@ impl State {
         quad: Vec<Quadric>,
         boundary: Vec<bool>,
         faces: Vec<[u32; 3]>,
+        face_normal0: Vec<[i8; 3]>,
         adj: Adjacency,
         lock_boundary: bool,
     ) -> State {
         let n = pos.len();
         let vertex_alive: Vec<bool> = (0..n as u32).map(|v| !adj.faces(v).is_empty()).collect();
-        let face_normal0 = faces
-            .par_iter()
-            .with_min_len(super::passes::MIN_TASK)
-            .map(|t| {
-                let p = t.map(|i| pos[i as usize]);
-                pack_direction((p[1] - p[0]).cross(p[2] - p[0]))
-            })
-            .collect();
         State {
             live_vertices: vertex_alive.iter().filter(|&&a| a).count(),
             vertex_alive,

@@ -115,29 +115,35 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     let (pos, faces) = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
-    // Each face's plane added to its corners' quadrics, in face order (so each vertex sums its
-    // planes in the order of its adjacency list); one pass, with no array of planes.
-    let mut quad = vec![Quadric::default(); pos.len()];
-    for t in &faces {
-        let p = face_plane(t.map(|i| pos[i as usize]));
-        let q = Quadric::from_nd(p.n, p.d, p.weight);
-        for &v in t {
-            quad[v as usize] += q;
-        }
-    }
-    let boundary: Vec<bool> = quad
-        .par_iter_mut()
+    // Each face's plane, and its input normal for the flip test.
+    let (planes, normal0): (Vec<Plane>, Vec<[i8; 3]>) = faces
+        .par_iter()
         .with_min_len(passes::MIN_TASK)
-        .enumerate()
-        .map(|(v, q)| {
-            let (pen, on_boundary) = boundary_penalty(v as u32, &pos, &faces, &adj);
-            if on_boundary {
-                *q += pen;
-            }
-            on_boundary
+        .map(|t| {
+            let p = t.map(|i| pos[i as usize]);
+            let normal = collapse::pack_direction((p[1] - p[0]).cross(p[2] - p[0]));
+            (face_plane(p), normal)
         })
-        .collect();
-    State::new(pos, quad, boundary, faces, adj, lock_boundary)
+        .unzip();
+    // Each vertex sums its faces' planes in face order (its adjacency list's), then its
+    // boundary penalty.
+    let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
+        .into_par_iter()
+        .with_min_len(passes::MIN_TASK)
+        .map(|v| {
+            let mut q = Quadric::default();
+            for &f in adj.faces(v) {
+                let p = &planes[f as usize];
+                q += Quadric::from_nd(p.n, p.d, p.weight);
+            }
+            let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
+            if on_boundary {
+                q += pen;
+            }
+            (q, on_boundary)
+        })
+        .unzip();
+    State::new(pos, quad, boundary, faces, normal0, adj, lock_boundary)
 }
 
 /// A plane `n·x + d = 0` (unit `n`) with a weight.
