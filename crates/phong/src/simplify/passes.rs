@@ -391,12 +391,15 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             .zip(found[..chunks].par_iter_mut())
             .for_each(|(vs, out)| {
                 out.clear();
+                // About three edges a vertex (Euler), so usually no regrowth.
+                out.reserve(3 * vs.len() + 16);
                 let changed = |w: u32| prev == 0 || touched[w as usize] == prev;
                 for &v in vs {
                     vertex_edges(st, v, &changed, out);
                 }
             });
         fresh.clear();
+        fresh.reserve(found[..chunks].iter().map(Vec::len).sum());
         for f in &found[..chunks] {
             fresh.extend_from_slice(f);
         }
@@ -404,8 +407,12 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         // By the top 22 bits of the priority (sign, exponent and 13 bits of mantissa: a
         // relative resolution of about 1e-4, far finer than the passes' limits).
         radix_sort(&mut fresh, &mut tmp, 22, key);
-        merge(&cands, &fresh, &mut tmp);
-        std::mem::swap(&mut cands, &mut tmp);
+        if cands.is_empty() {
+            std::mem::swap(&mut cands, &mut fresh);
+        } else {
+            merge(&cands, &fresh, &mut tmp);
+            std::mem::swap(&mut cands, &mut tmp);
+        }
         let goal_faces = state.live_faces - target;
         let goal_edges = goal_faces.div_ceil(2);
         let limit = if unlimited || goal_edges >= cands.len() {

@@ -113,30 +113,32 @@ pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
             }
         }
     }
-    let triangles: Vec<[u32; 3]> = mesh
-        .indices
-        .iter()
-        .map(|t| t.map(|i| new_id[i as usize]))
-        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
-        .collect();
-    let sorted = sort_by_lowest_vertex(&triangles, positions.len());
+    let triangles = mesh.indices.iter().filter_map(|t| {
+        let t = t.map(|i| new_id[i as usize]);
+        (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]).then_some(t)
+    });
+    let sorted = sort_by_lowest_vertex(triangles, positions.len());
     (positions, sorted)
 }
 
-/// `triangles` sorted stably by their lowest vertex (a counting sort).
-fn sort_by_lowest_vertex(triangles: &[[u32; 3]], vertex_count: usize) -> Vec<[u32; 3]> {
+/// `triangles` (iterated twice, so that no list of them is stored) sorted stably by their
+/// lowest vertex (a counting sort).
+fn sort_by_lowest_vertex(
+    triangles: impl Iterator<Item = [u32; 3]> + Clone,
+    vertex_count: usize,
+) -> Vec<[u32; 3]> {
     let lowest = |t: &[u32; 3]| t[0].min(t[1]).min(t[2]) as usize;
     let mut start = vec![0u32; vertex_count + 1];
-    for t in triangles {
-        start[lowest(t) + 1] += 1;
+    for t in triangles.clone() {
+        start[lowest(&t) + 1] += 1;
     }
     for v in 0..vertex_count {
         start[v + 1] += start[v];
     }
-    let mut out = vec![[0u32; 3]; triangles.len()];
+    let mut out = vec![[0u32; 3]; start[vertex_count] as usize];
     for t in triangles {
-        let slot = &mut start[lowest(t)];
-        out[*slot as usize] = *t;
+        let slot = &mut start[lowest(&t)];
+        out[*slot as usize] = t;
         *slot += 1;
     }
     out
