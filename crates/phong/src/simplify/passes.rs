@@ -67,33 +67,42 @@ fn has_half_edge(state: &State, from: u32, to: u32) -> bool {
 /// higher one. An edge is found from the face where it runs out of `v` (`v → w`), or, when
 /// there is none (a boundary edge), from its one face.
 fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut Vec<Cand>) {
+    // The far ends are gathered first without branching on which to take (that test is a coin
+    // toss, and each misprediction threw away the plans in flight), then planned in a row.
+    let mut ends = [0u32; 32];
+    let mut n = 0;
+    let plan_all = |ends: &[u32], out: &mut Vec<Cand>| {
+        for &w in ends {
+            if let Some(p) = state.plan(v, w) {
+                out.push(Cand {
+                    prio: bits(p.priority),
+                    a: v,
+                    b: w,
+                });
+            }
+        }
+    };
     let on_boundary = state.boundary[v as usize];
     for &f in state.adj.faces(v) {
         let t = state.faces[f as usize];
-        let k = if t[0] == v {
-            0
-        } else if t[1] == v {
-            1
-        } else {
-            2
-        };
+        let k = usize::from(t[1] == v) + 2 * usize::from(t[2] == v);
         let (next, prev) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-        let mut emit = |w: u32| {
-            if v < w || !changed(w) {
-                if let Some(p) = state.plan(v, w) {
-                    out.push(Cand {
-                        prio: bits(p.priority),
-                        a: v,
-                        b: w,
-                    });
-                }
-            }
-        };
-        emit(next);
-        if on_boundary && state.boundary[prev as usize] && !has_half_edge(state, v, prev) {
-            emit(prev);
+        ends[n] = next;
+        n += usize::from(v < next || !changed(next));
+        if on_boundary
+            && state.boundary[prev as usize]
+            && !has_half_edge(state, v, prev)
+            && (v < prev || !changed(prev))
+        {
+            ends[n] = prev;
+            n += 1;
+        }
+        if n >= ends.len() - 2 {
+            plan_all(&ends[..n], out);
+            n = 0;
         }
     }
+    plan_all(&ends[..n], out);
 }
 
 /// Vertices per parallel task when planning.
