@@ -226,12 +226,14 @@ fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
         next[i] = t[(k + 1) % 3];
         prev[i] = t[(k + 2) % 3];
     }
-    // `next` distinct and each of its values in `prev` (of the same length): then `prev` is
-    // a permutation of `next`. Pairwise tests beat sorting at these sizes.
+    // Each value of `next` once in `next` and once in `prev` (of the same length): then the
+    // values are distinct and `prev` is a permutation of them. Pairwise counts, without
+    // branches on the comparisons (searches that stop early mispredict their exits).
     let (next, prev) = (&next[..fs.len()], &prev[..fs.len()]);
-    next.iter()
-        .enumerate()
-        .all(|(i, v)| !next[..i].contains(v) && prev.contains(v))
+    next.iter().fold(true, |ok, &w| {
+        let count = |l: &[u32]| l.iter().map(|&x| u32::from(x == w)).sum::<u32>();
+        ok & (count(next) == 1) & (count(prev) == 1)
+    })
 }
 
 /// The live vertices (in input order) and faces (in input order; [`State::compact`]ed) as a
