@@ -205,14 +205,14 @@ impl State {
     /// Applies this pass's collapses to the faces (dropping those they made degenerate, keeping
     /// the order of the rest) and, with `adjacency`, rebuilds the adjacency.
     pub fn compact(&mut self, adjacency: bool) {
+        // Every face is written and the degenerate ones overwritten by the next (a third of
+        // the faces are degenerate after a pass, and a branch on it mispredicts).
         let mut w = 0;
         for i in 0..self.faces.len() {
             let t = self.faces[i].map(|v| self.remap[v as usize]);
-            if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
-                self.faces[w] = t;
-                self.face_normal0[w] = self.face_normal0[i];
-                w += 1;
-            }
+            self.faces[w] = t;
+            self.face_normal0[w] = self.face_normal0[i];
+            w += usize::from((t[0] != t[1]) & (t[1] != t[2]) & (t[2] != t[0]));
         }
         self.faces.truncate(w);
         self.face_normal0.truncate(w);
