@@ -379,10 +379,17 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         // sorted and merged in.
         let prev = pass - 1;
         let changed = |v: u32| prev > 0 && touched[v as usize] == prev;
-        cands.retain_mut(|c| {
-            c.prio &= !TAKEN;
-            !changed(c.a) && !changed(c.b)
-        });
+        // Compacted without branching on which stay (about half, by chance).
+        let mut kept = 0;
+        for i in 0..cands.len() {
+            let c = cands[i];
+            cands[kept] = Cand {
+                prio: c.prio & !TAKEN,
+                ..c
+            };
+            kept += usize::from(!changed(c.a) & !changed(c.b));
+        }
+        cands.truncate(kept);
         let st: &State = state;
         if prev == 0 {
             changed_list.clear();
