@@ -2,11 +2,16 @@
 //!
 //! ```text
 //! simplify_tool IN.ply OUT.ply (--ratio R | --target N) [--max-error E] [--lock-boundary]
+//!               [--warm N]
 //! simplify_tool --measure ORIGINAL.ply SIMPLIFIED.ply [--samples N] [--seed S]
 //! ```
 //!
 //! Both print one JSON object on stdout. The first reports the time of `simplify` alone (no I/O)
-//! in milliseconds; the second the two-sided surface error and the manifoldness of SIMPLIFIED.
+//! in milliseconds: `ms` for the first call in this fresh process (cold: its memory is new to
+//! the process, and a page fault costs ~1.5 µs on the machine this was measured on), and with
+//! `--warm N` also `warm_ms`, the median of N more calls on the same input (as in a long-running
+//! process, such as the viewer's, or meshoptimizer's in a Python session). The second reports
+//! the two-sided surface error and the manifoldness of SIMPLIFIED.
 //! PLY files are binary little-endian with `float x, y, z` vertices (other vertex properties must
 //! be floats too and are skipped) and `uchar`-counted `int` or `uint` triangle lists.
 #![allow(clippy::print_stdout)]
@@ -67,10 +72,25 @@ fn run(args: &[String]) -> Result<String, String> {
     let start = Instant::now();
     let out = simplify(&mesh, &opts);
     let ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut warm: Vec<f64> = (0..flag::<usize>(args, "--warm")?.unwrap_or(0))
+        .map(|_| {
+            let start = Instant::now();
+            let again = simplify(&mesh, &opts);
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            assert!(
+                again == out,
+                "simplify gave a different result on the same input"
+            );
+            ms
+        })
+        .collect();
+    warm.sort_by(f64::total_cmp);
+    let warm_ms = warm.get(warm.len() / 2).copied();
     write_ply(Path::new(&output), &out.mesh)?;
     let report = manifold_report(&out.mesh);
     Ok(serde_json::json!({
         "ms": ms,
+        "warm_ms": warm_ms,
         "target": target,
         "triangles_before": out.triangles_before,
         "triangles_after": out.triangles_after,
