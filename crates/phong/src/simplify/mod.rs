@@ -45,6 +45,7 @@ use collapse::State;
 use glam::{DVec3, Vec3};
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use topology::Adjacency;
 
 /// Weight of a boundary edge's penalty plane, per unit of squared edge length.
@@ -80,8 +81,26 @@ pub struct SimplifyResult {
 /// Simplifies `mesh` to at most `opts.target_triangles` triangles (see the module docs).
 pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     // On a thread of the pool, so that the serial steps run where the parallel ones do (the
-    // data stays in that core's caches).
-    rayon::scope(|_| simplify_here(mesh, opts))
+    // data stays in that core's caches), with another thread kept awake beside it: the loop
+    // alternates short serial and parallel steps (tens per call), and a pool thread that fell
+    // asleep in a serial step takes ~50 µs to wake for the next parallel one.
+    let done = AtomicBool::new(false);
+    let (result, ()) = rayon::join(
+        || {
+            let result = simplify_here(mesh, opts);
+            done.store(true, Ordering::Release);
+            result
+        },
+        || {
+            while !done.load(Ordering::Acquire) {
+                // Takes part in the parallel steps' work as it appears.
+                if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                    std::hint::spin_loop();
+                }
+            }
+        },
+    );
+    result
 }
 
 fn simplify_here(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
