@@ -132,6 +132,8 @@ pub(crate) struct State {
     /// visits, and was one of its main cache misses).
     pub face_normal0: Vec<[i8; 3]>,
     pub vertex_alive: Vec<bool>,
+    /// The live vertices (increasing) as of the last [`State::compact`] with the adjacency.
+    live: Vec<u32>,
     /// `remove → keep` for this pass's collapses (identity elsewhere; see the module docs).
     remap: Vec<u32>,
     pub adj: Adjacency,
@@ -173,8 +175,12 @@ impl State {
     ) -> State {
         let n = pos.len();
         let vertex_alive: Vec<bool> = (0..n as u32).map(|v| !adj.faces(v).is_empty()).collect();
+        let live: Vec<u32> = (0..n as u32)
+            .filter(|&v| vertex_alive[v as usize])
+            .collect();
         State {
-            live_vertices: vertex_alive.iter().filter(|&&a| a).count(),
+            live_vertices: live.len(),
+            live,
             vertex_alive,
             live_faces: faces.len(),
             face_normal0,
@@ -218,7 +224,9 @@ impl State {
         self.face_normal0.truncate(w);
         debug_assert_eq!(w, self.live_faces);
         if adjacency {
-            self.adj.rebuild(self.pos.len(), &self.faces);
+            let alive = &self.vertex_alive;
+            self.live.retain(|&v| alive[v as usize]);
+            self.adj.rebuild(self.live.iter().copied(), &self.faces);
         }
     }
 

@@ -183,57 +183,62 @@ fn morton(x: u32, y: u32, z: u32) -> u64 {
     spread(x) | (spread(y) << 1) | (spread(z) << 2)
 }
 
-/// Vertex → incident faces, in CSR form (rebuilt between passes, read-only within one).
+/// Vertex → incident faces, in CSR form (rebuilt between passes, read-only within one): each
+/// vertex's `[start, len]` in one pool of face ids. A rebuild visits only the vertices still in
+/// use and the faces, never all the vertices (late passes have a tenth of them or fewer).
 #[derive(Default)]
 pub(crate) struct Adjacency {
-    /// `start[v]..start[v + 1]` is `v`'s range of `pool`.
-    start: Vec<u32>,
+    spans: Vec<[u32; 2]>,
     pool: Vec<u32>,
 }
 
 impl Adjacency {
     /// The faces around each of `vertex_count` vertices, in increasing face order.
     pub fn build(vertex_count: usize, faces: &[[u32; 3]]) -> Adjacency {
-        let mut adj = Adjacency::default();
-        adj.rebuild(vertex_count, faces);
+        let mut adj = Adjacency {
+            spans: vec![[0, 0]; vertex_count],
+            pool: Vec::new(),
+        };
+        adj.rebuild(0..vertex_count as u32, faces);
         adj
     }
 
-    /// Rebuilds for `faces` (reusing the allocations): a counting sort of the corners.
-    pub fn rebuild(&mut self, vertex_count: usize, faces: &[[u32; 3]]) {
-        let start = &mut self.start;
-        start.clear();
-        start.resize(vertex_count + 1, 0);
+    /// Rebuilds for `faces`, whose corners are all in `vertices` (increasing; the lists of other
+    /// vertices are left as they were), reusing the allocations: a counting sort of the corners.
+    pub fn rebuild(&mut self, vertices: impl Iterator<Item = u32> + Clone, faces: &[[u32; 3]]) {
+        let spans = &mut self.spans;
+        for v in vertices.clone() {
+            spans[v as usize] = [0, 0];
+        }
         for f in faces {
             for &v in f {
-                start[v as usize + 1] += 1;
+                spans[v as usize][1] += 1;
             }
         }
-        for v in 0..vertex_count {
-            start[v + 1] += start[v];
+        // Starts in vertex order; the lengths count up again as the pool fills.
+        let mut sum = 0;
+        for v in vertices {
+            let span = &mut spans[v as usize];
+            let len = span[1];
+            *span = [sum, 0];
+            sum += len;
         }
         self.pool.clear();
         self.pool.resize(faces.len() * 3, 0);
-        // Fill through `start` shifted by one (each slot ends where the next begins), then
-        // shift it back.
         for (fi, f) in faces.iter().enumerate() {
             for &v in f {
-                let slot = &mut start[v as usize];
-                self.pool[*slot as usize] = fi as u32;
-                *slot += 1;
+                let span = &mut spans[v as usize];
+                self.pool[(span[0] + span[1]) as usize] = fi as u32;
+                span[1] += 1;
             }
         }
-        for v in (1..=vertex_count).rev() {
-            start[v] = start[v - 1];
-        }
-        start[0] = 0;
     }
 
     /// The faces around `v`.
     #[inline]
     pub fn faces(&self, v: u32) -> &[u32] {
-        let v = v as usize;
-        &self.pool[self.start[v] as usize..self.start[v + 1] as usize]
+        let [start, len] = self.spans[v as usize];
+        &self.pool[start as usize..(start + len) as usize]
     }
 }
 
@@ -341,7 +346,7 @@ mod tests {
         assert_eq!(adj.faces(1), &[0, 2]);
         assert_eq!(adj.faces(3), &[1, 2]);
         assert!(adj.faces(4).is_empty());
-        adj.rebuild(5, &[[4, 2, 3]]);
+        adj.rebuild(0..5, &[[4, 2, 3]]);
         assert_eq!(adj.faces(0), &[] as &[u32]);
         assert_eq!(adj.faces(4), &[0]);
         assert_eq!(adj.faces(2), &[0]);
