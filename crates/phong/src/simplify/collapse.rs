@@ -158,7 +158,8 @@ pub(crate) enum Verdict {
     Allow(f64),
     /// Not allowed now.
     Reject,
-    /// Its neighbourhood leaves the block: decide it in the sequential run.
+    /// Its neighbourhood leaves the block: decide it in a later block (see
+    /// [`super::passes`]).
     Defer,
 }
 

@@ -378,7 +378,8 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         // the last pass changed are carried over (still sorted); the others are computed anew,
         // sorted and merged in.
         let prev = pass - 1;
-        let changed = |v: u32| prev > 0 && touched[v as usize] == prev;
+        // In the first pass every vertex counts as changed (and no plans are kept yet).
+        let changed = |v: u32| prev == 0 || touched[v as usize] == prev;
         // Compacted without branching on which stay (about half, by chance).
         let mut kept = 0;
         for i in 0..cands.len() {
@@ -409,7 +410,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 out.clear();
                 // About three edges a vertex (Euler), so usually no regrowth.
                 out.reserve(3 * vs.len() + 16);
-                let changed = |w: u32| prev == 0 || touched[w as usize] == prev;
                 for &v in vs {
                     vertex_edges(st, v, &changed, out);
                 }

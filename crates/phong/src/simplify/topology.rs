@@ -1,8 +1,8 @@
-//! Connectivity for the simplifier: welding by position, a compact vertex → face adjacency
-//! that edits in place, and a manifoldness report.
+//! Connectivity for the simplifier: welding by position, a compact vertex → face adjacency,
+//! and a manifoldness report.
 //!
-//! The adjacency is CSR: one pool of face ids and a start per vertex, filled by a counting
-//! sort of the faces' corners. It is rebuilt between the simplifier's passes and read-only
+//! The adjacency is CSR: one pool of face ids and a `[start, len]` per vertex, filled by a
+//! counting sort of the faces' corners. It is rebuilt between the simplifier's passes and read-only
 //! within one (collapses are recorded in a remap until then), so the hot loop never allocates,
 //! edits lists or hashes.
 
@@ -186,7 +186,6 @@ fn morton(x: u32, y: u32, z: u32) -> u64 {
 /// Vertex → incident faces, in CSR form (rebuilt between passes, read-only within one): each
 /// vertex's `[start, len]` in one pool of face ids. A rebuild visits only the vertices still in
 /// use and the faces, never all the vertices (late passes have a tenth of them or fewer).
-#[derive(Default)]
 pub(crate) struct Adjacency {
     spans: Vec<[u32; 2]>,
     pool: Vec<u32>,
