@@ -80,16 +80,21 @@ pub struct SimplifyResult {
 
 /// Simplifies `mesh` to at most `opts.target_triangles` triangles (see the module docs).
 pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
-    // On a thread of the pool, so that the serial steps run where the parallel ones do (the
-    // data stays in that core's caches), with another thread kept awake beside it: the loop
-    // alternates short serial and parallel steps (tens per call), and a pool thread that fell
-    // asleep in a serial step takes ~50 µs to wake for the next parallel one.
+    with_spinner(|| simplify_here(mesh, opts))
+}
+
+/// Runs `work` on a thread of the pool, so that its serial steps run where the parallel ones
+/// do (the data stays in that core's caches), with another thread kept awake beside it: the
+/// simplifier alternates short serial and parallel steps (tens per call), and a pool thread
+/// that fell asleep in a serial step takes ~50 µs to wake for the next parallel one.
+fn with_spinner<T: Send>(work: impl FnOnce() -> T + Send) -> T {
     let done = AtomicBool::new(false);
     let (result, ()) = rayon::join(
         || {
-            let result = simplify_here(mesh, opts);
-            done.store(true, Ordering::Release);
-            result
+            // Set on the way out, also when `work` panics (the join waits for the spinner
+            // before it passes the panic on).
+            let _done = SetOnDrop(&done);
+            work()
         },
         || {
             while !done.load(Ordering::Acquire) {
@@ -101,6 +106,15 @@ pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
         },
     );
     result
+}
+
+/// Sets its flag when dropped.
+struct SetOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for SetOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Release);
+    }
 }
 
 fn simplify_here(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {

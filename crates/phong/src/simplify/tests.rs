@@ -239,3 +239,18 @@ fn same_output_for_any_thread_count() {
         assert_eq!(run(threads), one, "{threads} threads");
     }
 }
+
+#[test]
+fn a_panic_in_the_work_is_passed_on_not_a_hang() {
+    // The spinner waits for the work's flag; a panic must still set it, or the join would wait
+    // forever. Run on a pool of two so that the spinner really is a second thread.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let caught = pool.install(|| {
+        std::panic::catch_unwind(|| with_spinner(|| -> u32 { panic!("the work failed") }))
+    });
+    assert!(caught.is_err());
+    assert_eq!(pool.install(|| with_spinner(|| 7)), 7);
+}
