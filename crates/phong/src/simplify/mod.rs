@@ -98,9 +98,12 @@ fn with_spinner<T: Send>(work: impl FnOnce() -> T + Send) -> T {
         },
         || {
             while !done.load(Ordering::Acquire) {
-                // Takes part in the parallel steps' work as it appears.
+                // Takes part in the parallel steps' work as it appears, and otherwise gives its
+                // core to whatever else wants it: on a busy machine a pure spin took time from
+                // the work itself (bunny at 1% with another process burning one of two cores:
+                // 66 ms against 41 with the yield; no slower on an idle machine).
                 if rayon::yield_now() != Some(rayon::Yield::Executed) {
-                    std::hint::spin_loop();
+                    std::thread::yield_now();
                 }
             }
         },
