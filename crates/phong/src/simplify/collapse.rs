@@ -19,7 +19,7 @@
 
 use super::quadric::{Quadric, dvec};
 use super::topology::Adjacency;
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use std::ops::Range;
 
 /// An optimum farther than this many edge lengths from the edge's midpoint is distrusted (a
@@ -84,6 +84,30 @@ struct Ends<'a> {
     lock_boundary: bool,
 }
 
+/// Edges planned together by [`plan_priorities`].
+pub(crate) const LANES: usize = 4;
+
+/// The optimum of `q` (the merged quadric of an edge from `pa` to `pb`) and whether it is
+/// trusted: `A` well conditioned and the point within [`MAX_OPTIMUM_DISTANCE`] edge lengths of
+/// the midpoint. Without branches, for [`plan_priorities`].
+#[inline(always)]
+fn trusted_optimum(q: &Quadric, pa: DVec3, pb: DVec3) -> (DVec3, bool) {
+    let mid = (pa + pb) * 0.5;
+    let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
+    let (x, conditioned) = q.solve();
+    (x, conditioned & (x.distance_squared(mid) <= limit))
+}
+
+/// The cost (`q` at `pos`) and priority of collapsing the edge `pa pb` to `pos`.
+#[inline(always)]
+fn cost_and_priority(q: &Quadric, pa: DVec3, pb: DVec3, pos: Vec3) -> (f64, f64) {
+    let cost = q.eval(dvec(pos));
+    (
+        cost,
+        cost + LENGTH_WEIGHT * q.weight * pa.distance_squared(pb),
+    )
+}
+
 /// The cheapest way to collapse edge `(a, b)` (both in `ends`), or `None` when the boundary lock
 /// forbids it.
 fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
@@ -91,16 +115,15 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
     let q = ends.quad[la].sum(ends.quad[lb]);
     let (pos_a, pos_b) = (ends.pos[la], ends.pos[lb]);
     let (pa, pb) = (dvec(pos_a), dvec(pos_b));
-    let length_term = LENGTH_WEIGHT * q.weight * pa.distance_squared(pb);
     let plan = |keep: u32, remove: u32, pos: Vec3| {
-        let cost = q.eval(dvec(pos));
+        let (cost, priority) = cost_and_priority(&q, pa, pb, pos);
         Some(Plan {
             keep,
             remove,
             pos,
             cost,
             weight: q.weight,
-            priority: cost + length_term,
+            priority,
         })
     };
     let (ba, bb) = (ends.boundary[la], ends.boundary[lb]);
@@ -111,13 +134,52 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
             _ => plan(b, a, pos_b),
         };
     }
-    let mid = (pa + pb) * 0.5;
-    let limit = MAX_OPTIMUM_DISTANCE * MAX_OPTIMUM_DISTANCE * pa.distance_squared(pb);
-    let p = match q.optimum() {
-        Some(x) if x.distance_squared(mid) <= limit => x,
+    let p = match trusted_optimum(&q, pa, pb) {
+        (x, true) => x,
         _ => q.best_on_segment(pa, pb).0,
     };
     plan(a.min(b), a.max(b), p.as_vec3())
+}
+
+/// `plan_edge(ends, a, b).map(|p| p.priority)` for [`LANES`] edges at once, bit for bit: the
+/// trusted optimum's arithmetic, lane by lane in a loop that vectorises. Lanes without a
+/// trusted optimum (rare on scanned meshes, about half on finely subdivided flat ones) or held
+/// by the boundary lock take `plan_edge` itself.
+#[inline(always)]
+fn plan_priorities(ends: &Ends, edges: [[u32; 2]; LANES]) -> [Option<f64>; LANES] {
+    // The lanes' inputs, component-major.
+    let mut quad = [[0.0; LANES]; 11];
+    let mut ends_at = [[0.0; LANES]; 6];
+    let mut special = [false; LANES];
+    for (i, &[a, b]) in edges.iter().enumerate() {
+        let (la, lb) = ((a - ends.offset) as usize, (b - ends.offset) as usize);
+        let q = ends.quad[la].sum(ends.quad[lb]).to_array();
+        for k in 0..11 {
+            quad[k][i] = q[k];
+        }
+        for k in 0..3 {
+            ends_at[k][i] = f64::from(ends.pos[la][k]);
+            ends_at[3 + k][i] = f64::from(ends.pos[lb][k]);
+        }
+        special[i] = ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb]);
+    }
+    let (mut priority, mut trusted) = ([0.0; LANES], [false; LANES]);
+    for i in 0..LANES {
+        let q = Quadric::from_array(std::array::from_fn(|k| quad[k][i]));
+        let at = |k: usize| DVec3::new(ends_at[k][i], ends_at[k + 1][i], ends_at[k + 2][i]);
+        let (pa, pb) = (at(0), at(3));
+        let (x, ok) = trusted_optimum(&q, pa, pb);
+        priority[i] = cost_and_priority(&q, pa, pb, x.as_vec3()).1;
+        trusted[i] = ok;
+    }
+    std::array::from_fn(|i| {
+        if trusted[i] && !special[i] {
+            Some(priority[i])
+        } else {
+            let [a, b] = edges[i];
+            plan_edge(ends, a, b).map(|p| p.priority)
+        }
+    })
 }
 
 /// The mesh being simplified.
@@ -197,16 +259,23 @@ impl State {
         }
     }
 
-    /// The cheapest way to collapse edge `(a, b)`, or `None` when the boundary lock forbids it.
-    pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
-        let ends = Ends {
+    /// The priorities of the cheapest ways to collapse [`LANES`] edges (`None` where the
+    /// boundary lock forbids it; see [`plan_priorities`]).
+    #[inline(always)]
+    pub fn plan_priorities(&self, edges: [[u32; 2]; LANES]) -> [Option<f64>; LANES] {
+        plan_priorities(&self.ends(), edges)
+    }
+
+    /// What [`plan_edge`] reads, for all vertices.
+    #[inline(always)]
+    fn ends(&self) -> Ends<'_> {
+        Ends {
             offset: 0,
             quad: &self.quad,
             pos: &self.pos,
             boundary: &self.boundary,
             lock_boundary: self.lock_boundary,
-        };
-        plan_edge(&ends, a, b)
+        }
     }
 
     /// Applies this pass's collapses to the faces (dropping those they made degenerate, keeping
@@ -494,5 +563,78 @@ impl Block<'_> {
             removed_vertices: self.removed_vertices,
             stamp: self.stamp,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::{Mesh, shapes};
+    use crate::simd::Kernel;
+
+    /// [`State::plan_priorities`] over `edges`, as a kernel (so also compiled for AVX2).
+    struct Batch<'a>(&'a State, &'a [[u32; 2]]);
+
+    impl crate::simd::Kernel for Batch<'_> {
+        type Output = Vec<Option<u64>>;
+        #[inline(always)]
+        fn run(self) -> Vec<Option<u64>> {
+            let Batch(state, edges) = self;
+            let mut out = Vec::new();
+            for group in edges.chunks(LANES) {
+                let lanes = std::array::from_fn(|i| group[i.min(group.len() - 1)]);
+                let prios = state.plan_priorities(lanes);
+                out.extend(prios[..group.len()].iter().map(|p| p.map(f64::to_bits)));
+            }
+            out
+        }
+    }
+
+    /// The plane with a bump in its middle and a slight roughness: where it is nearly flat the
+    /// optimum is distrusted and `plan_edge` takes the best point on the edge, which the
+    /// optimum's value does not match (the roughness makes the quadrics full rank, but barely);
+    /// curved on the bump, where the optimum is trusted; and with a boundary.
+    fn rough_bumpy_plane() -> Mesh {
+        let mut mesh = shapes::plane(24);
+        for (i, p) in mesh.positions.iter_mut().enumerate() {
+            let bump = 0.3 * (1.0 - 4.0 * (p.x * p.x + p.z * p.z)).max(0.0).powi(2);
+            let rough = ((i as u32).wrapping_mul(2_654_435_761) >> 22) as f32 / 1024.0 - 0.5;
+            p.y = bump + 1e-3 * rough;
+        }
+        mesh
+    }
+
+    #[test]
+    fn batch_priorities_are_the_single_ones_bit_for_bit() {
+        let (mut trusted, mut fallback) = (0, 0);
+        for mesh in [rough_bumpy_plane(), shapes::sphere(12), shapes::torus(16)] {
+            for lock_boundary in [false, true] {
+                let state = super::super::prepare(&mesh, lock_boundary);
+                // Every edge in both directions (the fallback is not symmetric).
+                let edges: Vec<[u32; 2]> = state
+                    .faces
+                    .iter()
+                    .flat_map(|t| (0..3).map(move |k| [t[k], t[(k + 1) % 3]]))
+                    .collect();
+                let ends = state.ends();
+                let single: Vec<Option<u64>> = edges
+                    .iter()
+                    .map(|&[a, b]| plan_edge(&ends, a, b).map(|p| p.priority.to_bits()))
+                    .collect();
+                assert_eq!(Batch(&state, &edges).run(), single);
+                assert_eq!(crate::simd::with_best_simd(Batch(&state, &edges)), single);
+                for &[a, b] in &edges {
+                    let q = state.quad[a as usize].sum(state.quad[b as usize]);
+                    let (pa, pb) = (dvec(state.pos[a as usize]), dvec(state.pos[b as usize]));
+                    if trusted_optimum(&q, pa, pb).1 {
+                        trusted += 1;
+                    } else {
+                        fallback += 1;
+                    }
+                }
+            }
+        }
+        // Both paths were taken, many times.
+        assert!(trusted > 1000 && fallback > 1000, "{trusted} {fallback}");
     }
 }

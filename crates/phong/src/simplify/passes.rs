@@ -32,7 +32,7 @@
 //! that performs nothing is followed by one without limit; when that one performs nothing
 //! either, no allowed collapse is left.
 
-use super::collapse::{Block, BlockSummary, State, Verdict};
+use super::collapse::{Block, BlockSummary, LANES, State, Verdict};
 use rayon::prelude::*;
 
 /// How far past the priority that would meet the target a pass may go.
@@ -62,25 +62,22 @@ fn has_half_edge(state: &State, from: u32, to: u32) -> bool {
     })
 }
 
-/// Pushes the plans of the edges at `v` onto `out`, each edge of the mesh once over the
+/// Pushes the edges at `v` onto `out` (unplanned), each edge of the mesh once over the
 /// vertices for which `changed` holds: an edge to a vertex that is not `changed`, or to a
 /// higher one. An edge is found from the face where it runs out of `v` (`v → w`), or, when
 /// there is none (a boundary edge), from its one face.
+#[inline(always)]
 fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut Vec<Cand>) {
     // The far ends are gathered first without branching on which to take (that test is a coin
-    // toss, and each misprediction threw away the plans in flight), then planned in a row.
+    // toss, and a misprediction is costly), then pushed in a row.
     let mut ends = [0u32; 32];
     let mut n = 0;
     let plan_all = |ends: &[u32], out: &mut Vec<Cand>| {
-        for &w in ends {
-            if let Some(p) = state.plan(v, w) {
-                out.push(Cand {
-                    prio: bits(p.priority),
-                    a: v,
-                    b: w,
-                });
-            }
-        }
+        out.extend(ends.iter().map(|&w| Cand {
+            prio: NO_PLAN,
+            a: v,
+            b: w,
+        }));
     };
     let on_boundary = state.boundary[v as usize];
     for &f in state.adj.faces(v) {
@@ -107,6 +104,51 @@ fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut
 
 /// Vertices per parallel task when planning.
 const PLAN_CHUNK: usize = 1024;
+
+/// The priority of an edge not planned yet, or without a plan (above every [`bits`] value).
+const NO_PLAN: u32 = u32::MAX;
+
+/// The planning of a chunk of vertices, as a [`crate::simd::Kernel`]: their edges (see
+/// [`vertex_edges`]) with their priorities, in [`LANES`] at a time.
+struct PlanChunk<'a, F> {
+    state: &'a State,
+    vertices: &'a [u32],
+    changed: &'a F,
+    out: &'a mut Vec<Cand>,
+}
+
+impl<F: Fn(u32) -> bool> crate::simd::Kernel for PlanChunk<'_, F> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let PlanChunk {
+            state,
+            vertices,
+            changed,
+            out,
+        } = self;
+        out.clear();
+        // About three edges a vertex (Euler), so usually no regrowth.
+        out.reserve(3 * vertices.len() + 16);
+        for &v in vertices {
+            vertex_edges(state, v, changed, out);
+        }
+        for group in out.chunks_mut(LANES) {
+            // A short last group repeats its first edge.
+            let edges = std::array::from_fn(|i| {
+                let c = group.get(i).unwrap_or(&group[0]);
+                [c.a, c.b]
+            });
+            let prios = state.plan_priorities(edges);
+            for (c, p) in group.iter_mut().zip(prios) {
+                c.prio = p.map_or(NO_PLAN, bits);
+            }
+        }
+        if state.lock_boundary {
+            out.retain(|c| c.prio != NO_PLAN);
+        }
+    }
+}
 
 /// What the loop did, for [`super::SimplifyResult`] (also per block, then merged).
 #[derive(Clone, Copy, Default)]
@@ -406,13 +448,13 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         changed_list
             .par_chunks(PLAN_CHUNK)
             .zip(found[..chunks].par_iter_mut())
-            .for_each(|(vs, out)| {
-                out.clear();
-                // About three edges a vertex (Euler), so usually no regrowth.
-                out.reserve(3 * vs.len() + 16);
-                for &v in vs {
-                    vertex_edges(st, v, &changed, out);
-                }
+            .for_each(|(vertices, out)| {
+                crate::simd::with_best_simd(PlanChunk {
+                    state: st,
+                    vertices,
+                    changed: &changed,
+                    out,
+                });
             });
         fresh.clear();
         fresh.reserve(found[..chunks].iter().map(Vec::len).sum());

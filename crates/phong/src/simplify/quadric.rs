@@ -60,13 +60,45 @@ impl Quadric {
         }
     }
 
+    /// The coefficients `[a00, a01, a02, a11, a12, a22, b0, b1, b2, c, weight]`.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; 11] {
+        let (a, b) = (self.a, self.b);
+        [
+            a[0],
+            a[1],
+            a[2],
+            a[3],
+            a[4],
+            a[5],
+            b[0],
+            b[1],
+            b[2],
+            self.c,
+            self.weight,
+        ]
+    }
+
+    /// The quadric of [`Quadric::to_array`]'s coefficients.
+    #[inline(always)]
+    pub fn from_array(k: [f64; 11]) -> Quadric {
+        Quadric {
+            a: [k[0], k[1], k[2], k[3], k[4], k[5]],
+            b: [k[6], k[7], k[8]],
+            c: k[9],
+            weight: k[10],
+        }
+    }
+
     /// The sum of two quadrics.
+    #[inline(always)]
     pub fn sum(mut self, o: Quadric) -> Quadric {
         self += o;
         self
     }
 
     /// `A·x`.
+    #[inline(always)]
     fn mul_a(&self, x: DVec3) -> DVec3 {
         let a = &self.a;
         DVec3::new(
@@ -77,34 +109,36 @@ impl Quadric {
     }
 
     /// `Q(x)`, clamped at 0 (rounding can make it slightly negative).
+    #[inline(always)]
     pub fn eval(&self, x: DVec3) -> f64 {
         let b = DVec3::from_array(self.b);
         (x.dot(self.mul_a(x)) + 2.0 * b.dot(x) + self.c).max(0.0)
     }
 
-    /// The minimiser of `Q` when `A` is well conditioned: `A x = −b` by the adjugate.
-    /// `None` when `det A` is small against `trace(A)³` (rank-deficient: flat or
-    /// cylindrical neighbourhoods, where the minimum is a line or a plane).
-    pub fn optimum(&self) -> Option<DVec3> {
+    /// The minimiser of `Q` when `A` is well conditioned: `A x = −b` by the adjugate, and
+    /// whether `A` is (`det A` not small against `trace(A)³`; when it is, `A` is rank-deficient:
+    /// flat or cylindrical neighbourhoods, where the minimum is a line or a plane, and the point
+    /// is meaningless). Without branches, so that lanes of it vectorise.
+    #[inline(always)]
+    pub fn solve(&self) -> (DVec3, bool) {
         let [a00, a01, a02, a11, a12, a22] = self.a;
         let c00 = a11 * a22 - a12 * a12;
         let c01 = a02 * a12 - a01 * a22;
         let c02 = a01 * a12 - a02 * a11;
         let det = a00 * c00 + a01 * c01 + a02 * c02;
         let trace = a00 + a11 + a22;
-        if det.is_nan() || det <= 1e-9 * trace * trace * trace {
-            return None;
-        }
+        let conditioned = !(det.is_nan() || det <= 1e-9 * trace * trace * trace);
         let c11 = a00 * a22 - a02 * a02;
         let c12 = a01 * a02 - a00 * a12;
         let c22 = a00 * a11 - a01 * a01;
         let [b0, b1, b2] = self.b;
         let inv = -1.0 / det;
-        Some(DVec3::new(
+        let x = DVec3::new(
             inv * (c00 * b0 + c01 * b1 + c02 * b2),
             inv * (c01 * b0 + c11 * b1 + c12 * b2),
             inv * (c02 * b0 + c12 * b1 + c22 * b2),
-        ))
+        );
+        (x, conditioned)
     }
 
     /// The minimiser of `Q` on the segment `p0 p1`, with its value: the stationary point of the
@@ -153,7 +187,8 @@ mod tests {
         let q = Quadric::from_plane(DVec3::X, p, 1.0)
             .sum(Quadric::from_plane(DVec3::Y, p, 1.0))
             .sum(Quadric::from_plane(DVec3::Z, p, 1.0));
-        let x = q.optimum().expect("well conditioned");
+        let (x, conditioned) = q.solve();
+        assert!(conditioned);
         assert!((x - p).length() < 1e-12);
     }
 
@@ -165,7 +200,7 @@ mod tests {
             DVec3::ZERO,
             1.0,
         ));
-        assert!(q.optimum().is_none());
+        assert!(!q.solve().1);
         let (p, e) = q.best_on_segment(DVec3::new(-1.0, -1.0, 0.0), DVec3::new(3.0, 3.0, 0.0));
         assert!(p.length() < 1e-12 && e < 1e-20, "{p} {e}");
     }
