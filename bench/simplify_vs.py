@@ -1,22 +1,23 @@
 #!/usr/bin/env python3
 """phong's mesh simplification against MeshLab's quadric edge collapse and meshoptimizer.
 
-For each mesh and ratio the three methods run alternately (MeshLab, meshoptimizer, phong;
-repeated --runs times) and the median time of each is reported: the time of the simplification
-call alone (phong's is measured by its own tool, without I/O). meshoptimizer and phong are timed
+For each mesh and ratio meshoptimizer and phong run alternately (--runs times each) and the
+median time of each is reported: the time of the simplification call alone (phong's is measured
+by its own tool, without I/O). MeshLab, which is there for its accuracy (its result does not
+change from run to run) and takes seconds, runs --meshlab-runs times (default once) before them. meshoptimizer and phong are timed
 two ways, the same for both:
 - cold: the first call in a fresh process (meshoptimizer in a child Python, phong in its tool),
   so its memory is new to the process and every page of it faults in;
 - warm: the median of --warm more calls on the same input in that process (as in a long-running
   process such as phong's viewer; freed memory is reused).
-MeshLab (seconds, not milliseconds) is timed once per run in this process. Every output is then
+MeshLab is timed in this process. Every output is then
 measured by phong's surface_error (two-sided, area-sampled, relative to the input's bounding-box
 diagonal) through `simplify_tool --measure`, which also says whether it is a closed manifold.
 
     pip install pymeshlab meshoptimizer numpy
     cargo build --release -p phong --example simplify_tool
-    python3 bench/simplify_vs.py [--meshes DIR] [--runs 3] [--warm 5] [--samples 300000]
-                                 [--threads N]
+    python3 bench/simplify_vs.py [--meshes DIR] [--runs 5] [--meshlab-runs 1] [--warm 5]
+                                 [--samples 300000] [--threads N]
 
 Prints one table and writes it as markdown to bench/results/simplify.md.
 """
@@ -142,7 +143,8 @@ def main():
         return
     ap = argparse.ArgumentParser()
     ap.add_argument("--meshes", default=os.environ.get("PHONG_MESHES", "/work/shared/meshes"))
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--runs", type=int, default=5, help="alternating meshoptimizer/phong runs")
+    ap.add_argument("--meshlab-runs", type=int, default=1)
     ap.add_argument("--warm", type=int, default=5, help="warm calls per run (median)")
     ap.add_argument("--samples", type=int, default=300_000)
     ap.add_argument("--files", default="bunny.ply,bunny_1m.ply")
@@ -164,8 +166,9 @@ def main():
             outs = {m: tmp / f"{path.stem}_{ratio}_{m}.ply" for m in ("meshlab", "meshopt", "ours")}
             times = {m: [] for m in outs}
             warm = {m: [] for m in ("meshopt", "ours")}
-            for _ in range(args.runs):  # alternate A B C, A B C, ...
+            for _ in range(args.meshlab_runs):
                 times["meshlab"].append(run_meshlab(v, f, target, outs["meshlab"]))
+            for _ in range(args.runs):  # alternate A B, A B, ...
                 times["meshopt"].append(run_meshopt_cold(path, target, outs["meshopt"]))
                 warm["meshopt"].append(run_meshopt_warm(v, f, target, outs["meshopt"], args.warm))
                 cold, hot = run_ours(path, target, outs["ours"], args.warm, args.threads)
