@@ -84,9 +84,10 @@ pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
 }
 
 /// Runs `work` on a thread of the pool, so that its serial steps run where the parallel ones
-/// do (the data stays in that core's caches), with another thread kept awake beside it: the
-/// simplifier alternates short serial and parallel steps (tens per call), and a pool thread
-/// that fell asleep in a serial step takes ~50 µs to wake for the next parallel one.
+/// do (the data stays in that core's caches), with another thread kept awake beside it (taking
+/// part in the parallel steps, and yielding its core between them): the simplifier alternates
+/// short serial and parallel steps (tens per call), and a pool thread that fell asleep in a
+/// serial step takes ~50 µs to wake for the next parallel one.
 fn with_spinner<T: Send>(work: impl FnOnce() -> T + Send) -> T {
     let done = AtomicBool::new(false);
     let (result, ()) = rayon::join(

@@ -72,7 +72,7 @@ fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut
     // toss, and a misprediction is costly), then pushed in a row.
     let mut ends = [0u32; 32];
     let mut n = 0;
-    let plan_all = |ends: &[u32], out: &mut Vec<Cand>| {
+    let push_all = |ends: &[u32], out: &mut Vec<Cand>| {
         out.extend(ends.iter().map(|&w| Cand {
             prio: NO_PLAN,
             a: v,
@@ -95,11 +95,11 @@ fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut
             n += 1;
         }
         if n >= ends.len() - 2 {
-            plan_all(&ends[..n], out);
+            push_all(&ends[..n], out);
             n = 0;
         }
     }
-    plan_all(&ends[..n], out);
+    push_all(&ends[..n], out);
 }
 
 /// Vertices per parallel task when planning.
