@@ -69,10 +69,11 @@ fn run(args: &[String]) -> Result<String, String> {
         max_error: flag(args, "--max-error")?,
         lock_boundary: args.iter().any(|a| a == "--lock-boundary"),
     };
+    let warm_calls = flag::<usize>(args, "--warm")?.unwrap_or(0);
     let start = Instant::now();
     let out = simplify(&mesh, &opts);
     let ms = start.elapsed().as_secs_f64() * 1e3;
-    let mut warm: Vec<f64> = (0..flag::<usize>(args, "--warm")?.unwrap_or(0))
+    let mut warm: Vec<f64> = (0..warm_calls)
         .map(|_| {
             let start = Instant::now();
             let again = simplify(&mesh, &opts);
