@@ -62,57 +62,59 @@ fn has_half_edge(state: &State, from: u32, to: u32) -> bool {
     })
 }
 
-/// Pushes the edges at `v` onto `out` (unplanned), each edge of the mesh once over the
-/// vertices for which `changed` holds: an edge to a vertex that is not `changed`, or to a
-/// higher one. An edge is found from the face where it runs out of `v` (`v → w`), or, when
-/// there is none (a boundary edge), from its one face.
+/// Pushes the edges of `faces` onto `out` (unplanned, lower end first) that have an end for
+/// which `changed` holds, each edge of the mesh once: from the face where it runs from its
+/// lower end to its higher one, or, for a boundary edge that runs the other way in its one
+/// face, from that face.
 #[inline(always)]
-fn vertex_edges(state: &State, v: u32, changed: &impl Fn(u32) -> bool, out: &mut Vec<Cand>) {
-    // The far ends are gathered first without branching on which to take (that test is a coin
-    // toss, and a misprediction is costly), then pushed in a row.
-    let mut ends = [0u32; 32];
-    let mut n = 0;
-    let push_all = |ends: &[u32], out: &mut Vec<Cand>| {
-        out.extend(ends.iter().map(|&w| Cand {
-            prio: NO_PLAN,
-            a: v,
-            b: w,
-        }));
-    };
-    let on_boundary = state.boundary[v as usize];
-    for &f in state.adj.faces(v) {
-        let t = state.faces[f as usize];
-        let k = usize::from(t[1] == v) + 2 * usize::from(t[2] == v);
-        let (next, prev) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-        ends[n] = next;
-        n += usize::from(v < next || !changed(next));
-        if on_boundary
-            && state.boundary[prev as usize]
-            && !has_half_edge(state, v, prev)
-            && (v < prev || !changed(prev))
-        {
-            ends[n] = prev;
-            n += 1;
+fn face_edges(
+    state: &State,
+    faces: &[[u32; 3]],
+    changed: &impl Fn(u32) -> bool,
+    out: &mut Vec<Cand>,
+) {
+    for t in faces {
+        let c = t.map(changed);
+        // Written without branching on which to keep (that test is a coin toss, and a
+        // misprediction is costly), then pushed in a row.
+        let mut edges = [Cand::default(); 3];
+        let mut n = 0;
+        for k in 0..3 {
+            let (u, w) = (t[k], t[(k + 1) % 3]);
+            let any = c[k] | c[(k + 1) % 3];
+            edges[n] = Cand {
+                prio: NO_PLAN,
+                a: u.min(w),
+                b: u.max(w),
+            };
+            if u < w {
+                n += usize::from(any);
+            } else if any
+                && state.boundary[u as usize]
+                && state.boundary[w as usize]
+                && !has_half_edge(state, w, u)
+            {
+                n += 1;
+            }
         }
-        if n >= ends.len() - 2 {
-            push_all(&ends[..n], out);
-            n = 0;
-        }
+        // All three are copied (a fixed-size copy) and the unused ones cut off again.
+        let len = out.len();
+        out.extend_from_slice(&edges);
+        out.truncate(len + n);
     }
-    push_all(&ends[..n], out);
 }
 
-/// Vertices per parallel task when planning.
-const PLAN_CHUNK: usize = 1024;
+/// Faces per parallel task when planning.
+const PLAN_CHUNK: usize = 2048;
 
 /// The priority of an edge not planned yet, or without a plan (above every [`bits`] value).
 const NO_PLAN: u32 = u32::MAX;
 
-/// The planning of a chunk of vertices, as a [`crate::simd::Kernel`]: their edges (see
-/// [`vertex_edges`]) with their priorities, in [`LANES`] at a time.
+/// The planning of a chunk of faces, as a [`crate::simd::Kernel`]: their edges (see
+/// [`face_edges`]) with their priorities, in [`LANES`] at a time.
 struct PlanChunk<'a, F> {
     state: &'a State,
-    vertices: &'a [u32],
+    faces: &'a [[u32; 3]],
     changed: &'a F,
     out: &'a mut Vec<Cand>,
 }
@@ -123,16 +125,14 @@ impl<F: Fn(u32) -> bool> crate::simd::Kernel for PlanChunk<'_, F> {
     fn run(self) {
         let PlanChunk {
             state,
-            vertices,
+            faces,
             changed,
             out,
         } = self;
         out.clear();
-        // About three edges a vertex (Euler), so usually no regrowth.
-        out.reserve(3 * vertices.len() + 16);
-        for &v in vertices {
-            vertex_edges(state, v, changed, out);
-        }
+        // Room for three edges a face, so no regrowth.
+        out.reserve(3 * faces.len());
+        face_edges(state, faces, changed, out);
         for group in out.chunks_mut(LANES) {
             // A short last group repeats its first edge.
             let edges = std::array::from_fn(|i| {
@@ -408,8 +408,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         (Vec::new(), Vec::new(), Vec::new());
     let (mut selected, mut selected_tmp): (Vec<(u32, u32, u32)>, Vec<_>) = (Vec::new(), Vec::new());
     let vertex_bits = u32::BITS - (state.pos.len() as u32).leading_zeros();
-    // The vertices whose edges need plans: the survivors of the last pass's collapses.
-    let mut changed_list: Vec<u32> = Vec::new();
     let mut found: Vec<Vec<Cand>> = Vec::new();
     while state.live_faces > target {
         pass += 1;
@@ -434,24 +432,19 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         }
         cands.truncate(kept);
         let st: &State = state;
-        if prev == 0 {
-            changed_list.clear();
-            changed_list.extend((0..st.pos.len() as u32).filter(|&v| st.vertex_alive[v as usize]));
-        }
-        changed_list.sort_unstable();
-        // Into one buffer per chunk of vertices, kept from pass to pass (fresh memory costs a
+        // Into one buffer per chunk of faces, kept from pass to pass (fresh memory costs a
         // page fault per 4 KiB).
-        let chunks = changed_list.len().div_ceil(PLAN_CHUNK);
+        let chunks = st.faces.len().div_ceil(PLAN_CHUNK);
         if found.len() < chunks {
             found.resize_with(chunks, Vec::new);
         }
-        changed_list
+        st.faces
             .par_chunks(PLAN_CHUNK)
             .zip(found[..chunks].par_iter_mut())
-            .for_each(|(vertices, out)| {
+            .for_each(|(faces, out)| {
                 crate::simd::with_best_simd(PlanChunk {
                     state: st,
-                    vertices,
+                    faces,
                     changed: &changed,
                     out,
                 });
@@ -461,7 +454,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         for f in &found[..chunks] {
             fresh.extend_from_slice(f);
         }
-        changed_list.clear();
         // By the top 22 bits of the priority (sign, exponent and 13 bits of mantissa: a
         // relative resolution of about 1e-4, far finer than the passes' limits).
         radix_sort(&mut fresh, &mut tmp, 22, key);
@@ -520,7 +512,6 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             for (&(a, b, prio), ok) in selected.iter().zip(done) {
                 if ok {
                     worst_priority = worst_priority.max(prio);
-                    changed_list.push(if state.vertex_alive[a as usize] { a } else { b });
                 } else {
                     touched[a as usize] = 0;
                     touched[b as usize] = 0;
