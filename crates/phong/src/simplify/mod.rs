@@ -42,7 +42,7 @@ pub use topology::{ManifoldReport, manifold_report};
 
 use crate::mesh::Mesh;
 use collapse::State;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -169,9 +169,11 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
         .with_min_len(passes::MIN_TASK)
         .map(|v| {
             let mut q = Quadric::default();
+            let at = dvec(pos[v as usize]);
             for &f in adj.faces(v) {
                 let p = &planes[f as usize];
-                q += Quadric::from_nd(p.n, p.d, p.weight);
+                let n = dvec(Vec3::from_array(p.n));
+                q += Quadric::from_nd(n, -n.dot(at), f64::from(p.weight));
             }
             let (pen, on_boundary) = boundary_penalty(v, &pos, &faces, &adj);
             if on_boundary {
@@ -183,30 +185,31 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     State::new(pos, quad, boundary, faces, normal0, adj, lock_boundary)
 }
 
-/// A plane `n·x + d = 0` (unit `n`) with a weight.
+/// A face's unit normal `n` and its weight (its area), in `f32`: 16 bytes a face instead of 40
+/// for the plane in `f64` (the array is written once and read by each corner; on a first call
+/// each 4 KiB of it costs a page fault). Each corner `v` takes the plane `n·(x − v) = 0`
+/// through itself, so its quadric is zero at its position (up to rounding); `n` is within
+/// `f32` rounding (about 1e-7 radians) of the face's normal.
 struct Plane {
-    n: DVec3,
-    d: f64,
-    weight: f64,
+    n: [f32; 3],
+    weight: f32,
 }
 
-/// The plane of a triangle weighted by its area (weight 0 for a degenerate one).
+/// The normal of a triangle and its area, computed in `f64` (a zero normal and weight for a
+/// degenerate one; an area beyond `f32`'s range is clamped to its largest value).
 fn face_plane(p: [Vec3; 3]) -> Plane {
     let [a, b, c] = p.map(dvec);
     let n = (b - a).cross(c - a);
     let len = n.length();
     if len.is_nan() || len <= 0.0 {
         return Plane {
-            n: DVec3::ZERO,
-            d: 0.0,
+            n: [0.0; 3],
             weight: 0.0,
         };
     }
-    let n = n / len;
     Plane {
-        n,
-        d: -n.dot(a),
-        weight: 0.5 * len,
+        n: (n / len).as_vec3().to_array(),
+        weight: (0.5 * len).min(f64::from(f32::MAX)) as f32,
     }
 }
 
