@@ -417,27 +417,33 @@ impl Block<'_> {
     /// that `v` comes first (corners relative to the block); false when a corner is not the
     /// block's.
     fn gather(&mut self, v: u32) -> bool {
-        let (lo, n) = (self.range.start, self.range.len() as u32);
-        let lv = v - lo;
+        let (lo, n) = (self.range.start, self.remap.len() as u32);
         for &f in self.adj.faces(v) {
-            let mut t = [0u32; 3];
-            for (c, &x) in t.iter_mut().zip(&self.faces[f as usize]) {
-                let l = x.wrapping_sub(lo);
-                if l >= n {
-                    return false;
-                }
-                let y = self.remap[l as usize].wrapping_sub(lo);
-                if y >= n {
-                    return false;
-                }
-                *c = y;
+            let [x0, x1, x2] = self.faces[f as usize];
+            // `v` is untouched, so it is exactly one corner (itself in the remap), and no other
+            // corner maps to it: the face is degenerate exactly when the other two have become
+            // one. Those two, in winding order after `v` (chosen without branches: which corner
+            // is `v` is a coin toss).
+            let (a, b) = if x0 == v {
+                (x1, x2)
+            } else if x1 == v {
+                (x2, x0)
+            } else {
+                (x0, x1)
+            };
+            let (la, lb) = (a.wrapping_sub(lo), b.wrapping_sub(lo));
+            if la.max(lb) >= n {
+                return false;
             }
-            // `v` is untouched, so it is exactly one corner, and no other corner maps to it:
-            // the face is degenerate exactly when the other two have become one.
-            let at = usize::from(t[1] == lv) + 2 * usize::from(t[2] == lv);
-            let (a, b) = (t[(at + 1) % 3], t[(at + 2) % 3]);
-            if a != b {
-                self.ring.push((f, [a, b]));
+            let (ya, yb) = (
+                self.remap[la as usize].wrapping_sub(lo),
+                self.remap[lb as usize].wrapping_sub(lo),
+            );
+            if ya.max(yb) >= n {
+                return false;
+            }
+            if ya != yb {
+                self.ring.push((f, [ya, yb]));
             }
         }
         true
@@ -466,22 +472,23 @@ impl Block<'_> {
         }
         let (k, r) = (self.local(plan.keep) as u32, self.local(plan.remove) as u32);
         self.stamp = self.stamp.wrapping_add(2);
-        let (s, s2) = (self.stamp, self.stamp.wrapping_add(1));
+        let s = self.stamp;
         for &(_, t) in &self.ring[..split] {
             for v in t {
                 self.mark[v as usize] = s;
             }
         }
+        // Counted without branches: which faces hold `k`, and which corners are marked, are
+        // coin tosses, and a mispredicted branch costs more than the arithmetic.
         let (mut shared, mut common) = (0, 0);
         for &(_, t) in &self.ring[split..] {
-            if t.contains(&k) {
-                shared += 1;
-            }
+            shared += usize::from(t[0] == k) + usize::from(t[1] == k);
             for v in t {
-                if v != k && self.mark[v as usize] == s {
-                    self.mark[v as usize] = s2;
-                    common += 1;
-                }
+                let m = &mut self.mark[v as usize];
+                let hit = (v != k) & (*m == s);
+                // Marked `s + 1` once counted (the stamp moves on by 2 a check).
+                *m += u32::from(hit);
+                common += usize::from(hit);
             }
         }
         if shared == 0 || common != shared {
@@ -492,29 +499,12 @@ impl Block<'_> {
         }
         // Squared qualities (no square roots); the faces' quality before the collapse is only
         // needed when one after it is poor.
-        let mut after2 = f32::INFINITY;
-        let p = plan.pos;
-        for (i, &(f, [a, b])) in self.ring.iter().enumerate() {
-            let (v, other) = if i < split { (k, r) } else { (r, k) };
-            if a == other || b == other {
-                continue;
-            }
-            let (pv, pa, pb) = (
-                self.pos[v as usize],
-                self.pos[a as usize],
-                self.pos[b as usize],
-            );
-            let n0 = (pa - pv).cross(pb - pv);
-            let (m0, m2) = (pa - p, pb - p);
-            let n1 = m0.cross(m2);
-            // The normal turns by less than 90° from now and from the input (so that a face
-            // cannot turn over in several small steps either).
-            let input = self.normal0[f as usize].map(f32::from);
-            if n0.dot(n1) <= 0.0 || n1.dot(Vec3::from_array(input)) <= 0.0 {
-                return (Verdict::Reject, shared);
-            }
-            after2 = after2.min(quality2(n1, m0, pb - pa, m2));
+        let (flip_k, after_k) = self.flips_and_quality(&self.ring[..split], k, r, plan.pos);
+        let (flip_r, after_r) = self.flips_and_quality(&self.ring[split..], r, k, plan.pos);
+        if flip_k | flip_r {
+            return (Verdict::Reject, shared);
         }
+        let after2 = after_k.min(after_r);
         if after2 >= QUALITY_THRESHOLD * QUALITY_THRESHOLD {
             return (Verdict::Allow(1.0), shared);
         }
@@ -535,6 +525,37 @@ impl Block<'_> {
         let after = after2.sqrt();
         let ratio = f64::from(QUALITY_THRESHOLD / after.max(1e-3));
         (Verdict::Allow(ratio * ratio), shared)
+    }
+
+    /// For the faces `ring` around `v` (see [`Block::gather`]) when `v` moves to `p`: whether one
+    /// that survives the collapse of the edge `v other` flips (its normal turns by 90° or more
+    /// from now or from the input, so that a face cannot turn over in several small steps
+    /// either) or degenerates, and the least squared quality of those that survive. (Computing
+    /// the faces on the edge too and masking them, instead of the branch, was slower: apply
+    /// +1.3 ms on bunny at 1%.)
+    #[inline(always)]
+    fn flips_and_quality(
+        &self,
+        ring: &[(u32, [u32; 2])],
+        v: u32,
+        other: u32,
+        p: Vec3,
+    ) -> (bool, f32) {
+        let pv = self.pos[v as usize];
+        let (mut flip, mut after2) = (false, f32::INFINITY);
+        for &(f, [a, b]) in ring {
+            if a == other || b == other {
+                continue;
+            }
+            let (pa, pb) = (self.pos[a as usize], self.pos[b as usize]);
+            let n0 = (pa - pv).cross(pb - pv);
+            let (m0, m2) = (pa - p, pb - p);
+            let n1 = m0.cross(m2);
+            let input = Vec3::from_array(self.normal0[f as usize].map(f32::from));
+            flip |= (n0.dot(n1) <= 0.0) | (n1.dot(input) <= 0.0);
+            after2 = after2.min(quality2(n1, m0, pb - pa, m2));
+        }
+        (flip, after2)
     }
 
     /// Performs `plan` (checked, with `shared` faces on the edge): `remove` merges into

@@ -87,15 +87,13 @@ fn face_edges(
                 a: u.min(w),
                 b: u.max(w),
             };
-            if u < w {
-                n += usize::from(any);
-            } else if any
-                && state.boundary[u as usize]
-                && state.boundary[w as usize]
-                && !has_half_edge(state, w, u)
-            {
-                n += 1;
+            let forward = u < w;
+            let mut keep = forward & any;
+            // Rare (both ends on the boundary), so a branch that predicts well.
+            if state.boundary[u as usize] & state.boundary[w as usize] {
+                keep |= !forward & any && !has_half_edge(state, w, u);
             }
+            n += usize::from(keep);
         }
         // All three are copied (a fixed-size copy) and the unused ones cut off again.
         let len = out.len();
@@ -480,28 +478,39 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
         // Candidates before `first` are all taken (the later rounds skip them).
         let mut first = 0;
         for _round in 0..rounds {
-            selected.clear();
             let removed = faces_at_start - state.live_faces;
             let mut planned = removed;
             while first < cands.len() && cands[first].prio & TAKEN != 0 {
                 first += 1;
             }
+            // The most picks: each adds 2 to `planned`, and none is made once it reaches
+            // 2 · goal_faces; each takes two live vertices.
+            let most = (cands.len() - first)
+                .min((2 * goal_faces).saturating_sub(removed) / 2 + 1)
+                .min(state.live_vertices / 2);
+            selected.clear();
+            selected.resize(most + 1, (0, 0, 0));
+            let mut picks = 0;
+            // Without branching on whether a candidate is free (a coin toss): every one is
+            // written to the next slot (one more than the most picks), and the slot advances
+            // when it is.
             for c in cands[first..].iter_mut() {
-                if c.prio & TAKEN != 0 {
-                    continue;
-                }
-                if planned >= 2 * goal_faces || (c.prio > limit && planned > goal_faces / 6) {
+                let taken = c.prio & TAKEN != 0;
+                if !taken & (c.prio > limit) & (planned > goal_faces / 6)
+                    | (planned >= 2 * goal_faces)
+                {
                     break;
                 }
-                if touched[c.a as usize] == pass || touched[c.b as usize] == pass {
-                    continue;
-                }
-                touched[c.a as usize] = pass;
-                touched[c.b as usize] = pass;
-                selected.push((c.a.min(c.b), c.a.max(c.b), c.prio));
-                c.prio |= TAKEN;
-                planned += 2;
+                let (ta, tb) = (touched[c.a as usize], touched[c.b as usize]);
+                let free = !taken & (ta != pass) & (tb != pass);
+                touched[c.a as usize] = if free { pass } else { ta };
+                touched[c.b as usize] = if free { pass } else { tb };
+                selected[picks] = (c.a.min(c.b), c.a.max(c.b), c.prio);
+                c.prio |= u32::from(free) << 31;
+                picks += usize::from(free);
+                planned += 2 * usize::from(free);
             }
+            selected.truncate(picks);
             if selected.is_empty() {
                 break;
             }
