@@ -250,29 +250,40 @@ fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -
 /// face as the one after and one as the one before). A quick test for the common case; fans of
 /// more than 16 faces are left to the general one.
 fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
-    if fs.is_empty() || fs.len() > 16 {
-        return false;
+    match fs.len() {
+        0 => false,
+        1..=8 => closed_fan_n::<8>(v, fs, faces),
+        9..=16 => closed_fan_n::<16>(v, fs, faces),
+        _ => false,
     }
-    let (mut next, mut prev) = ([0u32; 16], [0u32; 16]);
+}
+
+/// [`closed_fan`] for fans of at most `N` faces: `N` × `N` comparisons, every one made, so that
+/// no loop's length depends on the fan's (a loop that ends at a varying count mispredicts its
+/// exit; these were a quarter of a million mispredictions a call on bunny).
+#[inline(always)]
+fn closed_fan_n<const N: usize>(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
+    // Padded with a value that is no vertex.
+    let (mut next, mut prev) = ([u32::MAX; N], [u32::MAX; N]);
     for (i, &f) in fs.iter().enumerate() {
-        let t = faces[f as usize];
-        let k = if t[0] == v {
-            0
-        } else if t[1] == v {
-            1
+        // The corners after `v` in the face's winding (by selects: which is `v` is a coin toss).
+        let [t0, t1, t2] = faces[f as usize];
+        (next[i], prev[i]) = if t0 == v {
+            (t1, t2)
+        } else if t1 == v {
+            (t2, t0)
         } else {
-            2
+            (t0, t1)
         };
-        next[i] = t[(k + 1) % 3];
-        prev[i] = t[(k + 2) % 3];
     }
     // Each value of `next` once in `next` and once in `prev` (of the same length): then the
     // values are distinct and `prev` is a permutation of them. Pairwise counts, without
-    // branches on the comparisons (searches that stop early mispredict their exits).
-    let (next, prev) = (&next[..fs.len()], &prev[..fs.len()]);
-    next.iter().fold(true, |ok, &w| {
-        let count = |l: &[u32]| l.iter().map(|&x| u32::from(x == w)).sum::<u32>();
-        ok & (count(next) == 1) & (count(prev) == 1)
+    // branches on the comparisons (searches that stop early mispredict their exits); the
+    // padding's counts are not looked at.
+    (0..N).fold(true, |ok, i| {
+        let w = next[i];
+        let count = |l: &[u32; N]| l.iter().map(|&x| u32::from(x == w)).sum::<u32>();
+        ok & ((i >= fs.len()) | ((count(&next) == 1) & (count(&prev) == 1)))
     })
 }
 

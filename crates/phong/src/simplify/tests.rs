@@ -254,3 +254,38 @@ fn a_panic_in_the_work_is_passed_on_not_a_hang() {
     assert!(caught.is_err());
     assert_eq!(pool.install(|| with_spinner(|| 7)), 7);
 }
+
+/// The faces of a fan of `n` triangles around vertex 0 (rim 1..=n), closed or not, as
+/// `closed_fan` reads them.
+fn fan(n: u32, closed: bool) -> Vec<[u32; 3]> {
+    let rim = |i: u32| 1 + i % n;
+    (0..if closed { n } else { n - 1 })
+        .map(|i| [0, rim(i), rim(i + 1)])
+        .collect()
+}
+
+#[test]
+fn closed_fan_tells_closed_fans_of_every_size_from_open_ones() {
+    for n in 3..=20u32 {
+        for closed in [true, false] {
+            let faces = fan(n, closed);
+            let ids: Vec<u32> = (0..faces.len() as u32).collect();
+            // Up to 16 faces the quick test decides; beyond, it leaves them to the general one.
+            let expect = closed && n <= 16;
+            assert_eq!(closed_fan(0, &ids, &faces), expect, "n {n} closed {closed}");
+            // The same with the centre in another corner of each face.
+            let turned: Vec<[u32; 3]> = faces.iter().map(|t| [t[1], t[2], t[0]]).collect();
+            assert_eq!(closed_fan(0, &ids, &turned), expect, "turned, n {n}");
+        }
+        // A face listed twice: an edge with three faces, not a closed fan.
+        let mut faces = fan(n, true);
+        faces.push(faces[0]);
+        let ids: Vec<u32> = (0..faces.len() as u32).collect();
+        assert!(!closed_fan(0, &ids, &faces), "doubled, n {n}");
+        // Two faces flipped against their neighbours.
+        let mut faces = fan(n, true);
+        faces[1] = [0, faces[1][2], faces[1][1]];
+        let ids: Vec<u32> = (0..faces.len() as u32).collect();
+        assert!(!closed_fan(0, &ids, &faces), "flipped, n {n}");
+    }
+}
