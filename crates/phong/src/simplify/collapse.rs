@@ -294,8 +294,14 @@ impl State {
         self.face_normal0.truncate(w);
         debug_assert_eq!(w, self.live_faces);
         if adjacency {
-            let alive = &self.vertex_alive;
-            self.live.retain(|&v| alive[v as usize]);
+            // Compacted without branching on which stay (a third die in a pass, by chance).
+            let mut w = 0;
+            for i in 0..self.live.len() {
+                let v = self.live[i];
+                self.live[w] = v;
+                w += usize::from(self.vertex_alive[v as usize]);
+            }
+            self.live.truncate(w);
             self.adj.rebuild(self.live.iter().copied(), &self.faces);
         }
     }

@@ -200,6 +200,15 @@ fn merge(a: &[Cand], b: &[Cand], out: &mut Vec<Cand>) {
     out.extend_from_slice(&b[j..]);
 }
 
+/// Sets `v`'s length to `len`, filling only what it grows by (the caller overwrites it all).
+fn set_len<T: Copy + Default>(v: &mut Vec<T>, len: usize) {
+    if v.len() > len {
+        v.truncate(len);
+    } else {
+        v.resize(len, T::default());
+    }
+}
+
 /// Sorts `v` stably (ties keep their order) by `key`, of which only the low `bits` bits may be
 /// set, by LSD radix passes of 11 bits through `tmp`; a pass whose digit is the same for all is
 /// skipped.
@@ -209,9 +218,57 @@ fn radix_sort<T: Copy + Default>(
     bits: u32,
     key: impl Fn(&T) -> u32,
 ) {
-    tmp.clear();
-    tmp.resize(v.len(), T::default());
-    for shift in (0..bits).step_by(11) {
+    radix_passes(v, tmp, 0, bits, key);
+}
+
+/// The items of `parts`, in order, into `out`, sorted like [`radix_sort`] (`tmp` is scratch):
+/// the first pass scatters straight from the parts, so they are not copied into one list first.
+fn radix_sort_parts<T: Copy + Default>(
+    parts: &[Vec<T>],
+    out: &mut Vec<T>,
+    tmp: &mut Vec<T>,
+    bits: u32,
+    key: impl Fn(&T) -> u32,
+) {
+    let total = parts.iter().map(Vec::len).sum();
+    set_len(out, total);
+    let mut count = [0usize; 2048];
+    for c in parts.iter().flatten() {
+        count[(key(c) & 2047) as usize] += 1;
+    }
+    if count.contains(&total) {
+        // The first digit is the same for all: the parts in a row.
+        let mut at = 0;
+        for p in parts {
+            out[at..at + p.len()].copy_from_slice(p);
+            at += p.len();
+        }
+    } else {
+        let mut sum = 0;
+        for n in count.iter_mut() {
+            let here = *n;
+            *n = sum;
+            sum += here;
+        }
+        for c in parts.iter().flatten() {
+            let d = (key(c) & 2047) as usize;
+            out[count[d]] = *c;
+            count[d] += 1;
+        }
+    }
+    radix_passes(out, tmp, 11, bits, key);
+}
+
+/// The passes of [`radix_sort`] for the digits from bit `from` on.
+fn radix_passes<T: Copy + Default>(
+    v: &mut Vec<T>,
+    tmp: &mut Vec<T>,
+    from: u32,
+    bits: u32,
+    key: impl Fn(&T) -> u32,
+) {
+    set_len(tmp, v.len());
+    for shift in (from..bits).step_by(11) {
         let mut count = [0usize; 2048];
         for c in v.iter() {
             count[((key(c) >> shift) & 2047) as usize] += 1;
@@ -447,14 +504,9 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                     out,
                 });
             });
-        fresh.clear();
-        fresh.reserve(found[..chunks].iter().map(Vec::len).sum());
-        for f in &found[..chunks] {
-            fresh.extend_from_slice(f);
-        }
         // By the top 22 bits of the priority (sign, exponent and 13 bits of mantissa: a
         // relative resolution of about 1e-4, far finer than the passes' limits).
-        radix_sort(&mut fresh, &mut tmp, 22, key);
+        radix_sort_parts(&found[..chunks], &mut fresh, &mut tmp, 22, key);
         if cands.is_empty() {
             std::mem::swap(&mut cands, &mut fresh);
         } else {
