@@ -218,57 +218,8 @@ fn radix_sort<T: Copy + Default>(
     bits: u32,
     key: impl Fn(&T) -> u32,
 ) {
-    radix_passes(v, tmp, 0, bits, key);
-}
-
-/// The items of `parts`, in order, into `out`, sorted like [`radix_sort`] (`tmp` is scratch):
-/// the first pass scatters straight from the parts, so they are not copied into one list first.
-fn radix_sort_parts<T: Copy + Default>(
-    parts: &[Vec<T>],
-    out: &mut Vec<T>,
-    tmp: &mut Vec<T>,
-    bits: u32,
-    key: impl Fn(&T) -> u32,
-) {
-    let total = parts.iter().map(Vec::len).sum();
-    set_len(out, total);
-    let mut count = [0usize; 2048];
-    for c in parts.iter().flatten() {
-        count[(key(c) & 2047) as usize] += 1;
-    }
-    if count.contains(&total) {
-        // The first digit is the same for all: the parts in a row.
-        let mut at = 0;
-        for p in parts {
-            out[at..at + p.len()].copy_from_slice(p);
-            at += p.len();
-        }
-    } else {
-        let mut sum = 0;
-        for n in count.iter_mut() {
-            let here = *n;
-            *n = sum;
-            sum += here;
-        }
-        for c in parts.iter().flatten() {
-            let d = (key(c) & 2047) as usize;
-            out[count[d]] = *c;
-            count[d] += 1;
-        }
-    }
-    radix_passes(out, tmp, 11, bits, key);
-}
-
-/// The passes of [`radix_sort`] for the digits from bit `from` on.
-fn radix_passes<T: Copy + Default>(
-    v: &mut Vec<T>,
-    tmp: &mut Vec<T>,
-    from: u32,
-    bits: u32,
-    key: impl Fn(&T) -> u32,
-) {
     set_len(tmp, v.len());
-    for shift in (from..bits).step_by(11) {
+    for shift in (0..bits).step_by(11) {
         let mut count = [0usize; 2048];
         for c in v.iter() {
             count[((key(c) >> shift) & 2047) as usize] += 1;
@@ -288,6 +239,61 @@ fn radix_passes<T: Copy + Default>(
             count[d] += 1;
         }
         std::mem::swap(v, tmp);
+    }
+}
+
+/// The items of `parts`, in order, into `out`, sorted like [`radix_sort`] by a key of at most
+/// 22 bits (`tmp` is scratch): both digits are counted in one read of the parts, and the first
+/// pass scatters straight from them, so they are not copied into one list first.
+fn radix_sort_parts<T: Copy + Default>(
+    parts: &[Vec<T>],
+    out: &mut Vec<T>,
+    tmp: &mut Vec<T>,
+    key: impl Fn(&T) -> u32,
+) {
+    let total = parts.iter().map(Vec::len).sum();
+    set_len(out, total);
+    set_len(tmp, total);
+    let (mut low, mut high) = ([0usize; 2048], [0usize; 2048]);
+    for c in parts.iter().flatten() {
+        let k = key(c);
+        debug_assert!(k < 1 << 22);
+        low[(k & 2047) as usize] += 1;
+        high[((k >> 11) & 2047) as usize] += 1;
+    }
+    let starts = |count: &mut [usize; 2048]| {
+        let mut sum = 0;
+        for n in count.iter_mut() {
+            let here = *n;
+            *n = sum;
+            sum += here;
+        }
+    };
+    // A digit that is the same for all is skipped (its pass would keep the order).
+    let (skip_low, skip_high) = (low.contains(&total), high.contains(&total));
+    starts(&mut low);
+    starts(&mut high);
+    if skip_low {
+        let mut at = 0;
+        for p in parts {
+            tmp[at..at + p.len()].copy_from_slice(p);
+            at += p.len();
+        }
+    } else {
+        for c in parts.iter().flatten() {
+            let d = (key(c) & 2047) as usize;
+            tmp[low[d]] = *c;
+            low[d] += 1;
+        }
+    }
+    if skip_high {
+        std::mem::swap(out, tmp);
+    } else {
+        for c in tmp.iter() {
+            let d = ((key(c) >> 11) & 2047) as usize;
+            out[high[d]] = *c;
+            high[d] += 1;
+        }
     }
 }
 
@@ -506,7 +512,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
             });
         // By the top 22 bits of the priority (sign, exponent and 13 bits of mantissa: a
         // relative resolution of about 1e-4, far finer than the passes' limits).
-        radix_sort_parts(&found[..chunks], &mut fresh, &mut tmp, 22, key);
+        radix_sort_parts(&found[..chunks], &mut fresh, &mut tmp, key);
         if cands.is_empty() {
             std::mem::swap(&mut cands, &mut fresh);
         } else {
