@@ -108,6 +108,23 @@ fn cost_and_priority(q: &Quadric, pa: DVec3, pb: DVec3, pos: Vec3) -> (f64, f64)
     )
 }
 
+/// Which end of edge `(a, b)` (both in `ends`) a collapse keeps and which it removes: the lower
+/// one is kept, except that under the boundary lock a boundary end is kept (`None` when both
+/// are on the boundary: the lock forbids the collapse).
+#[inline(always)]
+fn roles(ends: &Ends, a: u32, b: u32) -> Option<(u32, u32)> {
+    let (la, lb) = ((a - ends.offset) as usize, (b - ends.offset) as usize);
+    let (ba, bb) = (ends.boundary[la], ends.boundary[lb]);
+    if ends.lock_boundary && (ba || bb) {
+        return match (ba, bb) {
+            (true, true) => None,
+            (true, false) => Some((a, b)),
+            _ => Some((b, a)),
+        };
+    }
+    Some((a.min(b), a.max(b)))
+}
+
 /// The cheapest way to collapse edge `(a, b)` (both in `ends`), or `None` when the boundary lock
 /// forbids it.
 fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
@@ -126,13 +143,10 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
             priority,
         })
     };
-    let (ba, bb) = (ends.boundary[la], ends.boundary[lb]);
-    if ends.lock_boundary && (ba || bb) {
-        return match (ba, bb) {
-            (true, true) => None,
-            (true, false) => plan(a, b, pos_a),
-            _ => plan(b, a, pos_b),
-        };
+    let (keep, remove) = roles(ends, a, b)?;
+    if ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb]) {
+        // The kept end stays where it is.
+        return plan(keep, remove, if keep == a { pos_a } else { pos_b });
     }
     let p = match trusted_optimum(&q, pa, pb) {
         (x, true) => x,
@@ -354,6 +368,7 @@ impl State {
                 removed_faces: 0,
                 removed_vertices: 0,
                 ring: Vec::new(),
+                split: 0,
             });
             lo = hi;
         }
@@ -393,6 +408,8 @@ pub(crate) struct Block<'a> {
     /// `(face, [a, b])` where the face is `(end, a, b)` in its winding, corners relative to the
     /// block.
     ring: Vec<(u32, [u32; 2])>,
+    /// Where the removed end's faces start in `ring`.
+    split: usize,
 }
 
 impl Block<'_> {
@@ -409,14 +426,34 @@ impl Block<'_> {
     /// The cheapest way to collapse edge `(a, b)` (both owned), or `None` when the boundary
     /// lock forbids it.
     pub fn plan(&self, a: u32, b: u32) -> Option<Plan> {
-        let ends = Ends {
+        plan_edge(&self.ends(), a, b)
+    }
+
+    /// What [`plan_edge`] reads, for this block's vertices.
+    #[inline(always)]
+    fn ends(&self) -> Ends<'_> {
+        Ends {
             offset: self.range.start,
             quad: self.quad,
             pos: self.pos,
             boundary: self.boundary,
             lock_boundary: self.lock_boundary,
-        };
-        plan_edge(&ends, a, b)
+        }
+    }
+
+    /// Gathers the current faces around the ends of edge `(a, b)` (both owned and untouched in
+    /// this pass) for [`Block::check`], the kept end's first (see [`roles`]): false when a
+    /// corner is not the block's (the collapse must be decided in another block), or when the
+    /// boundary lock forbids the collapse. Done before the plan is computed, so that a deferred
+    /// collapse does not compute it (a tenth of a round's picks are deferred on bunny).
+    pub fn gather_ends(&mut self, a: u32, b: u32) -> Option<bool> {
+        let (keep, remove) = roles(&self.ends(), a, b)?;
+        self.ring.clear();
+        if !self.gather(keep) {
+            return Some(false);
+        }
+        self.split = self.ring.len();
+        Some(self.gather(remove))
     }
 
     /// Collects the current faces around `v` (untouched in this pass) into `ring`, turned so
@@ -455,7 +492,7 @@ impl Block<'_> {
         true
     }
 
-    /// Whether `plan` (ends owned and untouched in this pass) keeps the mesh manifold (the link
+    /// Whether `plan` (its ends' faces gathered by [`Block::gather_ends`]) keeps the mesh manifold (the link
     /// condition: the ends' common neighbours are exactly the apexes of the faces on the edge;
     /// no interior edge joins two boundary vertices) and no surviving face flips or
     /// degenerates; if so, how much to raise its priority for the shape of the triangles it
@@ -468,14 +505,7 @@ impl Block<'_> {
         {
             return (Verdict::Reject, 0);
         }
-        self.ring.clear();
-        if !self.gather(plan.keep) {
-            return (Verdict::Defer, 0);
-        }
-        let split = self.ring.len();
-        if !self.gather(plan.remove) {
-            return (Verdict::Defer, 0);
-        }
+        let split = self.split;
         let (k, r) = (self.local(plan.keep) as u32, self.local(plan.remove) as u32);
         self.stamp = self.stamp.wrapping_add(2);
         let s = self.stamp;

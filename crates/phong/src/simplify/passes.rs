@@ -304,6 +304,11 @@ fn try_collapse(block: &mut Block, a: u32, b: u32, ctx: &Ctx, acc: &mut Outcome)
     let Ctx {
         limit, max_error, ..
     } = *ctx;
+    match block.gather_ends(a, b) {
+        None => return Verdict::Reject,
+        Some(false) => return Verdict::Defer,
+        Some(true) => {}
+    }
     let Some(plan) = block.plan(a, b) else {
         return Verdict::Reject;
     };
