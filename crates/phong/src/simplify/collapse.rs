@@ -492,12 +492,12 @@ impl Block<'_> {
         true
     }
 
-    /// Whether `plan` (its ends' faces gathered by [`Block::gather_ends`]) keeps the mesh manifold (the link
-    /// condition: the ends' common neighbours are exactly the apexes of the faces on the edge;
-    /// no interior edge joins two boundary vertices) and no surviving face flips or
-    /// degenerates; if so, how much to raise its priority for the shape of the triangles it
-    /// leaves: 1 when none falls below [`QUALITY_THRESHOLD`] or below the worst one it
-    /// replaces. Also returns the number of faces on the edge.
+    /// Whether `plan` (its ends' faces gathered by [`Block::gather_ends`]) keeps the mesh
+    /// manifold (the link condition: the ends' common neighbours are exactly the apexes of the
+    /// faces on the edge; no interior edge joins two boundary vertices) and no surviving face
+    /// flips or degenerates; if so, how much to raise its priority for the shape of the
+    /// triangles it leaves: 1 when none falls below [`QUALITY_THRESHOLD`] or below the worst
+    /// one it replaces. Also returns the number of faces on the edge.
     pub fn check(&mut self, plan: &Plan) -> (Verdict, usize) {
         if self
             .live_vertices

@@ -26,7 +26,8 @@ pub struct SurfaceError {
 }
 
 /// Samples `samples` points on each mesh and measures their distance to the other (see the
-/// module docs); the one-sided maxima also include every vertex used by a face. Deterministic in `seed`.
+/// module docs); the one-sided maxima also include every vertex used by a face. Deterministic
+/// in `seed`.
 pub fn surface_error(a: &Mesh, b: &Mesh, samples: usize, seed: u64) -> SurfaceError {
     let diag = f64::from(bbox_diagonal(&a.positions)).max(f64::MIN_POSITIVE);
     let (mean_ab, max_ab) = one_sided(a, &Bvh::new(b), samples, seed);

@@ -6,7 +6,8 @@
 //!
 //! 1. costs the edges of the current mesh (in parallel; a plan depends only on the quadrics,
 //!    positions and boundary flags of its two ends, so only the edges at the survivors of the
-//!    last pass's collapses are costed again, the others keep their plans),
+//!    last pass's collapses are costed again, found by a scan of the faces, and the others
+//!    keep their plans),
 //! 2. sorts the new plans by priority and merges them into the kept ones (stable, ties by edge
 //!    order, so the result is deterministic), and
 //! 3. picks, cheapest first, the collapses whose two ends no earlier pick of the pass has —
