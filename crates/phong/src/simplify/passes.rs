@@ -76,30 +76,35 @@ fn face_edges(
 ) {
     for t in faces {
         let c = t.map(changed);
-        // Written without branching on which to keep (that test is a coin toss, and a
-        // misprediction is costly), then pushed in a row.
-        let mut edges = [Cand::default(); 3];
-        let mut n = 0;
-        for k in 0..3 {
+        // The three edges and whether each is kept, without branching on that (a coin toss,
+        // and a misprediction is costly).
+        let edge = |k: usize| {
             let (u, w) = (t[k], t[(k + 1) % 3]);
             let any = c[k] | c[(k + 1) % 3];
-            edges[n] = Cand {
-                prio: NO_PLAN,
-                a: u.min(w),
-                b: u.max(w),
-            };
             let forward = u < w;
             let mut keep = forward & any;
             // Rare (both ends on the boundary), so a branch that predicts well.
             if state.boundary[u as usize] & state.boundary[w as usize] {
                 keep |= !forward & any && !has_half_edge(state, w, u);
             }
-            n += usize::from(keep);
-        }
-        // All three are copied (a fixed-size copy) and the unused ones cut off again.
+            let cand = Cand {
+                prio: NO_PLAN,
+                a: u.min(w),
+                b: u.max(w),
+            };
+            (cand, usize::from(keep))
+        };
+        let ((e0, k0), (e1, k1), (e2, k2)) = (edge(0), edge(1), edge(2));
+        // All three are pushed, the kept ones moved to the front and the rest cut off again:
+        // stores of values in registers only (building the kept list on the stack and copying
+        // it stalled on reading back what had just been written there).
         let len = out.len();
-        out.extend_from_slice(&edges);
-        out.truncate(len + n);
+        out.push(e0);
+        out.push(e1);
+        out.push(e2);
+        out[len + k0] = e1;
+        out[len + k0 + k1] = e2;
+        out.truncate(len + k0 + k1 + k2);
     }
 }
 
