@@ -161,22 +161,30 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
 /// by the boundary lock take `plan_edge` itself.
 #[inline(always)]
 fn plan_priorities(ends: &Ends, edges: [[u32; 2]; LANES]) -> [Option<f64>; LANES] {
-    // The lanes' inputs, component-major.
-    let mut quad = [[0.0; LANES]; 11];
-    let mut ends_at = [[0.0; LANES]; 6];
-    let mut special = [false; LANES];
+    // The lanes' inputs, component-major. Each lane's values are gathered first and the rows
+    // then built from them (filling the rows element by element on the stack made their first
+    // vector read wait for those narrow stores: 8% of the planning's samples, perf).
+    let (mut at, mut sums) = ([(0, 0); LANES], [[0.0; 11]; LANES]);
     for (i, &[a, b]) in edges.iter().enumerate() {
         let (la, lb) = ((a - ends.offset) as usize, (b - ends.offset) as usize);
-        let q = ends.quad[la].sum(ends.quad[lb]).to_array();
-        for k in 0..11 {
-            quad[k][i] = q[k];
-        }
-        for k in 0..3 {
-            ends_at[k][i] = f64::from(ends.pos[la][k]);
-            ends_at[3 + k][i] = f64::from(ends.pos[lb][k]);
-        }
-        special[i] = ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb]);
+        at[i] = (la, lb);
+        sums[i] = ends.quad[la].sum(ends.quad[lb]).to_array();
     }
+    let quad: [[f64; LANES]; 11] = std::array::from_fn(|k| std::array::from_fn(|i| sums[i][k]));
+    let ends_at: [[f64; LANES]; 6] = std::array::from_fn(|k| {
+        std::array::from_fn(|i| {
+            let (la, lb) = at[i];
+            f64::from(if k < 3 {
+                ends.pos[la][k]
+            } else {
+                ends.pos[lb][k - 3]
+            })
+        })
+    });
+    let special: [bool; LANES] = std::array::from_fn(|i| {
+        let (la, lb) = at[i];
+        ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb])
+    });
     let (mut priority, mut trusted) = ([0.0; LANES], [false; LANES]);
     for i in 0..LANES {
         let q = Quadric::from_array(std::array::from_fn(|k| quad[k][i]));
