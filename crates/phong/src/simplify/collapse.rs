@@ -84,6 +84,15 @@ struct Ends<'a> {
     lock_boundary: bool,
 }
 
+impl Ends<'_> {
+    /// Whether the boundary lock holds an edge with ends `la`, `lb` (relative to `offset`): one
+    /// of them may not move.
+    #[inline(always)]
+    fn pinned(&self, la: usize, lb: usize) -> bool {
+        self.lock_boundary && (self.boundary[la] || self.boundary[lb])
+    }
+}
+
 /// Edges planned together by [`plan_priorities`].
 pub(crate) const LANES: usize = 4;
 
@@ -114,9 +123,8 @@ fn cost_and_priority(q: &Quadric, pa: DVec3, pb: DVec3, pos: Vec3) -> (f64, f64)
 #[inline(always)]
 fn roles(ends: &Ends, a: u32, b: u32) -> Option<(u32, u32)> {
     let (la, lb) = ((a - ends.offset) as usize, (b - ends.offset) as usize);
-    let (ba, bb) = (ends.boundary[la], ends.boundary[lb]);
-    if ends.lock_boundary && (ba || bb) {
-        return match (ba, bb) {
+    if ends.pinned(la, lb) {
+        return match (ends.boundary[la], ends.boundary[lb]) {
             (true, true) => None,
             (true, false) => Some((a, b)),
             _ => Some((b, a)),
@@ -144,7 +152,7 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
         })
     };
     let (keep, remove) = roles(ends, a, b)?;
-    if ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb]) {
+    if ends.pinned(la, lb) {
         // The kept end stays where it is.
         return plan(keep, remove, if keep == a { pos_a } else { pos_b });
     }
@@ -152,7 +160,7 @@ fn plan_edge(ends: &Ends, a: u32, b: u32) -> Option<Plan> {
         (x, true) => x,
         _ => q.best_on_segment(pa, pb).0,
     };
-    plan(a.min(b), a.max(b), p.as_vec3())
+    plan(keep, remove, p.as_vec3())
 }
 
 /// `plan_edge(ends, a, b).map(|p| p.priority)` for [`LANES`] edges at once, bit for bit: the
@@ -181,10 +189,7 @@ fn plan_priorities(ends: &Ends, edges: [[u32; 2]; LANES]) -> [Option<f64>; LANES
             })
         })
     });
-    let special: [bool; LANES] = std::array::from_fn(|i| {
-        let (la, lb) = at[i];
-        ends.lock_boundary && (ends.boundary[la] || ends.boundary[lb])
-    });
+    let special: [bool; LANES] = std::array::from_fn(|i| ends.pinned(at[i].0, at[i].1));
     let (mut priority, mut trusted) = ([0.0; LANES], [false; LANES]);
     for i in 0..LANES {
         let q = Quadric::from_array(std::array::from_fn(|k| quad[k][i]));

@@ -34,6 +34,7 @@
 //! either, no allowed collapse is left.
 
 use super::collapse::{Block, BlockSummary, LANES, State, Verdict};
+use super::topology::counts_to_starts;
 use rayon::prelude::*;
 
 /// How far past the priority that would meet the target a pass may go.
@@ -233,12 +234,7 @@ fn radix_sort<T: Copy + Default>(
         if count.contains(&v.len()) {
             continue;
         }
-        let mut sum = 0;
-        for n in count.iter_mut() {
-            let here = *n;
-            *n = sum;
-            sum += here;
-        }
+        counts_to_starts(&mut count);
         for c in v.iter() {
             let d = ((key(c) >> shift) & 2047) as usize;
             tmp[count[d]] = *c;
@@ -267,18 +263,10 @@ fn radix_sort_parts<T: Copy + Default>(
         low[(k & 2047) as usize] += 1;
         high[((k >> 11) & 2047) as usize] += 1;
     }
-    let starts = |count: &mut [usize; 2048]| {
-        let mut sum = 0;
-        for n in count.iter_mut() {
-            let here = *n;
-            *n = sum;
-            sum += here;
-        }
-    };
     // A digit that is the same for all is skipped (its pass would keep the order).
     let (skip_low, skip_high) = (low.contains(&total), high.contains(&total));
-    starts(&mut low);
-    starts(&mut high);
+    counts_to_starts(&mut low);
+    counts_to_starts(&mut high);
     if skip_low {
         let mut at = 0;
         for p in parts {

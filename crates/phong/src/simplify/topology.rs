@@ -144,6 +144,17 @@ fn sort_by_lowest_vertex(
     out
 }
 
+/// Turns the counts of a counting sort's buckets into the buckets' starts (exclusive prefix
+/// sums).
+pub(super) fn counts_to_starts(count: &mut [usize]) {
+    let mut sum = 0;
+    for c in count.iter_mut() {
+        let here = *c;
+        *c = sum;
+        sum += here;
+    }
+}
+
 /// Sorts `keys` stably by their bits `lo..hi` (LSD radix, 11 bits a pass).
 fn radix_sort_u64(keys: &mut Vec<u64>, lo: u32, hi: u32) {
     let mut tmp = vec![0u64; keys.len()];
@@ -155,12 +166,7 @@ fn radix_sort_u64(keys: &mut Vec<u64>, lo: u32, hi: u32) {
         for &k in keys.iter() {
             count[((k >> shift) & mask) as usize] += 1;
         }
-        let mut sum = 0;
-        for c in count.iter_mut() {
-            let here = *c;
-            *c = sum;
-            sum += here;
-        }
+        counts_to_starts(&mut count);
         for &k in keys.iter() {
             let d = ((k >> shift) & mask) as usize;
             tmp[count[d]] = k;
