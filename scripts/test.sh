@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
-# Every test of the project: formatting, lints, the library's and the CLI's tests.
-# Tests that need the large shared meshes read them from $PHONG_MESHES or a shared/meshes folder
-# above the checkout, and print "skipped" when they are absent.
+# Every test of the project: formatting, lints, the import-cycle check, the library's and the
+# CLI's tests, the tests that need the large shared meshes (where they are found), and the
+# viewer in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
+python3 scripts/check_cycles.py
 cargo test --workspace --locked
+# The tests marked #[ignore = "needs the shared meshes"] run wherever the meshes are found
+# ($PHONG_MESHES, or shared/meshes above the checkout).
+if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
+  log=$(mktemp)
+  cargo test --workspace --locked -- --ignored 2>&1 | tee "$log"
+  ran=$(awk '/^test result:/ {n += $4} END {print n + 0}' "$log")
+  rm -f "$log"
+  echo "shared meshes found at $meshes: ran the $ran tests that need them"
+else
+  count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
+  echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"
+fi
 # The viewer in headless Chromium (installs chromium and the npm packages when missing).
 bash scripts/browser_test.sh

@@ -61,22 +61,18 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     }
     let world = args.scene.world()?;
     let threads = args.scene.threads.unwrap_or_else(rayon_threads);
-    let pool = phong::render::thread_pool(threads).map_err(|e| e.to_string())?;
+    let mut renderer = phong::Renderer::new(Some(threads)).map_err(|e| e.to_string())?;
     let options = RenderOptions::default();
     // One frame reused throughout, as an interactive program would (the warm-up allocates it).
     let mut frame = phong::Frame::default();
-    let (frames, stats): (Vec<Duration>, Vec<RenderStats>) = pool.install(|| {
-        let mut one = || {
-            let start = Instant::now();
-            let stats = phong::render::render_into(&world, &options, &mut frame);
-            (
-                start.elapsed(),
-                stats.expect("no thread pool is built here"),
-            )
-        };
-        one();
-        (0..args.frames).map(|_| one()).unzip()
-    });
+    let mut one = || {
+        let start = Instant::now();
+        let stats = renderer.render_into(&world, &options, &mut frame);
+        (start.elapsed(), stats)
+    };
+    one();
+    let (frames, stats): (Vec<Duration>, Vec<RenderStats>) =
+        (0..args.frames).map(|_| one()).unzip();
     let total = spread(frames.iter().map(|d| d.as_secs_f64() * 1e3).collect());
     let stage = |f: fn(&StageTimes) -> Duration| {
         spread(

@@ -4,7 +4,7 @@ use crate::output::{term_path, write_atomic};
 use crate::scene_args::SceneArgs;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use phong::{Aov, RenderOptions, RenderStats, World};
+use phong::{Aov, RenderOptions, RenderStats, Renderer, World};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -69,11 +69,11 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         bar.set_position(done as u64);
     };
     let options = RenderOptions {
-        threads: args.scene.threads,
         layers: &aovs,
         progress: Some(&progress),
     };
-    let (frame, stats) = phong::render(&world, &options).map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(args.scene.threads).map_err(|e| e.to_string())?;
+    let (frame, stats) = renderer.render(&world, &options);
     bar.finish_and_clear();
     let mut files = vec![(args.output.clone(), frame.png(Aov::Final, world.encoding))];
     for &aov in &aovs {

@@ -1,21 +1,14 @@
-//! Load-time benchmark of the 1.2 M-triangle `bunny_1m.ply` (skipped when it is absent).
+//! Load-time benchmark of the 1.2 M-triangle `bunny_1m.ply` (one of the shared meshes: it fails,
+//! saying where it looked, when they are absent).
 
 use std::hint::black_box;
 
-mod common;
-use common::shared_meshes_dir;
 use criterion::{Criterion, criterion_group, criterion_main};
 use phong::mesh::{MeshFormat, load_mesh, load_mesh_bytes};
 
 /// Loads `bunny_1m.ply` from disk and from memory, and times reading its bytes alone.
 fn load_bunny_1m(c: &mut Criterion) {
-    let Some(path) = shared_meshes_dir()
-        .map(|d| d.join("bunny_1m.ply"))
-        .filter(|p| p.is_file())
-    else {
-        eprintln!("skipped: bunny_1m.ply not found (set PHONG_MESHES)");
-        return;
-    };
+    let path = phong_testdata::shared_mesh("bunny_1m.ply");
     c.bench_function("load bunny_1m.ply", |b| {
         b.iter(|| black_box(load_mesh(&path).expect("bunny_1m.ply loads")))
     });

@@ -1,12 +1,11 @@
 //! Criterion benchmarks of the renderer's stages on their own terms: fill rate (a few big
 //! triangles covering the frame), triangle rate (a grid of tiny triangles), and real meshes
-//! (bunny.ply framed; skipped when the shared meshes are absent). Speed targets live here and in
-//! `bench/vs_llvmpipe.py`, never in timed unit tests.
+//! (bench/scenes/bunny_framed.toml, which needs the shared meshes). Speed targets live here and
+//! in `bench/vs_llvmpipe.py`, never in timed unit tests.
 
-mod common;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use phong::scene::Scene;
-use phong::{Frame, RenderOptions, World};
+use phong::{Frame, RenderOptions, Renderer, World};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -22,12 +21,13 @@ const HEAD: &str = "[render]\nwidth = 1920\nheight = 1080\n[camera]\nposition = 
 
 fn bench_world(c: &mut Criterion, name: &str, w: &World, pixels_or_tris: u64) {
     let mut frame = Frame::default();
+    let mut renderer = Renderer::current_pool();
     let options = RenderOptions::default();
     let mut group = c.benchmark_group(name);
     group.sample_size(20);
     group.throughput(Throughput::Elements(pixels_or_tris));
     group.bench_function("frame", |b| {
-        b.iter(|| black_box(phong::render::render_into(w, &options, &mut frame).unwrap()))
+        b.iter(|| black_box(renderer.render_into(w, &options, &mut frame)))
     });
     group.finish();
 }
@@ -57,17 +57,11 @@ fn triangle_rate(c: &mut Criterion) {
 
 /// A real mesh: bench/scenes/bunny_framed.toml (75K triangles, 4 lights, 12% of 1080p).
 fn real_mesh(c: &mut Criterion) {
-    if common::shared_meshes_dir().is_none() {
-        eprintln!("skipped: the shared meshes (bunny.ply) are not found (set PHONG_MESHES)");
-        return;
-    }
+    phong_testdata::shared_meshes();
     let scene_path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench/scenes/bunny_framed.toml");
     let scene = Scene::load(&scene_path).unwrap_or_else(|e| panic!("{e}"));
-    let w = match scene.to_world(scene_path.parent().unwrap()) {
-        Ok(w) => w,
-        Err(e) => return eprintln!("skipped: {e}"),
-    };
+    let w = (scene.to_world(scene_path.parent().unwrap())).unwrap_or_else(|e| panic!("{e}"));
     bench_world(c, "bunny_framed_1080p", &w, 75_408);
 }
 

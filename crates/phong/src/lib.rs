@@ -3,7 +3,7 @@
 //! The reference implementation of the classic direct-lighting pipeline: the Phong reflection
 //! model drawn by a z-buffer rasterizer, on the CPU, deterministically.
 //!
-//! Conventions (the project's `SPEC.md`, stated once):
+//! Conventions (the project's `docs/spec.md`, stated once):
 //!
 //! - Linear RGB in [0, 1]; `I = Ia·ka·Ca + Σ Ip·f_att·(kd·Cd·max(L·n, 0) + ks·Cs·spec)`, with
 //!   `spec = max(V·R, 0)^shininess` only where `L·n > 0`, `R = 2(L·n)n − L`, `0^0 = 1`
@@ -15,29 +15,43 @@
 //!   `−n` (two-sided lighting).
 //! - Output: clamp, then `round(255·I)` (linear) or sRGB-encode first; depth as 16-bit grey.
 //!
+//! A scene file (or [`Scene::default_scene`]) builds a [`World`]; [`render`] (or a [`Renderer`],
+//! which keeps its threads and memory between frames) draws it into a [`Frame`];
+//! [`reference::render`] draws the same frame by the plainest code, as the oracle of the tests.
+//!
 //! ```
-//! let scene = phong::scene::Scene::default_scene();
+//! let scene = phong::Scene::default_scene();
 //! let mut world = scene.to_world(std::path::Path::new(".")).unwrap();
 //! world.viewport = phong::Viewport { width: 64, height: 48 };
-//! let (frame, stats) = phong::render(&world, &phong::RenderOptions::default()).unwrap();
+//! let (frame, stats) = phong::render(&world, &phong::RenderOptions::default());
 //! assert_eq!(frame.rgba.len(), 64 * 48);
 //! assert!(stats.fragments_shaded > 0);
 //! ```
 
+#![warn(missing_docs)]
+
 pub use glam;
 
+pub mod color;
 pub mod mesh;
-pub mod pipeline;
-pub mod render;
+pub(crate) mod pipeline;
+pub mod reference;
+mod render;
+mod renderer;
 pub mod scene;
 pub mod shading;
 mod simd;
 pub mod simplify;
-pub mod target;
-pub mod world;
+mod target;
+mod world;
 
+pub use color::Encoding;
+pub use mesh::{Mesh, MeshError};
 pub use pipeline::setup::Viewport;
-pub use render::{RenderError, RenderOptions, RenderStats, StageTimes, render};
+pub use render::{RenderError, RenderOptions, RenderStats, StageTimes};
+pub use renderer::{Renderer, render};
+pub use scene::{Scene, SceneError};
 pub use shading::{Attenuation, Light, LightKind, Material, Shading, SpecularModel};
-pub use target::{Aov, Encoding, Frame};
+pub use simplify::{SimplifyOptions, simplify};
+pub use target::{Aov, Frame, ImageError};
 pub use world::{Camera, World};

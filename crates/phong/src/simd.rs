@@ -7,6 +7,26 @@
 //! (IEEE 754), so both paths give the same bytes; only the speed differs.
 #![allow(unsafe_code)]
 
+/// Which instruction set the hot loops are compiled for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum SimdLevel {
+    /// AVX2 where the CPU has it, else the portable build (the renderer's choice).
+    #[default]
+    Best,
+    /// The portable build only (what tests compare the AVX2 path against).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Portable,
+}
+
+/// Runs `kernel` compiled for `level`.
+#[inline(always)]
+pub(crate) fn run_kernel<K: Kernel>(level: SimdLevel, kernel: K) -> K::Output {
+    match level {
+        SimdLevel::Best => with_best_simd(kernel),
+        SimdLevel::Portable => kernel.run(),
+    }
+}
+
 /// A piece of work whose `run` is `#[inline(always)]`, so it can be compiled for AVX2.
 pub trait Kernel {
     /// What the work produces.

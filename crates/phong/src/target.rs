@@ -1,6 +1,6 @@
-//! Render targets: the final image and the per-term images (SPEC §4), their output encodings
-//! and PNG bytes.
+//! Render targets: the final image and the per-term images (SPEC §4), and their PNG bytes.
 
+use crate::color::{Encoding, quantize};
 use glam::Vec3;
 use std::fmt;
 use std::str::FromStr;
@@ -68,64 +68,6 @@ impl FromStr for Aov {
     }
 }
 
-/// How linear values become 8-bit codes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Encoding {
-    /// `round(255·clamp(I))`: the value as computed (the default).
-    #[default]
-    Linear,
-    /// The sRGB transfer function first.
-    Srgb,
-}
-
-/// The sRGB opto-electronic transfer function (IEC 61966-2-1) of a value in [0, 1].
-pub fn srgb_encode(c: f32) -> f32 {
-    if c <= 0.003_130_8 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// `round(255·v)` of a value clamped to [0, 1] after the encoding's transfer function.
-pub fn quantize(v: f32, encoding: Encoding) -> u8 {
-    let c = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
-    let e = match encoding {
-        Encoding::Linear => c,
-        Encoding::Srgb => srgb_encode(c),
-    };
-    (e * 255.0).round() as u8
-}
-
-/// Linear values of 8 pixels to 8-bit codes (0..=255, as `u32` lanes), exactly as [`quantize`]
-/// with [`Encoding::Linear`] but without a call or a float → int conversion per lane, so it
-/// vectorises.
-#[inline(always)]
-pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u32; 8] {
-    const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
-    let mut out = [0u32; 8];
-    for (i, code) in out.iter_mut().enumerate() {
-        // max/min map NaN to 0 and clamp, as quantize's explicit NaN test and clamp do
-        // (`clamp` would keep the NaN).
-        #[allow(clippy::manual_clamp)]
-        let x = v[i].max(0.0).min(1.0) * 255.0;
-        // x + MAGIC rounds x to the nearest integer, ties to even; round() takes ties away
-        // from zero, so a tie (x exactly halfway, seen as x − r = ½ exactly) adds one.
-        let t = x + MAGIC;
-        let r = t - MAGIC;
-        let tie = (x - r == 0.5) as u32;
-        *code = t.to_bits() - MAGIC.to_bits() + tie;
-    }
-    out
-}
-
-/// Packs 8-bit red, green and blue into one [`Frame::rgba`] word (alpha 255).
-#[inline(always)]
-pub fn pack_rgba(r: u32, g: u32, b: u32) -> u32 {
-    r | g << 8 | b << 16 | 0xff00_0000
-}
-
 /// A rendered frame, row 0 at the top: the final image as 8-bit RGBA words, and the images that
 /// were requested besides it (linear, unclamped colour; window depth).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -135,7 +77,7 @@ pub struct Frame {
     /// Height in pixels.
     pub height: u32,
     /// The final image, one word per pixel: the 8-bit codes in [`Frame::encoding`] of red
-    /// (lowest byte), green and blue, and alpha 255 (see [`pack_rgba`]); the background where
+    /// (lowest byte), green and blue, and alpha 255 (see [`crate::color::pack_rgba`]); the background where
     /// nothing was drawn. One aligned word per pixel lets the renderer store 8 pixels at once.
     pub rgba: Vec<u32>,
     /// How [`Frame::rgba`] was encoded (the world's encoding).
@@ -146,8 +88,6 @@ pub struct Frame {
     /// Requested linear colour images (`Final`, `Ambient`, `Diffuse`, `Specular`, `Unlit`,
     /// `Normal`), in the order requested.
     pub layers: Vec<(Aov, Vec<Vec3>)>,
-    /// The renderer's working memory, kept for the next frame rendered into this one.
-    pub(crate) scratch: crate::render::Scratch,
 }
 
 /// Why an image could not be produced from a frame.
@@ -274,64 +214,5 @@ impl Frame {
         writer.write_image_data(&data).map_err(png_err)?;
         writer.finish().map_err(png_err)?;
         Ok(out)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quantize_rounds_and_clamps() {
-        assert_eq!(quantize(0.5, Encoding::Linear), 128);
-        assert_eq!(quantize(0.498, Encoding::Linear), 127);
-        assert_eq!(quantize(-1.0, Encoding::Linear), 0);
-        assert_eq!(quantize(7.0, Encoding::Linear), 255);
-        assert_eq!(quantize(f32::NAN, Encoding::Linear), 0);
-    }
-
-    #[test]
-    fn lane_quantizer_matches_quantize() {
-        let mut values = vec![
-            0.0f32,
-            -0.0,
-            1.0,
-            -1.0,
-            2.0,
-            f32::NAN,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            0.49999997 / 255.0,
-            0.5 / 255.0,
-            1.5 / 255.0,
-            254.5 / 255.0,
-        ];
-        // Every code's rounding boundary and its float neighbours, and a sweep.
-        for k in 0..=255u32 {
-            let b = (k as f32 + 0.5) / 255.0;
-            values.extend([
-                b,
-                f32::from_bits(b.to_bits() - 1),
-                f32::from_bits(b.to_bits() + 1),
-            ]);
-        }
-        values.extend((0..200_000).map(|i| i as f32 / 190_000.0 - 0.02));
-        for chunk in values.chunks(8) {
-            let mut lanes = [0.0; 8];
-            lanes[..chunk.len()].copy_from_slice(chunk);
-            let got = quantize_linear_lanes(&lanes);
-            for (i, &v) in lanes.iter().enumerate() {
-                assert_eq!(got[i], quantize(v, Encoding::Linear) as u32, "{v:e}");
-            }
-        }
-    }
-
-    #[test]
-    fn srgb_matches_reference_points() {
-        assert_eq!(quantize(0.5, Encoding::Srgb), 188);
-        assert_eq!(quantize(0.0, Encoding::Srgb), 0);
-        assert_eq!(quantize(1.0, Encoding::Srgb), 255);
-        assert_eq!(quantize(0.216, Encoding::Srgb), 128);
-        assert_eq!(quantize(0.214, Encoding::Srgb), 127);
     }
 }

@@ -2,11 +2,11 @@
 //! the lights, the camera and the render settings, resolved and validated (see `scene` for the
 //! file format that builds one).
 
+use crate::color::Encoding;
 use crate::mesh::Mesh;
 use crate::mesh::normals::face_normal_weighted;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
-use crate::target::Encoding;
 use glam::{Mat3, Mat4, Vec3};
 use rayon::prelude::*;
 

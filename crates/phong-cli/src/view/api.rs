@@ -2,7 +2,7 @@
 //! uploads, CPU renders of a posted scene (any term) as PNG, and scene JSON → TOML with the
 //! serializer the CLI reads.
 
-use super::http::{Reply, query_value};
+use super::reply::{Reply, query_value};
 use super::state::{State, lock};
 use super::vertex;
 use phong::mesh::{Mesh, MeshFormat, load_mesh_bytes};
@@ -194,9 +194,8 @@ pub fn render(state: &State, query: &str, body: &[u8]) -> Reply {
         layers,
         ..RenderOptions::default()
     };
-    let png = phong::render(&world, &options)
-        .map_err(|e| e.to_string())
-        .and_then(|(frame, _)| frame.png(aov, world.encoding).map_err(|e| e.to_string()));
+    let (frame, _) = phong::render(&world, &options);
+    let png = frame.png(aov, world.encoding).map_err(|e| e.to_string());
     match png {
         Ok(bytes) => Reply::ok("image/png", bytes),
         Err(message) => Reply::text(500, format!("error: {message}")),

@@ -8,6 +8,7 @@
 mod api;
 mod assets;
 mod http;
+mod reply;
 mod server;
 mod state;
 mod vertex;

@@ -6,7 +6,8 @@
 //! unserved while its threads wait on idle keep-alive sockets, which stalls a browser loading
 //! a dozen modules at once.)
 
-use super::http::{self, Incoming, Reply};
+use super::http::{self, Incoming};
+use super::reply::Reply;
 use super::state::State;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{Shutdown, TcpListener, TcpStream};

@@ -106,7 +106,7 @@ fn edge_topology(indices: &[[u32; 3]]) -> (bool, bool) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_support::{cube, shared_meshes_dir};
+    use super::super::test_support::cube;
     use super::*;
 
     #[test]
@@ -170,11 +170,9 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "needs the shared meshes"]
     fn bunny_info() {
-        let Some(dir) = shared_meshes_dir() else {
-            eprintln!("skipped: shared meshes folder not found");
-            return;
-        };
+        let dir = phong_testdata::shared_meshes();
         let mesh = super::super::load_mesh(&dir.join("bunny.ply"))
             .unwrap()
             .mesh;

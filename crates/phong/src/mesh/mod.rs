@@ -351,8 +351,9 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
 
 #[cfg(test)]
 mod tests {
-    use super::test_support::{cube, shared_meshes_dir};
+    use super::test_support::cube;
     use super::*;
+    use phong_testdata::shared_meshes;
 
     #[test]
     fn display_with_and_without_line() {
@@ -439,11 +440,9 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "needs the shared meshes"]
     fn every_format_loads_the_shared_meshes() {
-        let Some(dir) = shared_meshes_dir() else {
-            eprintln!("skipped: shared meshes folder not found");
-            return;
-        };
+        let dir = shared_meshes();
         let cases = [
             ("bunny", 37_706, 75_408),
             ("bunny_lowres", 1_839, 3_674),
@@ -461,11 +460,9 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "needs the shared meshes"]
     fn bunny_converts_to_every_format_with_equal_counts_and_bounds() {
-        let Some(dir) = shared_meshes_dir() else {
-            eprintln!("skipped: shared meshes folder not found");
-            return;
-        };
+        let dir = shared_meshes();
         let bunny = load_mesh(&dir.join("bunny.ply")).unwrap().mesh;
         let reference = mesh_info(&bunny);
         let out = tempfile::tempdir().unwrap();
@@ -490,11 +487,9 @@ mod tests {
     }
 
     #[test]
+    #[ignore = "needs the shared meshes"]
     fn bunny_obj_and_ply_describe_the_same_surface() {
-        let Some(dir) = shared_meshes_dir() else {
-            eprintln!("skipped: shared meshes folder not found");
-            return;
-        };
+        let dir = shared_meshes();
         let ply = mesh_info(&load_mesh(&dir.join("bunny.ply")).unwrap().mesh);
         let obj = mesh_info(&load_mesh(&dir.join("bunny.obj")).unwrap().mesh);
         assert!((ply.bounds_min - obj.bounds_min).abs().max_element() < 1e-5);

@@ -1,25 +1,8 @@
 //! Shared helpers for the tests of the mesh module.
 
-use std::path::PathBuf;
-
 use glam::Vec3;
 
 use super::Mesh;
-
-/// The folder of shared test meshes: `$PHONG_MESHES` if it is set and exists, else the
-/// first `shared/meshes` found walking up from `CARGO_MANIFEST_DIR`.
-pub(crate) fn shared_meshes_dir() -> Option<PathBuf> {
-    if let Some(dir) = std::env::var_os("PHONG_MESHES").map(PathBuf::from) {
-        if dir.is_dir() {
-            return Some(dir);
-        }
-    }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .map(|a| a.join("shared").join("meshes"))
-        .find(|d| d.is_dir())
-}
 
 /// The cube `[-1, 1]³` as 8 vertices and 12 outward-facing triangles.
 pub(crate) fn cube() -> Mesh {

@@ -27,6 +27,13 @@ pub fn split_id(id: u32) -> (usize, usize) {
     )
 }
 
+/// The tiles `[tx0, ty0, tx1, ty1]` (inclusive) that the pixel bounds `[x0, y0, x1, y1]` of a
+/// screen triangle touch.
+#[inline(always)]
+pub fn tile_range(bbox: [i32; 4]) -> [u16; 4] {
+    bbox.map(|c| (c as usize / TILE) as u16)
+}
+
 /// The image cut into tiles, each with the indices of the triangles that may cover it.
 #[derive(Clone, Debug, Default)]
 pub struct Bins {

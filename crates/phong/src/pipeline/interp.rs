@@ -47,6 +47,7 @@ impl<const N: usize> Planes<N> {
     }
 
     /// The attributes at the centre of pixel (x, y).
+    #[cfg(test)]
     pub fn eval(&self, x: i32, y: i32) -> [f32; N] {
         let (dx, dy) = ((x - self.origin[0]) as f32, (y - self.origin[1]) as f32);
         let inv = 1.0 / (self.q[0] + self.q[1] * dx + self.q[2] * dy);

@@ -1,25 +1,32 @@
-//! The z-buffer pipeline, one stage per module, in the order a frame runs them:
+//! The z-buffer pipeline, one stage per module, in the order a frame runs them (as Mesa's
+//! llvmpipe splits setup, binning and rasterisation):
 //!
-//! 1. [`vertex`]: world → clip space (`pos_clip = clip_from_world · p_world`).
-//! 2. [`clip`]: Sutherland–Hodgman clipping in homogeneous clip space against the near and far
-//!    planes and a wide guard band, before the perspective divide (OpenGL spec §13.6).
-//! 3. [`setup`]: perspective divide, viewport transform to 8-bit sub-pixel fixed point, facing,
-//!    orientation, bounding box.
-//! 4. [`bin`]: each screen triangle is listed, in submission order, in every 64×64 tile its
+//! 1. [`front`] drives the geometry: [`vertex`] (world → clip space), [`clip`]
+//!    (Sutherland–Hodgman in homogeneous clip space against the near and far planes and a wide
+//!    guard band, OpenGL spec §13.7) and [`setup`] (perspective divide, viewport transform to
+//!    8-bit sub-pixel fixed point, facing, orientation, bounds).
+//! 2. [`bin`]: each screen triangle is listed, in submission order, in every 64×64 tile its
 //!    bounding box touches.
-//! 5. [`raster`]: per tile, Pineda (1988) edge functions with the top-left rule and a depth
-//!    buffer with the LESS test produce a visibility buffer (nearest triangle per pixel).
+//! 3. [`tile`]: per tile, [`raster`] (Pineda 1988 edge functions with the top-left rule and a
+//!    depth buffer with the LESS test and submission rank) produces a visibility buffer, which
+//!    the shading (`crate::shading::pass`) turns into pixels of the tile's [`segment`].
+//!    [`interp`] gives the perspective-correct attribute planes the shading evaluates.
 //!
-//! Shading then evaluates each visible pixel exactly once (see `render.rs`). Tiles are fixed by
-//! the image size alone and each is processed by the same code in the same triangle order, so the
-//! output is the same bytes whatever the number of threads.
+//! Tiles are fixed by the image size alone and each is processed by the same code in the same
+//! triangle order, so the output is the same bytes whatever the number of threads.
 
 pub mod bin;
 pub mod clip;
+pub mod front;
 pub mod interp;
 pub mod raster;
+pub mod segment;
 pub mod setup;
+pub mod tile;
 pub mod vertex;
+
+#[cfg(test)]
+mod rules_tests;
 
 /// Sub-pixel precision of screen coordinates: 8 fractional bits.
 pub const SUBPIXEL_BITS: u32 = 8;

@@ -71,8 +71,16 @@ fn round_to_i32(v: f32) -> i32 {
     (v as f64 + 0.5f64.copysign(v as f64)) as i32
 }
 
-/// A vertex in window space: fixed-point position, window depth and `1 / w_clip`.
-pub type WindowVertex = (IVec2, f32, f32);
+/// A vertex in window space, projected once by [`to_window`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowVertex {
+    /// Position in 1/256 pixel, row 0 at the top.
+    pub p_fixed: IVec2,
+    /// Window depth `0.5·z_ndc + 0.5`.
+    pub z: f32,
+    /// `1 / w_clip`.
+    pub inv_w: f32,
+}
 
 /// Projects a clip-space vertex to fixed-point window x, y, window depth and `1 / w_clip`.
 #[inline(always)]
@@ -82,8 +90,11 @@ pub fn to_window(p: Vec4, vp: Viewport) -> WindowVertex {
     let x = (ndc.x + 1.0) * 0.5 * vp.width as f32;
     let y = (1.0 - ndc.y) * 0.5 * vp.height as f32;
     let scale = (1u32 << SUBPIXEL_BITS) as f32;
-    let fixed = IVec2::new(round_to_i32(x * scale), round_to_i32(y * scale));
-    (fixed, 0.5 * ndc.z + 0.5, inv_w)
+    WindowVertex {
+        p_fixed: IVec2::new(round_to_i32(x * scale), round_to_i32(y * scale)),
+        z: 0.5 * ndc.z + 0.5,
+        inv_w,
+    }
 }
 
 /// The pixels whose centres can lie inside the fixed-point bounds, clamped to the viewport;
@@ -117,9 +128,9 @@ pub fn setup_window(
     mut bary: [Vec3; 3],
     vp: Viewport,
 ) -> Option<ScreenTri> {
-    let mut v = [w[0].0, w[1].0, w[2].0];
-    let mut z = [w[0].1, w[1].1, w[2].1];
-    let mut inv_w = [w[0].2, w[1].2, w[2].2];
+    let mut v = w.map(|w| w.p_fixed);
+    let mut z = w.map(|w| w.z);
+    let mut inv_w = w.map(|w| w.inv_w);
     let signed = edge(v[0], v[1], v[2]);
     if signed == 0 {
         return None;
@@ -186,6 +197,15 @@ impl ScreenTri {
         let [a, b, c] = self.v;
         let owned = [is_top_left(b, c), is_top_left(c, a), is_top_left(a, b)];
         (0..3).all(|k| e[k] > 0 || (e[k] == 0 && owned[k]))
+    }
+
+    /// The window depth at the centre of pixel (x, y), from [`ScreenTri::z_plane`], with the
+    /// rasteriser's own arithmetic (a row's value first, then the step along it).
+    #[inline(always)]
+    pub fn depth_at(&self, x: i32, y: i32) -> f32 {
+        let [zc, zx, zy] = self.z_plane;
+        let z_row = zc + zy * (y - self.bbox[1]) as f32;
+        z_row + zx * (x - self.bbox[0]) as f32
     }
 
     /// The three edge functions at `p`: `[E_12, E_20, E_01]`, the unnormalised weights of

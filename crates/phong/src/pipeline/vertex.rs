@@ -3,15 +3,9 @@
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
-/// `pos_clip = clip_from_world · (p_world, 1)` for every vertex, in parallel (each result
-/// depends on its own input only, so the order of work does not matter).
-pub fn transform_to_clip(p_world: &[Vec3], clip_from_world: Mat4) -> Vec<Vec4> {
-    let mut out = Vec::new();
-    transform_into(p_world, clip_from_world, &mut out);
-    out
-}
-
-/// [`transform_to_clip`] into `out`, reusing its memory.
+/// `pos_clip = clip_from_world · (p_world, 1)` for every vertex into `out` (reusing its
+/// memory), in parallel: each result depends on its own input only, so the order of work does
+/// not matter.
 pub fn transform_into(p_world: &[Vec3], clip_from_world: Mat4, out: &mut Vec<Vec4>) {
     out.clear();
     out.par_extend(

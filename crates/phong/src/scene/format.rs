@@ -1,8 +1,8 @@
 //! The scene file's data model (SPEC §5): one struct per TOML table, every key with its default,
 //! unknown keys rejected. The JSON form uses the same keys.
 
+use crate::color::Encoding;
 use crate::shading::{Shading, SpecularModel};
-use crate::target::Encoding;
 use serde::{Deserialize, Serialize};
 
 /// An RGB colour or a 3-vector as written in a scene file.

@@ -1,8 +1,20 @@
-//! Where light meets surface: the Phong reflection model ([`phong`]) and the
-//! light sources it sums over.
+//! Where light meets surface. [`phong`] is THE reflection model of SPEC §1, in one place; the
+//! rest evaluates it for the pixels of a frame in each shading mode of SPEC §2:
+//!
+//! - `kernel`: the same model for 8 points at once (the lanes of the fast path);
+//! - `per_pixel`: Phong shading, the packets of 8 pixels fed to the kernel;
+//! - `gouraud`: vertices lit ahead, colours interpolated per pixel;
+//! - `flat`: each triangle lit once at its centroid;
+//! - `pass`: the frame's shading inputs and the walk over a rasterised tile;
+//! - `sample`: one shaded pixel and how it is stored.
 
-pub mod batch;
+pub(crate) mod flat;
+pub(crate) mod gouraud;
+pub(crate) mod kernel;
+pub(crate) mod pass;
+pub(crate) mod per_pixel;
 pub mod phong;
+pub(crate) mod sample;
 
 pub use phong::{
     Attenuation, Light, LightKind, Material, ShadePoint, SpecularModel, Terms, reflect_about,

@@ -31,8 +31,10 @@
 
 mod collapse;
 pub mod error;
+mod parallel;
 mod passes;
 mod quadric;
+mod sort;
 mod topology;
 
 #[cfg(test)]
@@ -43,9 +45,9 @@ pub use topology::{ManifoldReport, manifold_report};
 use crate::mesh::Mesh;
 use collapse::State;
 use glam::Vec3;
+use parallel::{MIN_TASK, with_spinner};
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 use topology::Adjacency;
 
 /// Weight of a boundary edge's penalty plane, per unit of squared edge length.
@@ -83,44 +85,6 @@ pub fn simplify(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     with_spinner(|| simplify_here(mesh, opts))
 }
 
-/// Runs `work` on a thread of the pool, so that its serial steps run where the parallel ones
-/// do (the data stays in that core's caches), with another thread kept awake beside it (taking
-/// part in the parallel steps, and yielding its core between them): the simplifier alternates
-/// short serial and parallel steps (tens per call), and a pool thread that fell asleep in a
-/// serial step takes ~50 µs to wake for the next parallel one.
-fn with_spinner<T: Send>(work: impl FnOnce() -> T + Send) -> T {
-    let done = AtomicBool::new(false);
-    let (result, ()) = rayon::join(
-        || {
-            // Set on the way out, also when `work` panics (the join waits for the spinner
-            // before it passes the panic on).
-            let _done = SetOnDrop(&done);
-            work()
-        },
-        || {
-            while !done.load(Ordering::Acquire) {
-                // Takes part in the parallel steps' work as it appears, and otherwise gives its
-                // core to whatever else wants it: on a busy machine a pure spin took time from
-                // the work itself (bunny at 1% with another process burning one of two cores:
-                // 66 ms against 41 with the yield; no slower on an idle machine).
-                if rayon::yield_now() != Some(rayon::Yield::Executed) {
-                    std::thread::yield_now();
-                }
-            }
-        },
-    );
-    result
-}
-
-/// Sets its flag when dropped.
-struct SetOnDrop<'a>(&'a AtomicBool);
-
-impl Drop for SetOnDrop<'_> {
-    fn drop(&mut self) {
-        self.0.store(true, Ordering::Release);
-    }
-}
-
 fn simplify_here(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let diag = f64::from(bbox_diagonal(&mesh.positions)).max(f64::MIN_POSITIVE);
     let mut state = prepare(mesh, opts.lock_boundary);
@@ -155,7 +119,7 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     // Each face's plane, and its input normal for the flip test.
     let (planes, normal0): (Vec<Plane>, Vec<[i8; 3]>) = faces
         .par_iter()
-        .with_min_len(passes::MIN_TASK)
+        .with_min_len(MIN_TASK)
         .map(|t| {
             let p = t.map(|i| pos[i as usize]);
             let normal = collapse::pack_direction((p[1] - p[0]).cross(p[2] - p[0]));
@@ -166,7 +130,7 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
     // boundary penalty.
     let (quad, boundary): (Vec<Quadric>, Vec<bool>) = (0..pos.len() as u32)
         .into_par_iter()
-        .with_min_len(passes::MIN_TASK)
+        .with_min_len(MIN_TASK)
         .map(|v| {
             let mut q = Quadric::default();
             let at = dvec(pos[v as usize]);

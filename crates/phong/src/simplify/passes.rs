@@ -34,15 +34,11 @@
 //! either, no allowed collapse is left.
 
 use super::collapse::{Block, BlockSummary, LANES, State, Verdict};
-use super::topology::counts_to_starts;
+use super::sort::{radix_sort, radix_sort_parts};
 use rayon::prelude::*;
 
 /// How far past the priority that would meet the target a pass may go.
 const PASS_LIMIT_FACTOR: f64 = 1.5;
-/// Items per parallel task at least: smaller passes run on one thread, since on a busy
-/// machine a task stolen by a thread that is then descheduled stalls the whole pass (seen
-/// here as 2.5 ms for 3,000 plans).
-pub(crate) const MIN_TASK: usize = 8192;
 /// Selection rounds per pass (see [`run`]).
 const MAX_ROUNDS: usize = 2;
 
@@ -207,90 +203,6 @@ fn merge(a: &[Cand], b: &[Cand], out: &mut Vec<Cand>) {
     out.extend_from_slice(&b[j..]);
 }
 
-/// Sets `v`'s length to `len`, filling only what it grows by (the caller overwrites it all).
-fn set_len<T: Copy + Default>(v: &mut Vec<T>, len: usize) {
-    if v.len() > len {
-        v.truncate(len);
-    } else {
-        v.resize(len, T::default());
-    }
-}
-
-/// Sorts `v` stably (ties keep their order) by `key`, of which only the low `bits` bits may be
-/// set, by LSD radix passes of 11 bits through `tmp`; a pass whose digit is the same for all is
-/// skipped.
-fn radix_sort<T: Copy + Default>(
-    v: &mut Vec<T>,
-    tmp: &mut Vec<T>,
-    bits: u32,
-    key: impl Fn(&T) -> u32,
-) {
-    set_len(tmp, v.len());
-    for shift in (0..bits).step_by(11) {
-        let mut count = [0usize; 2048];
-        for c in v.iter() {
-            count[((key(c) >> shift) & 2047) as usize] += 1;
-        }
-        if count.contains(&v.len()) {
-            continue;
-        }
-        counts_to_starts(&mut count);
-        for c in v.iter() {
-            let d = ((key(c) >> shift) & 2047) as usize;
-            tmp[count[d]] = *c;
-            count[d] += 1;
-        }
-        std::mem::swap(v, tmp);
-    }
-}
-
-/// The items of `parts`, in order, into `out`, sorted like [`radix_sort`] by a key of at most
-/// 22 bits (`tmp` is scratch): both digits are counted in one read of the parts, and the first
-/// pass scatters straight from them, so they are not copied into one list first.
-fn radix_sort_parts<T: Copy + Default>(
-    parts: &[Vec<T>],
-    out: &mut Vec<T>,
-    tmp: &mut Vec<T>,
-    key: impl Fn(&T) -> u32,
-) {
-    let total = parts.iter().map(Vec::len).sum();
-    set_len(out, total);
-    set_len(tmp, total);
-    let (mut low, mut high) = ([0usize; 2048], [0usize; 2048]);
-    for c in parts.iter().flatten() {
-        let k = key(c);
-        debug_assert!(k < 1 << 22);
-        low[(k & 2047) as usize] += 1;
-        high[((k >> 11) & 2047) as usize] += 1;
-    }
-    // A digit that is the same for all is skipped (its pass would keep the order).
-    let (skip_low, skip_high) = (low.contains(&total), high.contains(&total));
-    counts_to_starts(&mut low);
-    counts_to_starts(&mut high);
-    if skip_low {
-        let mut at = 0;
-        for p in parts {
-            tmp[at..at + p.len()].copy_from_slice(p);
-            at += p.len();
-        }
-    } else {
-        for c in parts.iter().flatten() {
-            let d = (key(c) & 2047) as usize;
-            tmp[low[d]] = *c;
-            low[d] += 1;
-        }
-    }
-    if skip_high {
-        std::mem::swap(out, tmp);
-    } else {
-        for c in tmp.iter() {
-            let d = ((key(c) >> 11) & 2047) as usize;
-            out[high[d]] = *c;
-            high[d] += 1;
-        }
-    }
-}
-
 /// Decides and, when allowed, performs the collapse of edge `(a, b)` (both owned by `block`):
 /// within `max_error`, allowed by [`Block::check`], and, with the sliver penalty, within `limit`
 /// (`u32::MAX`: no limit, no penalty).
@@ -323,6 +235,14 @@ fn try_collapse(block: &mut Block, a: u32, b: u32, ctx: &Ctx, acc: &mut Outcome)
     verdict
 }
 
+/// An edge picked for collapse in a round: its ends (lower id first) and its priority.
+#[derive(Clone, Copy, Debug, Default)]
+struct Pick {
+    low: u32,
+    high: u32,
+    prio: u32,
+}
+
 /// Picks per block at least, for the parallel run of a round's picks.
 const BLOCK_PICKS: usize = 512;
 /// Blocks at most (a constant, not the thread count, so that the result is the same for any).
@@ -335,7 +255,7 @@ const MAX_BLOCKS: usize = 8;
 /// after another.
 fn apply_round(
     state: &mut State,
-    picks: &[(u32, u32, u32)],
+    picks: &[Pick],
     target: usize,
     limit: u32,
     max_error: Option<f64>,
@@ -352,13 +272,13 @@ fn apply_round(
         max_error,
     };
     if parallel {
-        let at = |num: usize, den: usize| picks[num * picks.len() / den].0;
+        let at = |num: usize, den: usize| picks[num * picks.len() / den].low;
         let cuts: Vec<u32> = (1..blocks).map(|i| at(i, blocks)).collect();
         run_blocks(state, picks, &mut verdicts, &cuts, &ctx, out);
         let deferred: Vec<usize> = (0..picks.len())
             .filter(|&i| verdicts[i] == Verdict::Defer)
             .collect();
-        let again: Vec<(u32, u32, u32)> = deferred.iter().map(|&i| picks[i]).collect();
+        let again: Vec<Pick> = deferred.iter().map(|&i| picks[i]).collect();
         let mut second = vec![Verdict::Defer; again.len()];
         let cuts: Vec<u32> = (0..blocks).map(|i| at(2 * i + 1, 2 * blocks)).collect();
         run_blocks(state, &again, &mut second, &cuts, &ctx, out);
@@ -371,7 +291,13 @@ fn apply_round(
     let mut whole = state.blocks(&[], true);
     let block = &mut whole[0];
     let mut acc = Outcome::default();
-    for (&(a, b, _), v) in picks.iter().zip(verdicts.iter_mut()) {
+    for (
+        &Pick {
+            low: a, high: b, ..
+        },
+        v,
+    ) in picks.iter().zip(verdicts.iter_mut())
+    {
         if *v != Verdict::Defer {
             continue;
         }
@@ -404,7 +330,7 @@ struct Ctx {
 /// their `verdicts`; a pick whose neighbourhood leaves its block stays [`Verdict::Defer`].
 fn run_blocks(
     state: &mut State,
-    picks: &[(u32, u32, u32)],
+    picks: &[Pick],
     verdicts: &mut [Verdict],
     cuts: &[u32],
     ctx: &Ctx,
@@ -418,7 +344,7 @@ fn run_blocks(
     let to_remove = state.live_faces.saturating_sub(ctx.target);
     // Each block's picks are a contiguous run of `picks`.
     let bounds: Vec<usize> = std::iter::once(0)
-        .chain(cuts.iter().map(|&c| picks.partition_point(|p| p.0 < c)))
+        .chain(cuts.iter().map(|&c| picks.partition_point(|p| p.low < c)))
         .chain([picks.len()])
         .collect();
     let mut runs = Vec::with_capacity(bounds.len() - 1);
@@ -435,7 +361,13 @@ fn run_blocks(
         .map(|(block, (first, mine))| {
             let mut acc = Outcome::default();
             let budget = to_remove * mine.len() / picks.len();
-            for (v, &(a, b, _)) in mine.iter_mut().zip(&picks[first..]) {
+            for (
+                v,
+                &Pick {
+                    low: a, high: b, ..
+                },
+            ) in mine.iter_mut().zip(&picks[first..])
+            {
                 if block.removed_faces() >= budget {
                     *v = Verdict::Reject;
                 } else if block.owns(b) {
@@ -466,7 +398,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
     let mut worst_priority = 0u32;
     let (mut cands, mut fresh, mut tmp): (Vec<Cand>, Vec<Cand>, Vec<Cand>) =
         (Vec::new(), Vec::new(), Vec::new());
-    let (mut selected, mut selected_tmp): (Vec<(u32, u32, u32)>, Vec<_>) = (Vec::new(), Vec::new());
+    let (mut selected, mut selected_tmp): (Vec<Pick>, Vec<Pick>) = (Vec::new(), Vec::new());
     let vertex_bits = u32::BITS - (state.pos.len() as u32).leading_zeros();
     let mut found: Vec<Vec<Cand>> = Vec::new();
     while state.live_faces > target {
@@ -546,7 +478,7 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 .min((2 * goal_faces).saturating_sub(removed) / 2 + 1)
                 .min(state.live_vertices / 2);
             selected.clear();
-            selected.resize(most + 1, (0, 0, 0));
+            selected.resize(most + 1, Pick::default());
             let mut picks = 0;
             // Without branching on whether a candidate is free (a coin toss): every one is
             // written to the next slot (one more than the most picks), and the slot advances
@@ -562,7 +494,11 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 let free = !taken & (ta != pass) & (tb != pass);
                 touched[c.a as usize] = if free { pass } else { ta };
                 touched[c.b as usize] = if free { pass } else { tb };
-                selected[picks] = (c.a.min(c.b), c.a.max(c.b), c.prio);
+                selected[picks] = Pick {
+                    low: c.a.min(c.b),
+                    high: c.a.max(c.b),
+                    prio: c.prio,
+                };
                 c.prio |= u32::from(free) << 31;
                 picks += usize::from(free);
                 planned += 2 * usize::from(free);
@@ -572,10 +508,18 @@ pub(crate) fn run(state: &mut State, target: usize, max_error: Option<f64>) -> O
                 break;
             }
             // By lower end, which is distinct between picks.
-            radix_sort(&mut selected, &mut selected_tmp, vertex_bits, |s| s.0);
+            radix_sort(&mut selected, &mut selected_tmp, vertex_bits, |s| s.low);
             let done = apply_round(state, &selected, target, limit, max_error, &mut out);
             let mut rejected = 0;
-            for (&(a, b, prio), ok) in selected.iter().zip(done) {
+            for (
+                &Pick {
+                    low: a,
+                    high: b,
+                    prio,
+                },
+                ok,
+            ) in selected.iter().zip(done)
+            {
                 if ok {
                     worst_priority = worst_priority.max(prio);
                 } else {

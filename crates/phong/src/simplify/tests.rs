@@ -1,27 +1,11 @@
-//! Tests of [`simplify`](super::simplify) on built-in shapes and, when the project's shared
-//! meshes are present, on the Stanford bunny.
+//! Tests of [`simplify`](super::simplify) on built-in shapes and (with the shared meshes) on
+//! the Stanford bunny.
 
 use super::error::{Bvh, surface_error};
 use super::*;
 use crate::mesh::shapes;
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-/// The shared mesh folder: `$PHONG_MESHES`, or the first `shared/meshes` above the crate.
-fn meshes_dir() -> Option<PathBuf> {
-    if let Some(dir) = std::env::var_os("PHONG_MESHES") {
-        return Some(PathBuf::from(dir));
-    }
-    let mut dir = Some(Path::new(env!("CARGO_MANIFEST_DIR")));
-    while let Some(d) = dir {
-        let candidate = d.join("shared").join("meshes");
-        if candidate.is_dir() {
-            return Some(candidate);
-        }
-        dir = d.parent();
-    }
-    None
-}
+use std::path::Path;
 
 /// Reads a mesh with the library's loaders.
 fn read_ply(path: &Path) -> Mesh {
@@ -138,14 +122,9 @@ fn open_seams_stay_manifold() {
 }
 
 #[test]
+#[ignore = "needs the shared meshes"]
 fn bunny_meets_targets_closed_and_unflipped() {
-    let Some(path) = meshes_dir()
-        .map(|d| d.join("bunny.ply"))
-        .filter(|p| p.exists())
-    else {
-        eprintln!("skipped: shared/meshes/bunny.ply not found (set PHONG_MESHES)");
-        return;
-    };
+    let path = phong_testdata::shared_mesh("bunny.ply");
     let bunny = read_ply(&path);
     for ratio in [0.1, 0.01] {
         let target = (bunny.indices.len() as f64 * ratio) as usize;

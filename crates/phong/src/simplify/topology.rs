@@ -6,6 +6,8 @@
 //! within one (collapses are recorded in a remap until then), so the hot loop never allocates,
 //! edits lists or hashes.
 
+use super::parallel::MIN_TASK;
+use super::sort::radix_sort_u64;
 use crate::mesh::Mesh;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -80,7 +82,7 @@ pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let mut keys: Vec<u64> = mesh
         .positions
         .par_iter()
-        .with_min_len(super::passes::MIN_TASK)
+        .with_min_len(MIN_TASK)
         .enumerate()
         .map(|(i, &p)| {
             let q = ((p - lo) * scale).as_uvec3();
@@ -142,39 +144,6 @@ fn sort_by_lowest_vertex(
         *slot += 1;
     }
     out
-}
-
-/// Turns the counts of a counting sort's buckets into the buckets' starts (exclusive prefix
-/// sums).
-pub(super) fn counts_to_starts(count: &mut [usize]) {
-    let mut sum = 0;
-    for c in count.iter_mut() {
-        let here = *c;
-        *c = sum;
-        sum += here;
-    }
-}
-
-/// Sorts `keys` stably by their bits `lo..hi` (LSD radix, 11 bits a pass).
-fn radix_sort_u64(keys: &mut Vec<u64>, lo: u32, hi: u32) {
-    let mut tmp = vec![0u64; keys.len()];
-    let mut shift = lo;
-    while shift < hi {
-        let width = (hi - shift).min(11);
-        let mask = (1u64 << width) - 1;
-        let mut count = vec![0usize; 1 << width];
-        for &k in keys.iter() {
-            count[((k >> shift) & mask) as usize] += 1;
-        }
-        counts_to_starts(&mut count);
-        for &k in keys.iter() {
-            let d = ((k >> shift) & mask) as usize;
-            tmp[count[d]] = k;
-            count[d] += 1;
-        }
-        std::mem::swap(keys, &mut tmp);
-        shift += width;
-    }
 }
 
 /// Interleaves the low 10 bits of `x`, `y`, `z` into a 30-bit Morton code.

@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests.
 
 use phong::scene::Scene;
-use phong::{Aov, Encoding, Frame, RenderOptions, RenderStats};
+use phong::{Aov, Encoding, Frame, RenderOptions, RenderStats, Renderer};
 use std::path::{Path, PathBuf};
 
 /// Parses a TOML scene (panicking with the library's message if it is invalid).
@@ -15,11 +15,10 @@ pub fn render_with(scene: &Scene, threads: Option<usize>) -> (Frame, RenderStats
         .to_world(Path::new("."))
         .unwrap_or_else(|e| panic!("{e}"));
     let options = RenderOptions {
-        threads,
         layers: &Aov::TERMS,
         progress: None,
     };
-    phong::render(&world, &options).unwrap()
+    Renderer::new(threads).unwrap().render(&world, &options)
 }
 
 /// Renders with the default thread pool.

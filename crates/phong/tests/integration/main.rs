@@ -5,5 +5,6 @@ mod analytic;
 mod common;
 mod golden;
 mod raster_rules;
+mod reference;
 mod scenes;
 mod shading_modes;

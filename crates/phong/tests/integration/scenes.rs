@@ -212,7 +212,7 @@ fn degenerate_triangles_are_skipped_and_counted() {
     let scene =
         Scene::from_toml_str("[[objects]]\nmesh = \"m.obj\"\n", Path::new("s.toml")).unwrap();
     let world = scene.to_world(dir.path()).unwrap();
-    let (_, stats) = phong::render(&world, &phong::RenderOptions::default()).unwrap();
+    let (_, stats) = phong::render(&world, &phong::RenderOptions::default());
     assert_eq!((stats.triangles_in, stats.triangles_degenerate), (2, 1));
 }
 

@@ -5,7 +5,7 @@ use std::path::Path;
 use glam::Vec3;
 
 use super::{encode, encode_ascii};
-use crate::mesh::test_support::{cube, cube_with_normals, shared_meshes_dir};
+use crate::mesh::test_support::{cube, cube_with_normals};
 use crate::mesh::{Mesh, MeshError, MeshFormat, load_mesh, load_mesh_bytes, save_mesh};
 
 fn load(bytes: &[u8]) -> Result<Mesh, MeshError> {
@@ -148,11 +148,9 @@ fn ascii_with_extras_and_polygons() {
 }
 
 #[test]
+#[ignore = "needs the shared meshes"]
 fn shared_plys_load_with_documented_counts() {
-    let Some(dir) = shared_meshes_dir() else {
-        eprintln!("skipped: shared meshes folder not found");
-        return;
-    };
+    let dir = phong_testdata::shared_meshes();
     let mesh = load_mesh(&dir.join("bunny_1m.ply")).unwrap().mesh;
     assert_eq!(mesh.positions.len(), 603_266);
     assert_eq!(mesh.indices.len(), 1_206_528);

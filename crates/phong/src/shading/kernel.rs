@@ -345,29 +345,61 @@ fn lobe_lanes(model: SpecularModel, n: &Lane3, l: &Lane3, v: &Lane3, n_dot_l: &L
     lobe
 }
 
-/// `base^n` per lane: repeated squaring for a shared integer `n`, else [`pow_unit`].
+/// `base^n` per lane: repeated squaring for a shared integer `n`, else [`pow_lanes`].
 #[inline(always)]
 fn spec_power(base: &Lane, int_shininess: Option<u32>, shininess: &Lane) -> Lane {
     match int_shininess {
         Some(n) => pow_int_lanes(base, n),
-        None => {
-            let mut spec = [0.0; LANES];
-            for i in 0..LANES {
-                spec[i] = pow_unit(base[i], shininess[i]);
-            }
-            spec
-        }
+        None => pow_lanes(base, shininess),
     }
 }
 
-/// `Σ Ip·f_att·max(L·n, 0)` and `Σ Ip·f_att·spec` per lane, before the material's colours.
-type Sums = (Lane3, Lane3);
+/// `x^s` per lane, each lane with its own exponent, by the rule every lane follows whatever its
+/// neighbours are: an integer `s` in 1..=[`MAX_INT_SHININESS`] by repeated squaring (the
+/// same products, in the same order, as [`pow_int_lanes`]), any other `s` by [`pow_unit`]. So
+/// a pixel's value does not depend on which pixels share its packet.
+#[inline(always)]
+fn pow_lanes(x: &Lane, s: &Lane) -> Lane {
+    let mut bits = [0u32; LANES];
+    for i in 0..LANES {
+        let integer = s[i] >= 1.0 && s[i] <= MAX_INT_SHININESS as f32 && s[i] == s[i].trunc();
+        bits[i] = if integer { s[i] as u32 } else { 0 };
+    }
+    // r = Π x^(2^k) over the set bits k, low to high (a product by 1 is exact).
+    let mut r = [1.0f32; LANES];
+    let mut b = *x;
+    for k in 0..=MAX_INT_SHININESS.ilog2() {
+        for i in 0..LANES {
+            let with = r[i] * b[i];
+            r[i] = if (bits[i] >> k) & 1 == 1 { with } else { r[i] };
+            b[i] *= b[i];
+        }
+    }
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = if bits[i] != 0 {
+            r[i]
+        } else {
+            pow_unit(x[i], s[i])
+        };
+    }
+    out
+}
+
+/// The lights' sums per lane, before the material's colours multiply them.
+#[derive(Clone, Copy, Debug, Default)]
+struct LightSums {
+    /// `Σ Ip·f_att·max(L·n, 0)`.
+    diffuse: Lane3,
+    /// `Σ Ip·f_att·spec`.
+    specular: Lane3,
+}
 
 /// Adds one light of radiance `e`: `w` is `f_att` where the light reaches (0 elsewhere),
 /// `n_dot_l` is `max(L·n, 0)` and `base` the clamped lobe, raised to the shininess here.
 #[inline(always)]
 fn add_light(
-    sums: &mut Sums,
+    sums: &mut LightSums,
     e: Vec3,
     [w, n_dot_l, base]: [&Lane; 3],
     int_shininess: Option<u32>,
@@ -383,8 +415,8 @@ fn add_light(
     for c in 0..3 {
         let e = e[c];
         for i in 0..LANES {
-            sums.0[c][i] += e * dw[i];
-            sums.1[c][i] += e * sw[i];
+            sums.diffuse[c][i] += e * dw[i];
+            sums.specular[c][i] += e * sw[i];
         }
     }
 }
@@ -401,7 +433,7 @@ fn window_points<const BLINN: bool>(
     v: &Lane3,
     m: &MaterialLanes,
     int_shininess: Option<u32>,
-    sums: &mut Sums,
+    sums: &mut LightSums,
 ) {
     let mut n_dot_v = [0.0; LANES];
     for i in 0..LANES {
@@ -448,7 +480,7 @@ fn any_lights(
     v: &Lane3,
     m: &MaterialLanes,
     int_shininess: Option<u32>,
-    sums: &mut Sums,
+    sums: &mut LightSums,
 ) {
     for light in &ctx.lights {
         let (l, f_att) = incident_lanes(&light.kind, p);
@@ -476,7 +508,7 @@ fn any_lights(
 pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
     let v = to_eye_lanes(ctx.eye, p);
     let int_shininess = shared_int_shininess(&m.shininess);
-    let mut sums: Sums = Default::default();
+    let mut sums = LightSums::default();
     match (&ctx.window_points, ctx.specular) {
         (Some(lights), SpecularModel::Phong) => {
             window_points::<false>(lights, p, n, &v, m, int_shininess, &mut sums)
@@ -489,8 +521,8 @@ pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -
     let mut out = LitLanes::default();
     for c in 0..3 {
         for i in 0..LANES {
-            out.diffuse[c][i] = sums.0[c][i] * m.kd_cd[c][i];
-            out.specular[c][i] = sums.1[c][i] * m.ks_cs[c][i];
+            out.diffuse[c][i] = sums.diffuse[c][i] * m.kd_cd[c][i];
+            out.specular[c][i] = sums.specular[c][i] * m.ks_cs[c][i];
         }
     }
     out
@@ -550,6 +582,31 @@ mod tests {
         let mut mixed = [5.0; LANES];
         mixed[3] = 6.0;
         assert_eq!(shared_int_shininess(&mixed), None);
+    }
+
+    #[test]
+    fn per_lane_powers_match_the_shared_exponent_path() {
+        let x: Lane = std::array::from_fn(|i| 0.05 + 0.11 * i as f32);
+        for n in 1..=MAX_INT_SHININESS {
+            let shared = pow_int_lanes(&x, n);
+            let mut s = [n as f32; LANES];
+            s[3] = 7.5; // a non-integer neighbour must not change the others
+            let mixed = pow_lanes(&x, &s);
+            for i in (0..LANES).filter(|&i| i != 3) {
+                assert_eq!(mixed[i].to_bits(), shared[i].to_bits(), "n = {n}, lane {i}");
+            }
+            assert_eq!(mixed[3], pow_unit(x[3], 7.5));
+        }
+        let s = [0.0, 0.5, 65.0, 64.0, 1.0, 100.0, 2.5, 3.0];
+        let got = pow_lanes(&x, &s);
+        for i in 0..LANES {
+            let want = if [3, 4, 7].contains(&i) {
+                pow_int_lanes(&x, s[i] as u32)[i]
+            } else {
+                pow_unit(x[i], s[i])
+            };
+            assert_eq!(got[i].to_bits(), want.to_bits(), "lane {i}");
+        }
     }
 
     /// A small deterministic generator for test inputs.

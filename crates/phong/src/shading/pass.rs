@@ -1,0 +1,253 @@
+//! The shading pass of a frame: what turns a rasterised tile into pixels in each shading mode
+//! (SPEC §2), as the [`TileShader`] of the tile task.
+//!
+//! Every visible pixel is shaded exactly once, row by row: per-pixel Phong through the packets
+//! of [`super::per_pixel`], Gouraud by interpolating its triangle's lit vertices
+//! ([`super::gouraud`]), flat by taking its triangle's one sample ([`super::flat`]). Uncovered
+//! pixels get the background, and the depth image (when asked for) the tile's depth buffer.
+
+use super::gouraud;
+use super::kernel::{FoldedMaterial, LANES, LightingCtx};
+use super::per_pixel::{Packet, PhongInputs, PhongScratch, two_triangle_run};
+use super::sample::{Sample, store};
+use crate::color::{Encoding, pack_rgba, quantize};
+use crate::pipeline::TILE;
+use crate::pipeline::bin::split_id;
+use crate::pipeline::front::TriStore;
+use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles};
+use crate::pipeline::segment::{Background, Segment};
+use crate::pipeline::tile::TileShader;
+use crate::world::World;
+
+/// Lighting computed ahead of rasterisation.
+pub(crate) enum Prelit {
+    /// Per-pixel Phong: nothing ahead; each tile builds planes for the triangles it shows.
+    PerPixel,
+    /// Gouraud: front and back lighting per vertex.
+    Vertices(Vec<[Sample; 2]>),
+    /// Flat: one sample per screen triangle, per setup chunk (as the [`TriStore`] holds them).
+    Triangles(Vec<Vec<Sample>>),
+}
+
+/// Which of the equivalent code paths a frame takes (all give the same bytes; tests compare
+/// them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct ShadePaths {
+    /// Runs of pixels showing at most two triangles are shaded as one span packet.
+    pub spans: bool,
+    /// When only the 8-bit linear final image is wanted, packets quantise all lanes at once.
+    pub fast_store: bool,
+}
+
+impl Default for ShadePaths {
+    fn default() -> Self {
+        ShadePaths {
+            spans: true,
+            fast_store: true,
+        }
+    }
+}
+
+/// The shared inputs of a frame's shading.
+pub(crate) struct ShadePass<'a> {
+    world: &'a World,
+    tris: TriStore<'a>,
+    prelit: Prelit,
+    phong: PhongInputs<'a>,
+    background: Background,
+    spans: bool,
+}
+
+impl<'a> ShadePass<'a> {
+    /// The pass for `world`'s screen triangles `tris`, with the lighting done ahead in
+    /// `prelit`; `layered` when per-term images are written besides the final one.
+    pub fn new(
+        world: &'a World,
+        tris: TriStore<'a>,
+        prelit: Prelit,
+        layered: bool,
+        paths: ShadePaths,
+    ) -> Self {
+        let encoding = world.encoding;
+        let [r, g, b] = world
+            .background
+            .to_array()
+            .map(|c| quantize(c, encoding) as u32);
+        let background_word = pack_rgba(r, g, b);
+        let phong = PhongInputs {
+            folded: (world.materials.iter())
+                .map(|m| FoldedMaterial::new(m, world.ambient))
+                .collect(),
+            materials: &world.materials,
+            lighting: LightingCtx::new(&world.lights, world.camera.position, world.specular),
+            fast_store: paths.fast_store && !layered && encoding == Encoding::Linear,
+            background_word,
+            encoding,
+        };
+        ShadePass {
+            world,
+            tris,
+            prelit,
+            phong,
+            background: Background {
+                word: background_word,
+                linear: world.background,
+            },
+            spans: paths.spans,
+        }
+    }
+
+    /// The flat or Gouraud sample of pixel (x, y), covered by screen triangle `id`.
+    #[inline(always)]
+    fn prelit_sample(&self, id: u32, x: i32, y: i32) -> Sample {
+        match &self.prelit {
+            Prelit::Triangles(samples) => {
+                let (chunk, i) = split_id(id);
+                samples[chunk][i]
+            }
+            Prelit::Vertices(lit) => {
+                gouraud::pixel_sample(self.world, lit, self.tris.tri(id), x, y)
+            }
+            Prelit::PerPixel => unreachable!("per-pixel shading goes through packets"),
+        }
+    }
+}
+
+impl TileShader for ShadePass<'_> {
+    type Scratch = PhongScratch;
+
+    #[inline(always)]
+    fn background(&self) -> Background {
+        self.background
+    }
+
+    #[inline(always)]
+    fn shade_tile(
+        &self,
+        list: &[u32],
+        raster: &mut TileBuffers,
+        scratch: &mut PhongScratch,
+        seg: &mut Segment,
+    ) -> u64 {
+        let [x0, y0, x1, y1] = seg.rect;
+        let w = x1 - x0;
+        let per_pixel = matches!(self.prelit, Prelit::PerPixel);
+        if per_pixel {
+            scratch.prepare(self.world, &self.tris, list, &raster.ids, [w, y1 - y0]);
+        }
+        // What each pixel shows: a plane slot (per-pixel Phong) or a position in `list`.
+        let shown = if per_pixel {
+            &*scratch.slots
+        } else {
+            &*raster.ids
+        };
+        let mut packet = Packet::default();
+        let mut span = Packet::default();
+        let mut shaded = 0;
+        for y in y0..y1 {
+            // Packets address output pixels segment-locally, as `line + x`.
+            let line = (y - y0) * TILE;
+            let ids = &shown[line..line + w];
+            let covered = ids.iter().filter(|&&id| id != NO_TRIANGLE).count();
+            if covered == 0 {
+                seg.fill_row(self.background, y - y0);
+                continue;
+            }
+            if covered < w {
+                for (x, &id) in ids.iter().enumerate() {
+                    if id == NO_TRIANGLE {
+                        seg.background_pixel(self.background, line + x);
+                    }
+                }
+            }
+            if let Some(depth) = seg.depth.get_mut(y - y0) {
+                // Uncovered pixels of the tile buffer still hold the far value.
+                depth.copy_from_slice(&raster.depth[line..line + w]);
+            }
+            let row = Row { ids, line, x0, y };
+            shaded += if per_pixel {
+                self.phong_row(row, &mut packet, &mut span, scratch, seg)
+            } else {
+                self.prelit_row(row, list, seg)
+            };
+        }
+        packet.flush(&self.phong, &scratch.planes, seg);
+        shaded
+    }
+}
+
+/// One row of a tile as the shading walks it.
+#[derive(Clone, Copy)]
+struct Row<'a> {
+    /// What each pixel of the row shows (see [`ShadePass::shade_tile`]).
+    ids: &'a [u32],
+    /// The segment-local index of the row's first pixel.
+    line: usize,
+    /// The image column of the row's first pixel.
+    x0: usize,
+    /// The image row.
+    y: usize,
+}
+
+impl ShadePass<'_> {
+    /// Flat or Gouraud: each covered pixel of `row` shaded and stored; returns how many.
+    #[inline(always)]
+    fn prelit_row(&self, row: Row, list: &[u32], seg: &mut Segment) -> u64 {
+        let mut shaded = 0;
+        for (x, &id) in row.ids.iter().enumerate() {
+            if id != NO_TRIANGLE {
+                let (px, py) = ((row.x0 + x) as i32, row.y as i32);
+                let sample = self.prelit_sample(list[id as usize], px, py);
+                store(seg, row.line + x, &sample, self.world.encoding);
+                shaded += 1;
+            }
+        }
+        shaded
+    }
+
+    /// Per-pixel Phong: the covered pixels of `row` as span packets where a run of [`LANES`]
+    /// shows at most two triangles, else gathered into `packet` (flushed when full, and by the
+    /// caller at the end of the tile); returns how many pixels were shaded.
+    #[inline(always)]
+    fn phong_row(
+        &self,
+        row: Row,
+        packet: &mut Packet,
+        span: &mut Packet,
+        scratch: &PhongScratch,
+        seg: &mut Segment,
+    ) -> u64 {
+        let (ids, w) = (row.ids, row.ids.len());
+        let mut shaded = 0;
+        let mut x = 0;
+        while x < w {
+            let slot = ids[x];
+            if slot == NO_TRIANGLE {
+                x += 1;
+                continue;
+            }
+            let (px, py) = ((row.x0 + x) as i32, row.y as i32);
+            // (No closures here: they would not be compiled for AVX2, nor inlined.)
+            let run = match <&[u32; LANES]>::try_from(ids.get(x..x + LANES).unwrap_or(&[])) {
+                Ok(run) if self.spans => two_triangle_run(slot, run),
+                _ => None,
+            };
+            if let Some(run) = run {
+                // Each triangle's planes are evaluated for every lane at once and kept where
+                // it won.
+                span.set_span(slot, run, row.line + x, px, py);
+                span.flush(&self.phong, &scratch.planes, seg);
+                shaded += run.covered.count_ones() as u64;
+                x += LANES;
+                continue;
+            }
+            packet.push(slot, row.line + x, px, py);
+            if packet.count == LANES {
+                packet.flush(&self.phong, &scratch.planes, seg);
+            }
+            shaded += 1;
+            x += 1;
+        }
+        shaded
+    }
+}
