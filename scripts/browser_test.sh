@@ -3,7 +3,8 @@
 # by playwright-core under node's test runner (tests/browser/). Installs what is missing first:
 # Debian's chromium (only when /usr/bin/chromium is absent) and the npm packages (only when
 # tests/browser/node_modules is absent); builds the release binary. Prints the WebGL-vs-CPU
-# PSNR table and the slider-to-frame latency. Takes about two minutes on two cores.
+# PSNR table and the slider-to-frame latency. Takes about two minutes on two cores. With
+# arguments, runs those test files (and node --test flags) instead of all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ ! -x /usr/bin/chromium ]; then
@@ -14,5 +15,10 @@ if [ ! -d tests/browser/node_modules ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
 cargo build --release --locked -p phong-cli
+# The shared meshes, for the parity test on the bunny (skipped, and reported so, without them).
+if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
+  export PHONG_MESHES="$meshes"
+fi
 cd tests/browser
-node --test --test-concurrency=1 page.test.js parity.test.js
+[ $# -gt 0 ] || set -- page.test.js parity.test.js
+node --test --test-concurrency=1 "$@"

@@ -12,8 +12,11 @@ for s in flat gouraud phong; do
   "$phong" render -o "$out/shading-$s.png" --width 480 --height 270 --shading "$s"
 done
 
+# The viewer's screenshots, taken by its browser test.
+PHONG_SCREENSHOTS="$PWD/$out" bash scripts/browser_test.sh --test-name-pattern='screenshots' page.test.js
+
 # Simplification: the bunny at 100%, 10% and 1% of its triangles, in each shading mode.
-meshes=${PHONG_MESHES:-../shared/meshes}
+meshes=$(cargo run -q -p phong-testdata) || { echo "the shared meshes were not found (set PHONG_MESHES)" >&2; exit 1; }
 if [ -f "$meshes/bunny.ply" ]; then
   tmp=$(mktemp -d)
   cp "$meshes/bunny.ply" "$tmp/bunny-100.ply"
@@ -27,5 +30,6 @@ if [ -f "$meshes/bunny.ply" ]; then
   done
   rm -r "$tmp"
 else
-  echo "skipped the simplification pictures: $meshes/bunny.ply not found"
+  echo "$meshes/bunny.ply not found" >&2
+  exit 1
 fi

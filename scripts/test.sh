@@ -16,6 +16,12 @@ if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   ran=$(awk '/^test result:/ {n += $4} END {print n + 0}' "$log")
   rm -f "$log"
   echo "shared meshes found at $meshes: ran the $ran tests that need them"
+  # docs/spec.md is the shared folder's SPEC.md, kept in step.
+  spec="$(dirname "$meshes")/SPEC.md"
+  if [ -f "$spec" ] && ! cmp -s "$spec" docs/spec.md; then
+    echo "docs/spec.md differs from $spec: copy the shared contract into the repository" >&2
+    exit 1
+  fi
 else
   count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
   echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"

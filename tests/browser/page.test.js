@@ -1,6 +1,6 @@
 // The page end to end in headless Chromium (WebGL2 on SwiftShader): loads cleanly, every control
 // changes the image, lights and modes, shader editing, CPU reference, TOML export reproduced by
-// `phong render` byte for byte, mesh upload, slider-to-frame latency, README screenshots.
+// `phong render` byte for byte, mesh upload, slider-to-frame latency, the README's screenshots.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -254,8 +254,10 @@ test('controls and the view work from the keyboard', async () => {
   await page.evaluate(() => window.phongViewer.restore());
 });
 
+// The README's screenshots: written to $PHONG_SCREENSHOTS (scripts/readme_images.sh sets it to
+// docs/images), else to a temporary folder, so a test run never rewrites tracked files.
 test('screenshots for the README', async () => {
-  const dir = join(ROOT, 'docs', 'images');
+  const dir = process.env.PHONG_SCREENSHOTS || mkdtempSync(join(tmpdir(), 'phong-shots-'));
   mkdirSync(dir, { recursive: true });
   const scene = await smallDefaultScene(server.url, 640, 360);
   await page.close();

@@ -14,10 +14,9 @@ const MIN_PSNR = 35;
 const rows = [];
 
 /** The shared meshes: $PHONG_MESHES, or a shared/meshes folder above the checkout. */
-function meshesDir() {
-  const candidates = [process.env.PHONG_MESHES, join(ROOT, '..', 'shared', 'meshes'), join(ROOT, '..', '..', 'shared', 'meshes')];
-  return candidates.find((d) => d && existsSync(d));
-}
+// The shared meshes, found by the one helper (`phong-testdata`, run by scripts/browser_test.sh,
+// which passes the folder on); the test that needs them is skipped, and says so, without them.
+const MESHES = process.env.PHONG_MESHES && existsSync(process.env.PHONG_MESHES) ? process.env.PHONG_MESHES : null;
 
 async function parity(name, args) {
   const server = await startServer(args);
@@ -84,23 +83,8 @@ test('default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) for every sh
   assertAll('default');
 });
 
-test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term', async (t) => {
-  const dir = meshesDir();
-  const bunny = dir && join(dir, 'bunny.ply');
-  if (!bunny || !existsSync(bunny)) {
-    console.log('skipped: bunny.ply not found (set PHONG_MESHES or add shared/meshes)');
-    t.skip('bunny.ply not found');
-    return;
-  }
-  try {
-    await parity('bunny.ply', [bunny]);
-  } catch (e) {
-    if (/ply|unsupported|format/i.test(e.message)) {
-      console.log(`skipped: this build cannot load PLY yet (${e.message.split('\n')[0]})`);
-      t.skip('PLY loader missing');
-      return;
-    }
-    throw e;
-  }
+test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term',
+  { skip: MESHES ? false : 'needs the shared meshes (PHONG_MESHES)' }, async () => {
+  await parity('bunny.ply', [join(MESHES, 'bunny.ply')]);
   assertAll('bunny.ply');
 });

@@ -8,7 +8,7 @@
 //!
 //! Both print one JSON object on stdout. The first reports the time of `simplify` alone (no I/O)
 //! in milliseconds: `ms` for the first call in this fresh process (cold: its memory is new to
-//! the process, and a page fault costs ~1.5 µs on the machine this was measured on), and with
+//! the process, so every page of it faults in), and with
 //! `--warm N` also `warm_ms`, the median of N more calls on the same input (as in a long-running
 //! process, such as the viewer's, or meshoptimizer's in a Python session). The second reports
 //! the two-sided surface error and the manifoldness of SIMPLIFIED.

@@ -1,10 +1,6 @@
 //! The HTTP/1.1 server: a loopback listener, a fixed pool of worker threads, one request per
 //! connection. Request heads are parsed with `httparse`; bodies are read only up to their
 //! `Content-Length`, which must be within the route's limit (checked before reading).
-//!
-//! (tiny_http 0.12 was tried first: its connection task pool can leave a queued connection
-//! unserved while its threads wait on idle keep-alive sockets, which stalls a browser loading
-//! a dozen modules at once.)
 
 use super::http::{self, Incoming};
 use super::reply::Reply;

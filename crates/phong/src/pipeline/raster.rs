@@ -37,8 +37,9 @@ impl Triangles for [ScreenTri] {
 pub struct TileBuffers {
     /// Window depth of the nearest fragment so far (1.0: the far value).
     pub depth: Box<[f32; TILE_PIXELS]>,
-    /// Position in the tile's list of the triangle drawn there, or [`NO_TRIANGLE`].
-    pub ids: Box<[u32; TILE_PIXELS]>,
+    /// What each pixel shows: the position in the tile's list of the triangle drawn there, or
+    /// [`NO_TRIANGLE`] (the per-pixel shading renumbers the positions into its plane slots).
+    pub shown: Box<[u32; TILE_PIXELS]>,
     /// Submission rank of that triangle, [`i32::MAX`] where none (ties in depth go to the
     /// lower rank).
     pub ranks: Box<[i32; TILE_PIXELS]>,
@@ -48,7 +49,7 @@ impl Default for TileBuffers {
     fn default() -> Self {
         TileBuffers {
             depth: Box::new([1.0; TILE_PIXELS]),
-            ids: Box::new([NO_TRIANGLE; TILE_PIXELS]),
+            shown: Box::new([NO_TRIANGLE; TILE_PIXELS]),
             ranks: Box::new([i32::MAX; TILE_PIXELS]),
         }
     }
@@ -59,7 +60,7 @@ impl TileBuffers {
     #[inline(always)]
     pub fn clear(&mut self) {
         self.depth.fill(1.0);
-        self.ids.fill(NO_TRIANGLE);
+        self.shown.fill(NO_TRIANGLE);
         self.ranks.fill(i32::MAX);
     }
 }
@@ -144,7 +145,7 @@ pub fn raster_tile<T: Triangles + ?Sized>(
                 let ties = z == buffers.depth[i] && rank < buffers.ranks[i];
                 if z < buffers.depth[i] || ties {
                     buffers.depth[i] = z;
-                    buffers.ids[i] = slot as u32;
+                    buffers.shown[i] = slot as u32;
                     buffers.ranks[i] = rank;
                     fragments += 1;
                 }
@@ -194,7 +195,11 @@ struct ChunkWalk {
 
 #[inline(always)]
 fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
-    let TileBuffers { depth, ids, ranks } = buffers;
+    let TileBuffers {
+        depth,
+        shown: ids,
+        ranks,
+    } = buffers;
     let [x0, x1, cx0] = w.x;
     let [zc, zx, zy] = w.z_plane;
     let mut lanes = [[0i32; CHUNK]; 3];
@@ -369,7 +374,7 @@ mod tests {
             for rect in rects {
                 let mut buffers = TileBuffers::default();
                 let n = raster_tile(rect, &[t][..], &[0], &mut buffers);
-                let (depth, ids) = (&buffers.depth, &buffers.ids);
+                let (depth, ids) = (&buffers.depth, &buffers.shown);
                 let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
                 let mut count = 0;
                 for_each_fragment(&t, rect, |x, y, z| {

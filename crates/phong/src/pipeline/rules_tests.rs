@@ -54,7 +54,7 @@ fn tiled_coverage(t: ScreenTri) -> Vec<bool> {
             raster_tile(rect, &[t][..], &[0], &mut buffers);
             for y in rect[1]..rect[3] {
                 for x in rect[0]..rect[2] {
-                    out[y * w + x] = buffers.ids[(y - ty) * TILE + x - tx] != NO_TRIANGLE;
+                    out[y * w + x] = buffers.shown[(y - ty) * TILE + x - tx] != NO_TRIANGLE;
                 }
             }
         }

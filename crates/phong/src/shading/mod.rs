@@ -1,7 +1,8 @@
 //! Where light meets surface. [`phong`] is THE reflection model of SPEC §1, in one place; the
 //! rest evaluates it for the pixels of a frame in each shading mode of SPEC §2:
 //!
-//! - `kernel`: the same model for 8 points at once (the lanes of the fast path);
+//! - `kernel`: the same model for 8 points at once (the lanes of the fast path), with the
+//!   specular powers of `pow`;
 //! - `per_pixel`: Phong shading, the packets of 8 pixels fed to the kernel;
 //! - `gouraud`: vertices lit ahead, colours interpolated per pixel;
 //! - `flat`: each triangle lit once at its centroid;
@@ -11,9 +12,11 @@
 pub(crate) mod flat;
 pub(crate) mod gouraud;
 pub(crate) mod kernel;
+pub(crate) mod lanes;
 pub(crate) mod pass;
 pub(crate) mod per_pixel;
 pub mod phong;
+pub(crate) mod pow;
 pub(crate) mod sample;
 
 pub use phong::{

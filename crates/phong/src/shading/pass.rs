@@ -7,7 +7,8 @@
 //! pixels get the background, and the depth image (when asked for) the tile's depth buffer.
 
 use super::gouraud;
-use super::kernel::{FoldedMaterial, LANES, LightingCtx};
+use super::kernel::{FoldedMaterial, LightingCtx};
+use super::lanes::LANES;
 use super::per_pixel::{Packet, PhongInputs, PhongScratch, two_triangle_run};
 use super::sample::{Sample, store};
 use crate::color::{Encoding, pack_rgba, quantize};
@@ -133,14 +134,16 @@ impl TileShader for ShadePass<'_> {
         let w = x1 - x0;
         let per_pixel = matches!(self.prelit, Prelit::PerPixel);
         if per_pixel {
-            scratch.prepare(self.world, &self.tris, list, &raster.ids, [w, y1 - y0]);
+            scratch.prepare(
+                self.world,
+                &self.tris,
+                list,
+                &mut raster.shown,
+                [w, y1 - y0],
+            );
         }
         // What each pixel shows: a plane slot (per-pixel Phong) or a position in `list`.
-        let shown = if per_pixel {
-            &*scratch.slots
-        } else {
-            &*raster.ids
-        };
+        let shown = &*raster.shown;
         let mut packet = Packet::default();
         let mut span = Packet::default();
         let mut shaded = 0;

@@ -8,9 +8,8 @@
 //! (both triangles' planes evaluated for every lane, each lane keeping its own triangle's
 //! values), and any other pixel is gathered one by one. Both give the same values per pixel.
 
-use super::kernel::{
-    FoldedMaterial, LANES, Lane, Lane3, LightingCtx, MaterialLanes, lane_terms, light_lanes,
-};
+use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, light_lanes};
+use super::lanes::{LANES, Lane, Lane3};
 use super::phong::Material;
 use super::sample::{Sample, store};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
@@ -40,53 +39,41 @@ pub(crate) struct PhongInputs<'a> {
 }
 
 /// A tile's per-pixel working memory.
+#[derive(Default)]
 pub(crate) struct PhongScratch {
-    /// The plane slot of each tile pixel's winner ([`NO_TRIANGLE`] where none).
-    pub slots: Box<[u32; TILE_PIXELS]>,
     /// The planes of the triangles that won a pixel of the tile, by slot.
     pub planes: Vec<PhongTri>,
     /// The plane slot of each entry of the tile's list that won a pixel.
     slot_of_entry: Vec<u32>,
 }
 
-impl Default for PhongScratch {
-    fn default() -> Self {
-        PhongScratch {
-            slots: Box::new([NO_TRIANGLE; TILE_PIXELS]),
-            planes: Vec::new(),
-            slot_of_entry: Vec::new(),
-        }
-    }
-}
-
 impl PhongScratch {
-    /// Builds planes for the triangles of `list` that won a pixel of the `w × h` tile
-    /// (`winners` holds each pixel's position in `list`), in order of first win, and each
-    /// pixel's plane slot. Most triangles of a dense mesh win nothing and get no planes.
+    /// Builds planes for the triangles of `list` that won a pixel of the `w × h` tile, in order
+    /// of first win, and turns `shown` from what the rasteriser left (each pixel's winner as
+    /// a position in `list`) into each pixel's plane slot, in place ([`NO_TRIANGLE`] stays).
+    /// Most triangles of a dense mesh win nothing and get no planes.
     #[inline(always)]
     pub fn prepare(
         &mut self,
         world: &World,
         tris: &TriStore,
         list: &[u32],
-        winners: &[u32; TILE_PIXELS],
+        shown: &mut [u32; TILE_PIXELS],
         [w, h]: [usize; 2],
     ) {
         self.slot_of_entry.clear();
         self.slot_of_entry.resize(list.len(), NO_TRIANGLE);
         self.planes.clear();
         for y in 0..h {
-            let row = y * TILE..y * TILE + w;
-            for (slot, &entry) in self.slots[row.clone()].iter_mut().zip(&winners[row]) {
-                *slot = NO_TRIANGLE;
-                if entry != NO_TRIANGLE {
-                    let known = &mut self.slot_of_entry[entry as usize];
-                    if *known == NO_TRIANGLE {
-                        *known = self.planes.len() as u32;
-                        let t = tris.tri(list[entry as usize]);
+            for pixel in &mut shown[y * TILE..y * TILE + w] {
+                if *pixel != NO_TRIANGLE {
+                    let slot = &mut self.slot_of_entry[*pixel as usize];
+                    if *slot == NO_TRIANGLE {
+                        *slot = self.planes.len() as u32;
+                        let t = tris.tri(list[*pixel as usize]);
                         self.planes.push(PhongTri::new(world, t));
                     }
-                    *slot = *known;
+                    *pixel = *slot;
                 }
             }
         }

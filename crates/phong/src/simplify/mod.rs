@@ -33,6 +33,7 @@ mod collapse;
 pub mod error;
 mod parallel;
 mod passes;
+mod plan;
 mod quadric;
 mod sort;
 mod topology;
@@ -224,7 +225,7 @@ fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
 
 /// [`closed_fan`] for fans of at most `N` faces: `N` × `N` comparisons, every one made, so that
 /// no loop's length depends on the fan's (a loop that ends at a varying count mispredicts its
-/// exit; these were a quarter of a million mispredictions a call on bunny).
+/// exit, once per vertex).
 #[inline(always)]
 fn closed_fan_n<const N: usize>(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
     // Padded with a value that is no vertex.

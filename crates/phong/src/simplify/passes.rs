@@ -33,7 +33,8 @@
 //! that performs nothing is followed by one without limit; when that one performs nothing
 //! either, no allowed collapse is left.
 
-use super::collapse::{Block, BlockSummary, LANES, State, Verdict};
+use super::collapse::{Block, BlockSummary, State, Verdict};
+use super::plan::LANES;
 use super::sort::{radix_sort, radix_sort_parts};
 use rayon::prelude::*;
 

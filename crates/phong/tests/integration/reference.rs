@@ -6,7 +6,7 @@
 //! is cut where `L·n` crosses 0 (with shininess 0 it jumps from 0 to `ks`), so where `L·n` is
 //! within rounding of 0 the two renderers may land on different sides. Such pixels are found by
 //! the oracle alone: the reference is rendered again with every light nudged by a tiny step
-//! along each axis, and a pixel whose reference colour moves by more than one code under a
+//! (2e-6 of the world's size) along each axis, and a pixel whose reference colour moves by more than one code under a
 //! nudge is unstable and not compared. A test also fails if more than 1% of the covered pixels
 //! are unstable, so the exclusion cannot hide a real difference.
 
@@ -90,7 +90,7 @@ fn assert_equivalent(world: &World, what: &str) {
             (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
         );
-        let scale = 2e-5 * (hi - lo).length().max(1.0);
+        let scale = 2e-6 * (hi - lo).length().max(1.0);
         for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
             for sign in [1.0, -1.0] {
                 let moved = phong::reference::render(&nudged(world, axis * sign * scale), &ALL);
@@ -336,10 +336,25 @@ fn random_world(seed: u64) -> World {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    // Fixed seeds: the same soups on every run (a failure names its seed).
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0050_4f4e_4721),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
     #[test]
     fn random_soups_match_the_reference(seed in any::<u64>()) {
         let world = random_world(seed);
         assert_equivalent(&world, &format!("soup {seed}"));
     }
+}
+
+/// A soup (found by a random run) with many pixels near the steps of the model.
+#[test]
+fn soup_with_many_unstable_pixels_matches_the_reference() {
+    assert_equivalent(
+        &random_world(17056570813243530191),
+        "soup 17056570813243530191",
+    );
 }

@@ -3,8 +3,7 @@
 //!
 //! This is a small parser of its own rather than `ply-rs-bw`, which builds a map of
 //! properties per element. Fixed-size vertex records and `list uchar int|uint` faces take
-//! monomorphised fast paths: the 1.2 M-triangle `bunny_1m.ply` parses in about 14 ms from
-//! memory (about 22 ms with the file read) in a release build.
+//! monomorphised fast paths (`benches/load.rs` times them on the 1.2 M-triangle bunny).
 //!
 //! Read: the `vertex` element's `x y z` (any scalar type) and, when all three are present,
 //! `nx ny nz`; the `face` element's `vertex_indices` (or `vertex_index`) list with any count
