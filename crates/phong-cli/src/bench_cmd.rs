@@ -90,25 +90,29 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             .map(|(name, f)| format!("\"{name}\": {:.4}", stage(*f).median))
             .collect();
         println!(
-            "{{\"ms_median\": {:.4}, \"ms_min\": {:.4}, \"ms_max\": {:.4}, \"frames\": {}, \"threads\": {threads}, \"width\": {w}, \"height\": {h}, \"triangles\": {}, \"lights\": {}, \"fragments_shaded\": {}, \"fragments_rasterized\": {}, \"stages_ms_median\": {{{}}}}}",
+            "{{\"ms_median\": {:.4}, \"ms_min\": {:.4}, \"ms_max\": {:.4}, \"frames\": {}, \"threads\": {threads}, \"width\": {w}, \"height\": {h}, \"triangles\": {}, \"lights\": {}, \"samples\": {}, \"fragments_shaded\": {}, \"samples_covered\": {}, \"fragments_rasterized\": {}, \"stages_ms_median\": {{{}}}}}",
             total.median,
             total.min,
             total.max,
             args.frames,
             last.triangles_in,
             world.lights.len(),
+            world.samples.count(),
             last.fragments_shaded,
+            last.samples_covered,
             last.fragments_rasterized,
             stages.join(", ")
         );
         return Ok(());
     }
     println!(
-        "{w}x{h}, {} triangles, {} lights, {threads} threads, {} frames, {} pixels shaded",
+        "{w}x{h}, {} samples, {} triangles, {} lights, {threads} threads, {} frames, {} fragments shaded, {} samples covered",
+        world.samples.count(),
         last.triangles_in,
         world.lights.len(),
         args.frames,
-        last.fragments_shaded
+        last.fragments_shaded,
+        last.samples_covered
     );
     println!("{:<14} {:>9} {:>9} {:>9}", "ms", "median", "min", "max");
     println!(

@@ -109,6 +109,11 @@ fn print_stats(world: &World, s: &RenderStats) {
     println!("  cut by clipping:     {}", s.triangles_clipped);
     println!("triangles after clip:  {}", s.triangles_after_clip);
     println!("fragments rasterized:  {}", s.fragments_rasterized);
+    println!(
+        "samples covered:       {} ({} per pixel)",
+        s.samples_covered,
+        world.samples.count()
+    );
     println!("fragments shaded:      {}", s.fragments_shaded);
     println!(
         "lights: {}, image: {}x{}",

@@ -27,6 +27,10 @@ pub struct SceneArgs {
     /// Specular lobe [default: the scene's, phong if unset].
     #[arg(long, value_enum)]
     pub specular: Option<SpecularArg>,
+    /// Samples per pixel: 1, 4, 8 or 16 (multisampling) [default: the scene's; 4 for the
+    /// default scene and --mesh, 1 for scene files that do not say].
+    #[arg(long, value_name = "N")]
+    pub samples: Option<u32>,
     /// Worker threads [default: one per core]. The output is the same for any count.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -96,6 +100,9 @@ impl SceneArgs {
                 ShadingArg::Gouraud => Shading::Gouraud,
                 ShadingArg::Phong => Shading::Phong,
             };
+        }
+        if let Some(n) = self.samples {
+            scene.render.samples = n;
         }
         if let Some(s) = self.specular {
             scene.render.specular = match s {

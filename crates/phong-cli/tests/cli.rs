@@ -245,6 +245,60 @@ fn bad_input_fails_with_a_clear_message() {
         Some("[[objects]]\nmesh = \"nowhere.obj\"\n"),
         "nowhere.obj",
     );
+    assert_fails(
+        &["render", "--samples", "3"],
+        None,
+        "--samples must be 1, 4, 8 or 16, got 3",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[render]\nsamples = 2\n"),
+        "scene.toml:2:1: render.samples must be 1, 4, 8 or 16, got 2",
+    );
+}
+
+#[test]
+fn the_default_scene_and_mesh_renders_use_4_samples_and_files_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let printed = text(&phong(dir.path(), &["scene", "--default"]));
+    assert!(printed.contains("samples = 4"), "{printed}");
+    let default = text(&phong(
+        dir.path(),
+        &["render", "--stats", "--width", "64", "--height", "48"],
+    ));
+    assert!(default.contains("(4 per pixel)"), "{default}");
+    let mesh = assets().join("teapot.obj");
+    let mesh = mesh.to_str().unwrap();
+    let rig = text(&phong(
+        dir.path(),
+        &[
+            "render", "--mesh", mesh, "--stats", "--width", "64", "--height", "48",
+        ],
+    ));
+    assert!(rig.contains("(4 per pixel)"), "{rig}");
+    std::fs::write(
+        dir.path().join("s.toml"),
+        "[[objects]]\nprimitive = \"sphere\"\n",
+    )
+    .unwrap();
+    let file = text(&phong(
+        dir.path(),
+        &["render", "s.toml", "--stats", "-o", "s.png"],
+    ));
+    assert!(file.contains("(1 per pixel)"), "{file}");
+    let forced = text(&phong(
+        dir.path(),
+        &[
+            "render",
+            "s.toml",
+            "--samples",
+            "16",
+            "--stats",
+            "-o",
+            "t.png",
+        ],
+    ));
+    assert!(forced.contains("(16 per pixel)"), "{forced}");
 }
 
 /// Runs `phong render --mesh FILE` on a file with `contents` and checks the failure.

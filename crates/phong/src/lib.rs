@@ -47,6 +47,7 @@ mod world;
 
 pub use color::Encoding;
 pub use mesh::{Mesh, MeshError};
+pub use pipeline::samples::Samples;
 pub use pipeline::setup::Viewport;
 pub use render::{RenderError, RenderOptions, RenderStats, StageTimes};
 pub use renderer::{Renderer, render};

@@ -1,17 +1,20 @@
-//! A plain scalar renderer of SPEC §1–4, the oracle the fast renderer is tested against.
+//! A plain scalar renderer of SPEC §1–4 and §8, the oracle the fast renderer is tested against.
 //!
 //! One triangle at a time, in any order: transform its vertices, clip it in homogeneous space,
-//! set it up in fixed point, and visit every pixel centre of its bounds; a covered centre whose
-//! depth is less than the stored one (or equal, from a triangle of lower submission rank) takes
-//! the triangle. Then every pixel that a triangle won is shaded once with
-//! [`crate::shading::phong::shade`]. No tiles, lanes, packets or threads: what it computes is
-//! what the SPEC says, as directly as it can be written. Clipping and setup are the pipeline's
-//! own functions, so coverage and depth agree exactly; the shading takes its own scalar route,
-//! so colours may differ from the fast renderer's by rounding (tests allow one 8-bit code).
+//! set it up in fixed point, and visit every sample (the pixel centre, or the multisample
+//! positions) of every pixel of its bounds; a covered sample whose depth is less than the
+//! stored one (or equal, from a triangle of lower submission rank) takes the triangle. Then
+//! each pixel shades each triangle it shows once with [`crate::shading::phong::shade`] (at the
+//! pixel centre, or at the centroid of the triangle's samples when it does not cover the
+//! centre) and takes the mean of its samples. No tiles, lanes, packets or threads: what it
+//! computes is what the SPEC says, as directly as it can be written. Clipping and setup are the
+//! pipeline's own functions, so coverage and depth agree exactly; the shading takes its own
+//! scalar route, so colours may differ from the fast renderer's by rounding (tests allow one
+//! 8-bit code).
 
-use crate::color::pack_rgba;
-use crate::color::quantize;
+use crate::color::{pack_rgba, quantize};
 use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
+use crate::pipeline::samples::centroid;
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::shading::Shading;
 use crate::shading::phong::{Material, ShadePoint, Terms, shade};
@@ -25,40 +28,67 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
         world.viewport.width as usize,
         world.viewport.height as usize,
     );
-    let mut depth = vec![1.0f32; width * height];
-    let mut rank = vec![u32::MAX; width * height];
-    let mut winner: Vec<Option<ScreenTri>> = vec![None; width * height];
-    for tri in screen_triangles(world) {
+    let (pixels, n) = (width * height, world.samples.count());
+    // Per sample s of pixel i, at s·pixels + i: the nearest depth, its rank and triangle.
+    let mut depth = vec![1.0f32; n * pixels];
+    let mut rank = vec![u32::MAX; n * pixels];
+    let mut winner: Vec<Option<usize>> = vec![None; n * pixels];
+    let tris = screen_triangles(world);
+    for (k, tri) in tris.iter().enumerate() {
         let [x0, y0, x1, y1] = tri.bbox;
         for y in y0..=y1 {
             for x in x0..=x1 {
-                let i = y as usize * width + x as usize;
-                let z = tri.depth_at(x, y);
-                let nearer = z < depth[i] || (z == depth[i] && tri.rank < rank[i]);
-                if tri.covers(x, y) && nearer {
-                    (depth[i], rank[i], winner[i]) = (z, tri.rank, Some(tri));
+                for s in 0..n {
+                    let at = s * pixels + y as usize * width + x as usize;
+                    let centre = ScreenTri::pixel_centre(x, y);
+                    let mut z = tri.depth_at(x, y);
+                    if n > 1 {
+                        z += tri.depth_step(world.samples.offset_px(s));
+                    }
+                    let nearer = z < depth[at] || (z == depth[at] && tri.rank < rank[at]);
+                    if tri.covers_point(centre + world.samples.offset(s)) && nearer {
+                        (depth[at], rank[at], winner[at]) = (z, tri.rank, Some(k));
+                    }
                 }
             }
         }
     }
     let mut frame = Frame::default();
     frame.reset(width as u32, height as u32, world.encoding, layers);
-    let background = world
-        .background
-        .to_array()
-        .map(|c| quantize(c, world.encoding) as u32);
-    for (i, won) in winner.iter().enumerate() {
+    let background = Pixel::uniform(world.background);
+    for i in 0..pixels {
         let (x, y) = ((i % width) as i32, (i / width) as i32);
-        let Some(tri) = won else {
-            frame.rgba[i] = pack_rgba(background[0], background[1], background[2]);
-            for (_, layer) in &mut frame.layers {
-                layer[i] = world.background;
+        // The pixel's triangles (None: the background), in the order of their first sample,
+        // each with the samples that show it.
+        let mut shown: Vec<(Option<usize>, u32)> = Vec::new();
+        for s in 0..n {
+            let w = winner[s * pixels + i];
+            match shown.iter_mut().find(|(t, _)| *t == w) {
+                Some((_, mask)) => *mask |= 1 << s,
+                None => shown.push((w, 1 << s)),
             }
-            continue;
-        };
-        let px = shade_pixel(world, tri, x, y);
-        let total = px.terms.total();
-        let [r, g, b] = total.to_array().map(|c| quantize(c, world.encoding) as u32);
+        }
+        let mut sum = Pixel::default();
+        for (w, mask) in shown {
+            let value = match w {
+                None => background,
+                Some(k) => {
+                    let tri = &tris[k];
+                    let offset = if tri.covers(x, y) {
+                        [0.0; 2]
+                    } else {
+                        centroid(world.samples.offsets(), mask)
+                    };
+                    shade_at(world, tri, x, y, offset)
+                }
+            };
+            sum.add(mask.count_ones() as f32, &value);
+        }
+        let px = sum.times(1.0 / n as f32);
+        let [r, g, b] = px
+            .total
+            .to_array()
+            .map(|c| quantize(c, world.encoding) as u32);
         frame.rgba[i] = pack_rgba(r, g, b);
         for (aov, layer) in &mut frame.layers {
             layer[i] = match aov {
@@ -66,13 +96,13 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
                 Aov::Diffuse => px.terms.diffuse,
                 Aov::Specular => px.terms.specular,
                 Aov::Unlit => px.unlit,
-                Aov::Normal => px.normal * 0.5 + 0.5,
-                Aov::Final | Aov::Depth => total,
+                Aov::Normal => px.normal_image,
+                Aov::Final | Aov::Depth => px.total,
             };
         }
-    }
-    if !frame.depth.is_empty() {
-        frame.depth = depth;
+        if !frame.depth.is_empty() {
+            frame.depth[i] = (0..n).map(|s| depth[s * pixels + i]).fold(1.0, f32::min);
+        }
     }
     frame
 }
@@ -95,7 +125,8 @@ fn screen_triangles(world: &World) -> Vec<ScreenTri> {
         };
         for k in 1..polygon.len() - 1 {
             let fan = [polygon[0], polygon[k], polygon[k + 1]];
-            if let Some(mut t) = setup_triangle(source as u32, fan, world.viewport) {
+            if let Some(mut t) = setup_triangle(source as u32, fan, world.viewport, &world.samples)
+            {
                 t.rank = world.triangle_rank[source];
                 out.push(t);
             }
@@ -104,21 +135,55 @@ fn screen_triangles(world: &World) -> Vec<ScreenTri> {
     out
 }
 
-/// One shaded pixel's values.
+/// What a pixel's (or one of its triangles') outputs show, in linear values.
+#[derive(Clone, Copy, Default)]
 struct Pixel {
     terms: Terms,
+    total: Vec3,
     unlit: Vec3,
-    normal: Vec3,
+    normal_image: Vec3,
 }
 
-/// Shades the centre of pixel (x, y), won by `tri`, in the world's shading mode.
-fn shade_pixel(world: &World, tri: &ScreenTri, x: i32, y: i32) -> Pixel {
-    let b = tri.source_bary(tri.edges_at(ScreenTri::pixel_centre(x, y)));
+impl Pixel {
+    fn uniform(c: Vec3) -> Pixel {
+        Pixel {
+            terms: Terms {
+                ambient: c,
+                diffuse: c,
+                specular: c,
+            },
+            total: c,
+            unlit: c,
+            normal_image: c,
+        }
+    }
+
+    /// `self += weight · other`.
+    fn add(&mut self, weight: f32, other: &Pixel) {
+        self.terms.ambient += weight * other.terms.ambient;
+        self.terms.diffuse += weight * other.terms.diffuse;
+        self.terms.specular += weight * other.terms.specular;
+        self.total += weight * other.total;
+        self.unlit += weight * other.unlit;
+        self.normal_image += weight * other.normal_image;
+    }
+
+    fn times(&self, k: f32) -> Pixel {
+        let mut out = Pixel::default();
+        out.add(k, self);
+        out
+    }
+}
+
+/// Shades `tri` at `offset` pixels from the centre of pixel (x, y), in the world's shading
+/// mode.
+fn shade_at(world: &World, tri: &ScreenTri, x: i32, y: i32, offset: [f32; 2]) -> Pixel {
+    let b = tri.source_bary_f64(tri.edges_at_offset(x, y, offset));
     let vi = world.triangles[tri.source as usize].map(|i| i as usize);
     let material = &world.materials[world.triangle_material[tri.source as usize] as usize];
     let sign = if tri.back_facing { -1.0 } else { 1.0 };
     let along = |v: &[Vec3]| v[vi[0]] * b.x + v[vi[1]] * b.y + v[vi[2]] * b.z;
-    let normal = along(&world.normals).normalize_or_zero() * sign;
+    let mut normal = along(&world.normals).normalize_or_zero() * sign;
     let terms = match world.shading {
         Shading::Phong => lit(world, material, along(&world.positions), normal),
         Shading::Gouraud => {
@@ -135,19 +200,16 @@ fn shade_pixel(world: &World, tri: &ScreenTri, x: i32, y: i32) -> Pixel {
         }
         Shading::Flat => {
             let p = vi.map(|i| world.positions[i]);
-            let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+            normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero() * sign;
             let centroid = (p[0] + p[1] + p[2]) / 3.0;
-            return Pixel {
-                terms: lit(world, material, centroid, face * sign),
-                unlit: material.color,
-                normal: face * sign,
-            };
+            lit(world, material, centroid, normal)
         }
     };
     Pixel {
         terms,
+        total: terms.total(),
         unlit: material.color,
-        normal,
+        normal_image: normal * 0.5 + 0.5,
     }
 }
 

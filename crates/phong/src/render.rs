@@ -63,8 +63,11 @@ pub struct RenderStats {
     /// Fragments that passed the depth test (overdraw included; this count depends on the
     /// order triangles are drawn in, the image does not).
     pub fragments_rasterized: u64,
-    /// Pixels shaded (each visible pixel once).
+    /// Shading evaluations: each visible pixel once per triangle it shows (once, without
+    /// multisampling).
     pub fragments_shaded: u64,
+    /// Samples that show a triangle (the covered pixels, without multisampling).
+    pub samples_covered: u64,
     /// Wall time per stage.
     pub times: StageTimes,
 }
@@ -144,6 +147,7 @@ pub(crate) fn render_frame(
         tris,
         bins,
         simd: paths.simd,
+        samples: world.samples.count(),
     };
     let tick = |done: usize, total: usize| {
         if let Some(progress) = options.progress {
@@ -165,6 +169,7 @@ pub(crate) fn render_frame(
         triangles_after_clip: tris.len(),
         fragments_rasterized: work.fragments,
         fragments_shaded: work.shaded,
+        samples_covered: work.samples_covered,
         times: t,
     }
 }

@@ -5,6 +5,7 @@
 use crate::color::Encoding;
 use crate::mesh::Mesh;
 use crate::mesh::normals::face_normal_weighted;
+use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
 use glam::{Mat3, Mat4, Vec3};
@@ -54,6 +55,8 @@ pub struct World {
     pub background: Vec3,
     /// Output encoding of the 8-bit images.
     pub encoding: Encoding,
+    /// The multisample pattern (one sample at the pixel centre by default).
+    pub samples: Samples,
     /// `Ia`: ambient colour × intensity.
     pub ambient: Vec3,
     /// The light sources.
@@ -88,6 +91,7 @@ impl World {
             specular: SpecularModel::default(),
             background: Vec3::ZERO,
             encoding: Encoding::default(),
+            samples: Samples::default(),
             ambient: Vec3::splat(0.2),
             lights: Vec::new(),
             materials: Vec::new(),

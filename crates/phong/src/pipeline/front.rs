@@ -142,7 +142,7 @@ fn setup_chunk(
     tris: &[[u32; 3]],
     out: &mut Vec<ScreenTri>,
 ) -> usize {
-    let vp = world.viewport;
+    let (vp, samples) = (world.viewport, &world.samples);
     let mut clipped = 0;
     for (k, tri) in tris.iter().enumerate() {
         let source = (first + k) as u32;
@@ -158,7 +158,7 @@ fn setup_chunk(
         }
         if (codes[0] | codes[1] | codes[2]) >> 8 == 0 {
             let w = v.map(|v| v.window);
-            out.extend(setup_window(source, w, Vec3::AXES, vp).map(ranked));
+            out.extend(setup_window(source, w, Vec3::AXES, vp, samples).map(ranked));
             continue;
         }
         let p = tri.map(|i| pos_clip[i as usize]);
@@ -169,13 +169,13 @@ fn setup_chunk(
                     pos_clip: p[i],
                     bary: Vec3::AXES[i],
                 });
-                out.extend(setup_triangle(source, verts, vp).map(ranked));
+                out.extend(setup_triangle(source, verts, vp, samples).map(ranked));
             }
             Clipped::Polygon(poly) => {
                 clipped += 1;
                 for i in 1..poly.len() - 1 {
                     let verts = [poly[0], poly[i], poly[i + 1]];
-                    out.extend(setup_triangle(source, verts, vp).map(ranked));
+                    out.extend(setup_triangle(source, verts, vp, samples).map(ranked));
                 }
             }
         }

@@ -59,6 +59,7 @@ impl<const N: usize> Planes<N> {
 mod tests {
     use super::*;
     use crate::pipeline::clip::ClipVertex;
+    use crate::pipeline::samples::Samples;
     use crate::pipeline::setup::{Viewport, setup_triangle};
     use glam::{Vec3, Vec4};
 
@@ -77,7 +78,7 @@ mod tests {
             pos_clip: pos[i],
             bary: Vec3::AXES[i],
         });
-        let t = setup_triangle(0, verts, vp).unwrap();
+        let t = setup_triangle(0, verts, vp, &Samples::default()).unwrap();
         let attrs = [0, 1, 2].map(|i| t.bary[i].to_array());
         let planes = Planes::new(&t, attrs);
         for (x, y) in [(10, 10), (20, 30), (40, 12), (5, 50)] {

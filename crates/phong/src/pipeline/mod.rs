@@ -20,6 +20,7 @@ pub mod clip;
 pub mod front;
 pub mod interp;
 pub mod raster;
+pub mod samples;
 pub mod segment;
 pub mod setup;
 pub mod tile;
@@ -34,3 +35,5 @@ pub const SUBPIXEL_BITS: u32 = 8;
 pub const SUBPIXEL_ONE: i64 = 1 << SUBPIXEL_BITS;
 /// Tile edge length in pixels.
 pub const TILE: usize = 64;
+/// The triangle index a tile buffer holds where no triangle was drawn.
+pub const NO_TRIANGLE: u32 = u32::MAX;

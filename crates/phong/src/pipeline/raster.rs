@@ -1,17 +1,20 @@
-//! Per-tile rasterisation into a visibility buffer.
+//! Per-tile rasterisation into a visibility buffer, one plane per sample.
 //!
-//! For every triangle of a tile's list, in order, every pixel centre inside the triangle's
-//! bounding box (clipped to the tile) is tested with the three edge functions, stepped
-//! incrementally in exact 64-bit integers (Pineda 1988). A centre is covered when every
-//! `E_i > 0`, or `E_i = 0` on an edge that owns it (top-left rule). Depth is window z
-//! interpolated linearly in screen space; a fragment is kept when its depth is strictly less
-//! than the stored one (`GL_LESS`), and then the pixel records the triangle's index.
+//! For every triangle of a tile's list, in order, every sample (the pixel centre, or the
+//! multisample positions of SPEC §8) of every pixel inside the triangle's bounding box (clipped
+//! to the tile) is tested with the three edge functions, stepped incrementally in exact
+//! integers (Pineda 1988). A sample is covered when every `E_i > 0`, or `E_i = 0` on an edge
+//! that owns it (top-left rule). Depth is window z interpolated linearly in screen space; a
+//! fragment is kept when its depth is strictly less than the stored one (`GL_LESS`), or equal
+//! with a lower submission rank, and then the sample records the triangle's index.
 
+use super::samples::{MAX_SAMPLES, Pattern};
 use super::setup::{ScreenTri, is_top_left};
 use super::{SUBPIXEL_ONE, TILE};
+use crate::simd::{ChunkBuffers, ChunkRow, Isa, SampleStep};
+use glam::IVec2;
 
-/// The triangle index stored where no triangle was drawn.
-pub const NO_TRIANGLE: u32 = u32::MAX;
+pub use super::NO_TRIANGLE;
 
 /// Pixels in one tile's scratch buffers (row-major, [`TILE`] per row).
 pub const TILE_PIXELS: usize = TILE * TILE;
@@ -32,22 +35,23 @@ impl Triangles for [ScreenTri] {
     }
 }
 
-/// One tile's scratch buffers, pixel (x, y) of the tile at `(y − y0)·TILE + x − x0`.
+/// One sample's buffers of a tile, pixel (x, y) of the tile at `(y − y0)·TILE + x − x0`.
 #[derive(Clone, Debug)]
-pub struct TileBuffers {
+pub struct SamplePlane {
     /// Window depth of the nearest fragment so far (1.0: the far value).
     pub depth: Box<[f32; TILE_PIXELS]>,
     /// What each pixel shows: the position in the tile's list of the triangle drawn there, or
     /// [`NO_TRIANGLE`] (the per-pixel shading renumbers the positions into its plane slots).
     pub shown: Box<[u32; TILE_PIXELS]>,
-    /// Submission rank of that triangle, [`i32::MAX`] where none (ties in depth go to the
-    /// lower rank).
+    /// Submission rank of that triangle (ties in depth go to the lower rank); meaningless
+    /// where `shown` is [`NO_TRIANGLE`], which ranks after every triangle (so the buffer is
+    /// never cleared).
     pub ranks: Box<[i32; TILE_PIXELS]>,
 }
 
-impl Default for TileBuffers {
+impl Default for SamplePlane {
     fn default() -> Self {
-        TileBuffers {
+        SamplePlane {
             depth: Box::new([1.0; TILE_PIXELS]),
             shown: Box::new([NO_TRIANGLE; TILE_PIXELS]),
             ranks: Box::new([i32::MAX; TILE_PIXELS]),
@@ -55,30 +59,71 @@ impl Default for TileBuffers {
     }
 }
 
-impl TileBuffers {
+impl SamplePlane {
     /// Nothing drawn yet.
     #[inline(always)]
-    pub fn clear(&mut self) {
+    fn clear(&mut self) {
         self.depth.fill(1.0);
         self.shown.fill(NO_TRIANGLE);
-        self.ranks.fill(i32::MAX);
+    }
+
+    /// Keeps the fragment of list position `slot` and `rank` at depth `z` in pixel `i` when it
+    /// is nearer than what is there, or as near and of lower rank; returns whether it did.
+    #[inline(always)]
+    fn test_and_set(&mut self, i: usize, z: f32, slot: u32, rank: i32) -> bool {
+        let lower_rank = self.shown[i] == NO_TRIANGLE || rank < self.ranks[i];
+        let ties = z == self.depth[i] && lower_rank;
+        let keep = z < self.depth[i] || ties;
+        if keep {
+            self.depth[i] = z;
+            self.shown[i] = slot;
+            self.ranks[i] = rank;
+        }
+        keep
+    }
+}
+
+/// One tile's scratch buffers: one [`SamplePlane`] per sample of the pattern.
+#[derive(Clone, Debug, Default)]
+pub struct TileBuffers {
+    /// The planes, sample by sample (at least as many as the last [`TileBuffers::clear`]
+    /// asked for).
+    pub planes: Vec<SamplePlane>,
+}
+
+impl TileBuffers {
+    /// Nothing drawn yet, in `samples` planes.
+    #[inline(always)]
+    pub fn clear(&mut self, samples: usize) {
+        if self.planes.len() < samples {
+            self.planes.resize_with(samples, SamplePlane::default);
+        }
+        for plane in &mut self.planes[..samples] {
+            plane.clear();
+        }
     }
 }
 
 /// Rasterises the triangles `list` (indices into `tris`) into one tile `rect = [x0, y0, x1, y1)`
-/// of at most [`TILE`]×[`TILE`] pixels (buffers cleared by the caller). Visible pixels record
-/// the triangle's position in `list`. A fragment is kept when it is nearer than the stored one,
-/// or exactly as near and of lower rank: the result does not depend on the order of `list`.
-/// Returns the fragments kept (overdraw included, counted in list order).
+/// of at most [`TILE`]×[`TILE`] pixels, at every sample of the pattern `P` (buffers cleared by
+/// the caller for `P::N` samples). A sample records the triangle's position in `list` when the
+/// fragment is nearer than the stored one, or exactly as near and of lower rank: the result
+/// does not depend on the order of `list`. Returns the sample fragments kept (overdraw
+/// included, counted in list order).
 ///
 /// Per triangle, the exact edge functions at the corners of its bounding box within the tile
-/// decide each edge at once: outside everywhere (skip the triangle), inside everywhere (no test
-/// needed), or crossing. Crossing edges vary by less than 2³¹ over the tile unless an edge is
-/// hundreds of pixels tall, so their exact values fit `i32` lanes: each row is walked in
-/// aligned chunks of 8 pixels tested together. The rare remaining case takes the same exact
-/// `i64` arithmetic pixel by pixel ([`for_each_fragment`]).
+/// (widened by the samples' offsets) decide each edge at once: outside everywhere (skip the
+/// triangle), inside everywhere (no test needed), or crossing. Crossing edges vary by less
+/// than 2³¹ over the tile unless an edge is hundreds of pixels tall, so their exact values fit
+/// `i32` lanes: each row is walked in aligned chunks of 8 pixels tested together, each sample
+/// adding its own constant offset to the centre's edge values. The rare remaining case takes
+/// the same exact `i64` arithmetic pixel by pixel ([`for_each_fragment`]).
+///
+/// A sample's depth is the centre's plus the depth plane's step to the sample,
+/// [`sample_depth_step`] (so at one sample, the centre's exactly).
 #[inline(always)]
-pub fn raster_tile<T: Triangles + ?Sized>(
+pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
+    isa: I,
     rect: [usize; 4],
     tris: &T,
     list: &[u32],
@@ -102,6 +147,20 @@ pub fn raster_tile<T: Triangles + ?Sized>(
         let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
         let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
         let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+        // Each sample's edge values are the centre's plus a constant per edge.
+        // (Computed for the samples only: at one sample, nothing.)
+        let mut sample_step = [[0i64; 3]; MAX_SAMPLES];
+        let (mut step_lo, mut step_hi) = ([0i64; 3], [0i64; 3]);
+        if P::N > 1 {
+            for (s, step) in sample_step[..P::N].iter_mut().enumerate() {
+                let [ox, oy] = P::OFFSETS[s];
+                for (k, &(p, q)) in edges.iter().enumerate() {
+                    step[k] = -((q.y - p.y) as i64) * ox as i64 + (q.x - p.x) as i64 * oy as i64;
+                    step_lo[k] = step_lo[k].min(step[k]);
+                    step_hi[k] = step_hi[k].max(step[k]);
+                }
+            }
+        }
         // Lanes span whole aligned chunks: [cx0, cx1] ⊇ [x0, x1].
         let cx0 = rx + ((x0 - rx) & !(CHUNK as i32 - 1));
         let cx1 = cx0 + ((x1 - cx0) | (CHUNK as i32 - 1));
@@ -111,12 +170,15 @@ pub fn raster_tile<T: Triangles + ?Sized>(
         let at = |k: usize, x: i32, y: i32| {
             start[k] + (x - cx0) as i64 * step_x[k] + (y - y0) as i64 * step_y[k]
         };
+        // The range of edge k over the pixels' samples of columns xa..=xb.
         let range = |k: usize, xa: i32, xb: i32| {
             let v = [at(k, xa, y0), at(k, xb, y0), at(k, xa, y1), at(k, xb, y1)];
-            (v.into_iter().min().unwrap(), v.into_iter().max().unwrap())
+            let (lo, hi) = (v.into_iter().min().unwrap(), v.into_iter().max().unwrap());
+            (lo + step_lo[k], hi + step_hi[k])
         };
         let mut rejected = false;
         let mut fits = true;
+        let mut crossing = [false; 3];
         let mut lane0 = [0i32; 3];
         let mut sx = [0i32; 3];
         let mut sy = [0i32; 3];
@@ -128,29 +190,51 @@ pub fn raster_tile<T: Triangles + ?Sized>(
                 // Crossing: lanes carry the exact values, if every one fits in i32.
                 let (lo, hi) = range(k, cx0, cx1);
                 fits &= lo >= i32::MIN as i64 && hi <= i32::MAX as i64;
+                crossing[k] = true;
                 lane0[k] = start[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 sx[k] = step_x[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
                 sy[k] = step_y[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
             }
-            // Inside everywhere: the lanes keep 0 (covered) with no steps.
+            // Inside everywhere: the lanes keep 0 (covered) with no steps and no sample steps.
         }
         if rejected {
             continue;
         }
         let rank = t.rank as i32;
+        let mut dz = [0.0f32; MAX_SAMPLES];
+        if P::N > 1 {
+            for (s, dz) in dz[..P::N].iter_mut().enumerate() {
+                *dz = sample_depth_step::<P>(t, s);
+            }
+        }
         if !fits {
             let tile = [rx as usize, ry as usize, rect[2], rect[3]];
-            for_each_fragment(t, tile, |x, y, z| {
-                let i = (y - ry) as usize * TILE + (x - rx) as usize;
-                let ties = z == buffers.depth[i] && rank < buffers.ranks[i];
-                if z < buffers.depth[i] || ties {
-                    buffers.depth[i] = z;
-                    buffers.shown[i] = slot as u32;
-                    buffers.ranks[i] = rank;
-                    fragments += 1;
-                }
-            });
+            for (s, plane) in buffers.planes[..P::N].iter_mut().enumerate() {
+                let offset = IVec2::from_array(P::OFFSETS[s]);
+                for_each_fragment(t, offset, tile, |x, y, z| {
+                    let i = (y - ry) as usize * TILE + (x - rx) as usize;
+                    let z = if P::N > 1 { z + dz[s] } else { z };
+                    fragments += plane.test_and_set(i, z, slot as u32, rank) as u64;
+                });
+            }
             continue;
+        }
+        // Clamped like the lanes: only crossing edges carry steps, and their sample steps fit
+        // (they are within the range just checked).
+        let mut samples = SampleSteps {
+            steps: [SampleStep::default(); MAX_SAMPLES],
+            edges_max: [0; 3],
+        };
+        if P::N > 1 {
+            for (s, step) in samples.steps[..P::N].iter_mut().enumerate() {
+                step.depth = dz[s];
+                for k in (0..3).filter(|&k| crossing[k]) {
+                    step.edges[k] = sample_step[s][k] as i32;
+                }
+            }
+            for k in (0..3).filter(|&k| crossing[k]) {
+                samples.edges_max[k] = step_hi[k] as i32;
+            }
         }
         let walk = ChunkWalk {
             origin: [rx, ry],
@@ -167,12 +251,29 @@ pub fn raster_tile<T: Triangles + ?Sized>(
         // Skipping chunks outside the triangle is worth its test only where rows are several
         // chunks long, not for small triangles.
         fragments += if x1 - cx0 >= 2 * CHUNK as i32 {
-            raster_chunks::<true>(buffers, walk)
+            raster_chunks::<true, P, I>(isa, &mut buffers.planes, walk, &samples)
         } else {
-            raster_chunks::<false>(buffers, walk)
+            raster_chunks::<false, P, I>(isa, &mut buffers.planes, walk, &samples)
         };
     }
     fragments
+}
+
+/// The change of `t`'s window depth from the centre of a pixel to its sample `s` of pattern
+/// `P`: the depth plane's steps times the sample's offset in pixels (0 at one sample).
+#[inline(always)]
+pub fn sample_depth_step<P: Pattern>(t: &ScreenTri, s: usize) -> f32 {
+    t.depth_step(P::OFFSETS[s].map(|c| c as f32 / SUBPIXEL_ONE as f32))
+}
+
+/// How a multisampled triangle's samples differ from its pixel centres (unused at one
+/// sample).
+struct SampleSteps {
+    /// Each sample's constants added to the centre's edge values (0 for edges inside
+    /// everywhere) and depth.
+    steps: [SampleStep; MAX_SAMPLES],
+    /// The largest edge constant per edge.
+    edges_max: [i32; 3],
 }
 
 /// One triangle's walk over a tile in 8-pixel chunks, with `i32` edge values.
@@ -183,7 +284,8 @@ struct ChunkWalk {
     x: [i32; 3],
     /// `[y0, y1]`: the rows.
     y: [i32; 2],
-    /// Biased edge values at (cx0, y0); 0 with zero steps for edges inside everywhere.
+    /// Biased edge values at the centre of (cx0, y0); 0 with zero steps for edges inside
+    /// everywhere.
     lane0: [i32; 3],
     sx: [i32; 3],
     sy: [i32; 3],
@@ -194,12 +296,12 @@ struct ChunkWalk {
 }
 
 #[inline(always)]
-fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u64 {
-    let TileBuffers {
-        depth,
-        shown: ids,
-        ranks,
-    } = buffers;
+fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
+    isa: I,
+    planes: &mut [SamplePlane],
+    w: ChunkWalk,
+    samples: &SampleSteps,
+) -> u64 {
     let [x0, x1, cx0] = w.x;
     let [zc, zx, zy] = w.z_plane;
     let mut lanes = [[0i32; CHUNK]; 3];
@@ -209,8 +311,16 @@ fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u
         }
     }
     let chunk_step = w.sx.map(|s| s.wrapping_mul(CHUNK as i32));
-    // Each edge's largest lane offset (at one end of the chunk: the values are linear).
-    let lane_max = lanes.map(|l| l[0].max(l[CHUNK - 1]));
+    // Each edge's largest lane offset (at one end of the chunk: the values are linear), and
+    // its largest sample step.
+    let lane_max = [0, 1, 2].map(|k| {
+        let end = lanes[k][0].max(lanes[k][CHUNK - 1]);
+        if P::N > 1 {
+            end.wrapping_add(samples.edges_max[k])
+        } else {
+            end
+        }
+    });
 
     let mut fragments = 0u64;
     let mut row = [0i32; 3];
@@ -221,10 +331,10 @@ fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u
         let line = (y - w.origin[1]) as usize * TILE;
         let mut entered = false;
         while cx <= x1 {
-            // A chunk outside one edge in every lane is skipped with three additions. A row's
-            // covered pixels are one interval, so the first such chunk after one that was not
-            // ends the row: the edge that rejects it rejects every chunk on one side of it,
-            // and the earlier chunk showed that this is the far side.
+            // A chunk outside one edge in every lane and sample is skipped with three
+            // additions. A row's covered pixels are one interval, so the first such chunk
+            // after one that was not ends the row: the edge that rejects it rejects every
+            // chunk on one side of it, and the earlier chunk showed that this is the far side.
             let rejected = SKIP
                 && (e[0].wrapping_add(lane_max[0])
                     | e[1].wrapping_add(lane_max[1])
@@ -242,42 +352,28 @@ fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u
             }
             entered = true;
             let base = line + (cx - w.origin[0]) as usize;
-            let d: &mut [f32; CHUNK] = (&mut depth[base..base + CHUNK]).try_into().unwrap();
-            let id: &mut [u32; CHUNK] = (&mut ids[base..base + CHUNK]).try_into().unwrap();
-            let rk: &mut [i32; CHUNK] = (&mut ranks[base..base + CHUNK]).try_into().unwrap();
-            let (lo, hi) = (x0 - cx, x1 - cx);
-            let dx = cx - w.z_origin[0];
-            // Whole-lane arithmetic on local copies, stored back at the end, so that every
-            // step is one 8-wide operation.
-            let (old_d, old_id, old_rk) = (*d, *id, *rk);
-            let mut keep = [0i32; CHUNK];
-            let mut z = [0f32; CHUNK];
-            for j in 0..CHUNK {
-                // Offsets wrap, sums are exact (every lane value fits, see raster_tile).
-                let edges = lanes[0][j].wrapping_add(e[0])
-                    | lanes[1][j].wrapping_add(e[1])
-                    | lanes[2][j].wrapping_add(e[2]);
-                let jj = j as i32;
-                z[j] = z_row + zx * (dx + jj) as f32;
-                // All-ones / zero lane masks from sign bits: outside an edge, left of x0,
-                // right of x1.
-                let outside = (edges | (jj - lo) | (hi - jj)) >> 31;
-                let nearer =
-                    -(((z[j] < old_d[j]) | ((z[j] == old_d[j]) & (w.rank < old_rk[j]))) as i32);
-                keep[j] = !outside & nearer;
+            let chunk = isa.chunk(&ChunkRow {
+                lanes: &lanes,
+                e,
+                lo: x0 - cx,
+                hi: x1 - cx,
+                z_row,
+                zx,
+                dx: cx - w.z_origin[0],
+            });
+            for (s, plane) in planes[..P::N].iter_mut().enumerate() {
+                let step = if P::N > 1 {
+                    Some(&samples.steps[s])
+                } else {
+                    None
+                };
+                let buffers = ChunkBuffers {
+                    depth: (&mut plane.depth[base..base + CHUNK]).try_into().unwrap(),
+                    shown: (&mut plane.shown[base..base + CHUNK]).try_into().unwrap(),
+                    ranks: (&mut plane.ranks[base..base + CHUNK]).try_into().unwrap(),
+                };
+                fragments += isa.keep_nearer(&chunk, step, w.slot, w.rank, buffers) as u64;
             }
-            let mut new_d = [0f32; CHUNK];
-            let mut new_id = [0u32; CHUNK];
-            let mut new_rk = [0i32; CHUNK];
-            for j in 0..CHUNK {
-                let k = keep[j];
-                new_d[j] =
-                    f32::from_bits((z[j].to_bits() & k as u32) | (old_d[j].to_bits() & !k as u32));
-                new_id[j] = (w.slot & k as u32) | (old_id[j] & !k as u32);
-                new_rk[j] = (w.rank & k) | (old_rk[j] & !k);
-            }
-            (*d, *id, *rk) = (new_d, new_id, new_rk);
-            fragments += keep.iter().map(|&k| (k & 1) as u64).sum::<u64>();
             cx += CHUNK as i32;
             for (e, s) in e.iter_mut().zip(chunk_step) {
                 *e = e.wrapping_add(s);
@@ -290,14 +386,20 @@ fn raster_chunks<const SKIP: bool>(buffers: &mut TileBuffers, w: ChunkWalk) -> u
     fragments
 }
 
-/// Calls `emit(x, y, z)` for every pixel of `rect = [x0, y0, x1, y1)` whose centre the
-/// triangle covers, with the window depth `z` there, row by row.
+/// Calls `emit(x, y, z)` for every pixel of `rect = [x0, y0, x1, y1)` whose point at `offset`
+/// from its centre (in 1/256 pixel: a sample, or the centre itself) the triangle covers, row by
+/// row, with the window depth `z` at the pixel centre.
 ///
 /// Invariant of the inner loop: `e[k]` is the edge function of edge k at the current pixel
 /// centre, plus `bias[k]` (−1 on edges that do not own their pixels), so "covered" is
 /// `e[k] ≥ 0` for all k.
 #[inline]
-pub fn for_each_fragment(t: &ScreenTri, rect: [usize; 4], mut emit: impl FnMut(i32, i32, f32)) {
+pub fn for_each_fragment(
+    t: &ScreenTri,
+    offset: IVec2,
+    rect: [usize; 4],
+    mut emit: impl FnMut(i32, i32, f32),
+) {
     let [x0, y0, x1, y1] = [
         t.bbox[0].max(rect[0] as i32),
         t.bbox[1].max(rect[1] as i32),
@@ -313,7 +415,7 @@ pub fn for_each_fragment(t: &ScreenTri, rect: [usize; 4], mut emit: impl FnMut(i
     // Stepping one pixel right changes E_pq by −(q.y − p.y)·256, one pixel down by (q.x − p.x)·256.
     let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
     let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
-    let start = t.edges_at(ScreenTri::pixel_centre(x0, y0));
+    let start = t.edges_at(ScreenTri::pixel_centre(x0, y0) + offset);
     let mut row = [0, 1, 2].map(|k| start[k] + bias[k]);
     let [zc, zx, zy] = t.z_plane;
     for y in y0..=y1 {
@@ -337,13 +439,14 @@ pub fn for_each_fragment(t: &ScreenTri, rect: [usize; 4], mut emit: impl FnMut(i
 mod tests {
     use super::*;
     use crate::pipeline::clip::ClipVertex;
+    use crate::pipeline::samples::{Samples, Single, Standard4, Standard8, Standard16};
     use crate::pipeline::setup::{Viewport, setup_triangle};
     use glam::{Vec3, Vec4};
 
-    /// The chunked tile rasteriser covers exactly the pixels of the scalar reference walk, for
-    /// triangles of every size, partly outside the tile and outside the image.
-    #[test]
-    fn tile_raster_matches_scalar_walk() {
+    /// The chunked tile rasteriser covers exactly the samples of the scalar walk, with the
+    /// same depths, for triangles of every size, partly outside the tile and outside the image.
+    fn tile_raster_matches_scalar_walk<P: Pattern>() {
+        let samples = Samples::standard(P::N as u32).unwrap();
         let vp = Viewport {
             width: 100,
             height: 70,
@@ -356,7 +459,8 @@ mod tests {
             (seed >> 40) as f32 / (1u64 << 24) as f32
         };
         let rects = [[0, 0, 64, 64], [64, 0, 100, 64], [64, 64, 100, 70]];
-        for case in 0..3000 {
+        let cases = 12000 / P::N;
+        for case in 0..cases {
             let scale = [0.02, 0.2, 1.5, 30.0][case % 4];
             let c = [r() * 2.0 - 1.0, r() * 2.0 - 1.0];
             let verts = [0, 1, 2].map(|i| ClipVertex {
@@ -368,24 +472,53 @@ mod tests {
                 ),
                 bary: Vec3::AXES[i],
             });
-            let Some(t) = setup_triangle(0, verts, vp) else {
+            let Some(t) = setup_triangle(0, verts, vp, &samples) else {
                 continue;
             };
             for rect in rects {
                 let mut buffers = TileBuffers::default();
-                let n = raster_tile(rect, &[t][..], &[0], &mut buffers);
-                let (depth, ids) = (&buffers.depth, &buffers.shown);
-                let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
+                buffers.clear(P::N);
+                let n = raster_tile::<P, _, _>(
+                    crate::simd::Portable,
+                    rect,
+                    &[t][..],
+                    &[0],
+                    &mut buffers,
+                );
                 let mut count = 0;
-                for_each_fragment(&t, rect, |x, y, z| {
-                    let i = (y as usize - rect[1]) * TILE + x as usize - rect[0];
-                    want[i] = 0;
-                    count += 1;
-                    assert_eq!(depth[i], z, "case {case}: same depth plane");
-                });
-                assert_eq!(&ids[..], &want[..], "case {case} in {rect:?}");
+                for (s, plane) in buffers.planes[..P::N].iter().enumerate() {
+                    let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
+                    for_each_fragment(&t, samples.offset(s), rect, |x, y, z| {
+                        let i = (y as usize - rect[1]) * TILE + x as usize - rect[0];
+                        want[i] = 0;
+                        count += 1;
+                        let z = if P::N > 1 {
+                            z + sample_depth_step::<P>(&t, s)
+                        } else {
+                            z
+                        };
+                        assert_eq!(plane.depth[i], z, "case {case}, sample {s}: depth");
+                    });
+                    assert_eq!(
+                        &plane.shown[..],
+                        &want[..],
+                        "case {case}, sample {s}, {rect:?}"
+                    );
+                }
                 assert_eq!(n, count);
             }
         }
+    }
+
+    #[test]
+    fn tile_raster_matches_scalar_walk_at_the_centre() {
+        tile_raster_matches_scalar_walk::<Single>();
+    }
+
+    #[test]
+    fn tile_raster_matches_scalar_walk_at_4_8_and_16_samples() {
+        tile_raster_matches_scalar_walk::<Standard4>();
+        tile_raster_matches_scalar_walk::<Standard8>();
+        tile_raster_matches_scalar_walk::<Standard16>();
     }
 }

@@ -6,6 +6,7 @@
 use super::TILE;
 use super::clip::ClipVertex;
 use super::raster::{NO_TRIANGLE, TileBuffers, for_each_fragment, raster_tile};
+use super::samples::{Samples, Single};
 use super::setup::{ScreenTri, Viewport, setup_triangle};
 use glam::{Vec3, Vec4};
 
@@ -30,11 +31,11 @@ fn coverage(tris: &[[ClipVertex; 3]]) -> Vec<u32> {
     let mut count = vec![0u32; (VP.width * VP.height) as usize];
     let rect = [0, 0, VP.width as usize, VP.height as usize];
     for (i, t) in tris.iter().enumerate() {
-        let Some(st) = setup_triangle(i as u32, *t, VP) else {
+        let Some(st) = setup_triangle(i as u32, *t, VP, &Samples::default()) else {
             continue;
         };
         let mut want = vec![false; count.len()];
-        for_each_fragment(&st, rect, |x, y, _| {
+        for_each_fragment(&st, glam::IVec2::ZERO, rect, |x, y, _| {
             count[(y as u32 * VP.width + x as u32) as usize] += 1;
             want[(y as u32 * VP.width + x as u32) as usize] = true;
         });
@@ -51,10 +52,12 @@ fn tiled_coverage(t: ScreenTri) -> Vec<bool> {
         for tx in (0..w).step_by(TILE) {
             let rect = [tx, ty, (tx + TILE).min(w), (ty + TILE).min(h)];
             let mut buffers = TileBuffers::default();
-            raster_tile(rect, &[t][..], &[0], &mut buffers);
+            buffers.clear(1);
+            raster_tile::<Single, _, _>(crate::simd::Portable, rect, &[t][..], &[0], &mut buffers);
             for y in rect[1]..rect[3] {
                 for x in rect[0]..rect[2] {
-                    out[y * w + x] = buffers.shown[(y - ty) * TILE + x - tx] != NO_TRIANGLE;
+                    out[y * w + x] =
+                        buffers.planes[0].shown[(y - ty) * TILE + x - tx] != NO_TRIANGLE;
                 }
             }
         }
@@ -163,5 +166,5 @@ fn degenerate_triangles_draw_nothing() {
         at_window(5.5, 5.5),
     ];
     assert!(coverage(&[line, point]).iter().all(|&c| c == 0));
-    assert!(setup_triangle(0, line, VP).is_none());
+    assert!(setup_triangle(0, line, VP, &Samples::default()).is_none());
 }

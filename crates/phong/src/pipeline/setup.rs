@@ -12,6 +12,7 @@
 //! that is how front faces are recognised (OpenGL's default `glFrontFace(GL_CCW)`).
 
 use super::clip::ClipVertex;
+use super::samples::Samples;
 use super::{SUBPIXEL_BITS, SUBPIXEL_ONE};
 use glam::{IVec2, Vec3, Vec4};
 
@@ -46,6 +47,9 @@ pub struct ScreenTri {
     pub area: i64,
     /// The triangle faces away from the camera (its lighting uses −n).
     pub back_facing: bool,
+    /// Whether each edge `[v1 v2, v2 v0, v0 v1]` is a top or left edge (owns the points
+    /// exactly on it).
+    pub owns_edge: [bool; 3],
     /// Inclusive pixel bounds `[x0, y0, x1, y1]`, inside the viewport.
     pub bbox: [i32; 4],
 }
@@ -97,26 +101,38 @@ pub fn to_window(p: Vec4, vp: Viewport) -> WindowVertex {
     }
 }
 
-/// The pixels whose centres can lie inside the fixed-point bounds, clamped to the viewport;
-/// `None` when there are none.
-fn pixel_bounds(v: &[IVec2; 3], vp: Viewport) -> Option<[i32; 4]> {
+/// The pixels with a sample (a point at one of `offsets` from their centre, in 1/256 pixel)
+/// that can lie inside the fixed-point bounds of `v`, clamped to the viewport; `None` when
+/// there are none.
+fn pixel_bounds(v: &[IVec2; 3], vp: Viewport, offsets: &[[i32; 2]]) -> Option<[i32; 4]> {
     let half = (SUBPIXEL_ONE / 2) as i32;
     let one = SUBPIXEL_ONE as i32;
     let lo = v[0].min(v[1]).min(v[2]);
     let hi = v[0].max(v[1]).max(v[2]);
-    // Centre of pixel i is i·256 + 128; the smallest i with centre ≥ lo is ceil((lo − 128)/256).
-    let x0 = (lo.x - half + one - 1).div_euclid(one).max(0);
-    let y0 = (lo.y - half + one - 1).div_euclid(one).max(0);
-    let x1 = (hi.x - half).div_euclid(one).min(vp.width as i32 - 1);
-    let y1 = (hi.y - half).div_euclid(one).min(vp.height as i32 - 1);
+    // Sample o of pixel i is at i·256 + 128 + o; the smallest i with it ≥ lo is
+    // ceil((lo − 128 − o)/256), the largest with it ≤ hi is floor((hi − 128 − o)/256).
+    let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+    for o in offsets {
+        x0 = x0.min((lo.x - half - o[0] + one - 1).div_euclid(one));
+        y0 = y0.min((lo.y - half - o[1] + one - 1).div_euclid(one));
+        x1 = x1.max((hi.x - half - o[0]).div_euclid(one));
+        y1 = y1.max((hi.y - half - o[1]).div_euclid(one));
+    }
+    let [x0, y0] = [x0.max(0), y0.max(0)];
+    let [x1, y1] = [x1.min(vp.width as i32 - 1), y1.min(vp.height as i32 - 1)];
     (x0 <= x1 && y0 <= y1).then_some([x0, y0, x1, y1])
 }
 
-/// Sets up one (clipped) triangle; `None` when it has zero area in fixed point or covers no
-/// pixel centre's bounding box.
-pub fn setup_triangle(source: u32, verts: [ClipVertex; 3], vp: Viewport) -> Option<ScreenTri> {
+/// Sets up one (clipped) triangle for the sample pattern `samples`; `None` when it has zero
+/// area in fixed point or covers no sample of its bounding box.
+pub fn setup_triangle(
+    source: u32,
+    verts: [ClipVertex; 3],
+    vp: Viewport,
+    samples: &Samples,
+) -> Option<ScreenTri> {
     let w = verts.map(|c| to_window(c.pos_clip, vp));
-    setup_window(source, w, verts.map(|c| c.bary), vp)
+    setup_window(source, w, verts.map(|c| c.bary), vp, samples)
 }
 
 /// [`setup_triangle`] from vertices already projected with [`to_window`] (each vertex once,
@@ -127,6 +143,7 @@ pub fn setup_window(
     w: [WindowVertex; 3],
     mut bary: [Vec3; 3],
     vp: Viewport,
+    samples: &Samples,
 ) -> Option<ScreenTri> {
     let mut v = w.map(|w| w.p_fixed);
     let mut z = w.map(|w| w.z);
@@ -142,7 +159,11 @@ pub fn setup_window(
         inv_w.swap(1, 2);
         bary.swap(1, 2);
     }
-    let bbox = pixel_bounds(&v, vp)?;
+    let bbox = if samples.count() == 1 {
+        pixel_bounds(&v, vp, &[[0, 0]])?
+    } else {
+        pixel_bounds(&v, vp, samples.offsets())?
+    };
     let mut tri = ScreenTri {
         source,
         rank: source,
@@ -152,12 +173,23 @@ pub fn setup_window(
         bary,
         area: signed.abs(),
         back_facing,
+        owns_edge: [
+            is_top_left(v[1], v[2]),
+            is_top_left(v[2], v[0]),
+            is_top_left(v[0], v[1]),
+        ],
         bbox,
     };
-    // A small triangle whose few candidate pixel centres all lie outside it draws nothing:
-    // drop it here rather than bin and rasterise it (most of a dense mesh's triangles).
+    // A small triangle whose few candidate samples all lie outside it draws nothing: drop it
+    // here rather than bin and rasterise it (most of a dense mesh's triangles).
     let small = (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1) <= 4;
-    let covers_any = || (bbox[1]..=bbox[3]).any(|y| (bbox[0]..=bbox[2]).any(|x| tri.covers(x, y)));
+    let covers_any = || {
+        if samples.count() == 1 {
+            (bbox[1]..=bbox[3]).any(|y| (bbox[0]..=bbox[2]).any(|x| tri.covers(x, y)))
+        } else {
+            tri.covers_any_sample(samples)
+        }
+    };
     if small && !covers_any() {
         return None;
     }
@@ -192,11 +224,48 @@ impl ScreenTri {
 
     /// Whether the centre of pixel (x, y) is inside, by the rasteriser's own rule (edge
     /// functions, top-left ownership of centres exactly on an edge).
+    #[inline]
     pub fn covers(&self, x: i32, y: i32) -> bool {
-        let e = self.edges_at(Self::pixel_centre(x, y));
+        self.covers_point(Self::pixel_centre(x, y))
+    }
+
+    /// Whether any sample of any pixel of the bounds is inside, by the rasteriser's own rule:
+    /// the edge functions at the first centre, stepped exactly to each pixel and sample.
+    fn covers_any_sample(&self, samples: &Samples) -> bool {
         let [a, b, c] = self.v;
-        let owned = [is_top_left(b, c), is_top_left(c, a), is_top_left(a, b)];
-        (0..3).all(|k| e[k] > 0 || (e[k] == 0 && owned[k]))
+        let edges = [(b, c), (c, a), (a, b)];
+        let mut first = self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1]));
+        // One fixed-point unit right / down steps E_pq by −(q.y − p.y) / (q.x − p.x).
+        let (mut du, mut dv) = ([0i64; 3], [0i64; 3]);
+        for k in 0..3 {
+            let (p, q) = edges[k];
+            first[k] += if is_top_left(p, q) { 0 } else { -1 };
+            du[k] = -((q.y - p.y) as i64);
+            dv[k] = (q.x - p.x) as i64;
+        }
+        let [x0, y0, x1, y1] = self.bbox;
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                for o in samples.offsets() {
+                    let ox = (x - x0) as i64 * SUBPIXEL_ONE + o[0] as i64;
+                    let oy = (y - y0) as i64 * SUBPIXEL_ONE + o[1] as i64;
+                    let e = [0, 1, 2].map(|k| first[k] + du[k] * ox + dv[k] * oy);
+                    if (e[0] | e[1] | e[2]) >= 0 {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether the fixed-point point `p` (a pixel centre or a sample) is inside, by the
+    /// rasteriser's own rule.
+    #[inline]
+    pub fn covers_point(&self, p: IVec2) -> bool {
+        let e = self.edges_at(p);
+        let inside = |k: usize| e[k] > 0 || (e[k] == 0 && self.owns_edge[k]);
+        inside(0) & inside(1) & inside(2)
     }
 
     /// The window depth at the centre of pixel (x, y), from [`ScreenTri::z_plane`], with the
@@ -214,6 +283,45 @@ impl ScreenTri {
     pub fn edges_at(&self, p: IVec2) -> [i64; 3] {
         let [a, b, c] = self.v;
         [edge(b, c, p), edge(c, a, p), edge(a, b, p)]
+    }
+
+    /// The change of the window depth from a pixel's centre to the point `offset` pixels from
+    /// it (a sample), along the depth plane.
+    #[inline(always)]
+    pub fn depth_step(&self, offset: [f32; 2]) -> f32 {
+        self.z_plane[1] * offset[0] + self.z_plane[2] * offset[1]
+    }
+
+    /// The three edge functions at `offset` pixels (any fraction) from the centre of pixel
+    /// (x, y), in `f64` (exact for offsets on the fixed-point grid).
+    #[inline(always)]
+    pub fn edges_at_offset(&self, x: i32, y: i32, offset: [f32; 2]) -> [f64; 3] {
+        let e = self.edges_at(Self::pixel_centre(x, y));
+        let [a, b, c] = self.v;
+        let edges = [(b, c), (c, a), (a, b)];
+        let (ox, oy) = (
+            offset[0] as f64 * SUBPIXEL_ONE as f64,
+            offset[1] as f64 * SUBPIXEL_ONE as f64,
+        );
+        std::array::from_fn(|k| {
+            let (p, q) = edges[k];
+            e[k] as f64 - (q.y - p.y) as f64 * ox + (q.x - p.x) as f64 * oy
+        })
+    }
+
+    /// [`ScreenTri::source_bary`] from edge values in `f64` (the same weights for integer
+    /// values).
+    #[inline(always)]
+    pub fn source_bary_f64(&self, e: [f64; 3]) -> Vec3 {
+        let pw = [
+            e[0] as f32 * self.inv_w[0],
+            e[1] as f32 * self.inv_w[1],
+            e[2] as f32 * self.inv_w[2],
+        ];
+        let inv_sum = 1.0 / (pw[0] + pw[1] + pw[2]);
+        self.bary[0] * (pw[0] * inv_sum)
+            + self.bary[1] * (pw[1] * inv_sum)
+            + self.bary[2] * (pw[2] * inv_sum)
     }
 
     /// Perspective-correct barycentric coordinates in the *source* triangle from the edge
@@ -257,10 +365,10 @@ mod tests {
             Vec4::new(0.5, -0.5, 0.0, 1.0),
             Vec4::new(0.0, 0.5, 0.0, 1.0),
         ];
-        let t = setup_triangle(0, unclipped(ccw), VP).unwrap();
+        let t = setup_triangle(0, unclipped(ccw), VP, &Samples::default()).unwrap();
         assert!(!t.back_facing);
         let cw = [ccw[0], ccw[2], ccw[1]];
-        let t = setup_triangle(0, unclipped(cw), VP).unwrap();
+        let t = setup_triangle(0, unclipped(cw), VP, &Samples::default()).unwrap();
         assert!(t.back_facing);
         assert!(t.area > 0);
     }
@@ -272,7 +380,7 @@ mod tests {
             Vec4::new(0.8, -0.2, 0.0, 1.0),
             Vec4::new(0.1, 0.9, 0.0, 1.0),
         ];
-        let t = setup_triangle(0, unclipped(tri), VP).unwrap();
+        let t = setup_triangle(0, unclipped(tri), VP, &Samples::default()).unwrap();
         for (x, y) in [(0, 0), (3, 4), (7, 7)] {
             let e = t.edges_at(ScreenTri::pixel_centre(x, y));
             assert_eq!(e.iter().sum::<i64>(), t.area);
@@ -309,6 +417,6 @@ mod tests {
             Vec4::new(0.0, 0.0, 0.0, 1.0),
             Vec4::new(0.5, 0.5, 0.0, 1.0),
         ];
-        assert!(setup_triangle(0, unclipped(line), VP).is_none());
+        assert!(setup_triangle(0, unclipped(line), VP, &Samples::default()).is_none());
     }
 }

@@ -4,6 +4,7 @@
 use super::SceneError;
 use super::format::*;
 use crate::mesh::{Mesh, load_mesh, shapes};
+use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Attenuation, Light, LightKind, Material};
 use crate::world::{Camera, World};
@@ -40,6 +41,11 @@ impl Scene {
         world.specular = self.render.specular;
         world.background = v3(self.render.background);
         world.encoding = self.render.encoding;
+        let samples = self.render.samples;
+        world.samples = Samples::standard(samples).ok_or_else(|| {
+            let message = format!("render.samples must be 1, 4, 8 or 16, got {samples}");
+            SceneError::in_file(base_dir, message)
+        })?;
         world.ambient = v3(self.ambient.color) * self.ambient.intensity as f32;
         world.lights = self.lights.iter().map(LightDef::to_light).collect();
         for object in &self.objects {

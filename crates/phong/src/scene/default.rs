@@ -51,6 +51,7 @@ impl Scene {
                 width: 960,
                 height: 540,
                 background: [0.02, 0.02, 0.03],
+                samples: 4,
                 ..RenderSettings::default()
             },
             camera: CameraSettings {

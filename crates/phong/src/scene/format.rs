@@ -42,6 +42,8 @@ pub struct RenderSettings {
     pub background: Triple,
     /// `linear` | `srgb`.
     pub encoding: Encoding,
+    /// Samples per pixel: 1 (the pixel-centre rules of SPEC §3), 4, 8 or 16 (SPEC §8).
+    pub samples: u32,
 }
 
 impl Default for RenderSettings {
@@ -53,6 +55,7 @@ impl Default for RenderSettings {
             specular: SpecularModel::Phong,
             background: [0.0; 3],
             encoding: Encoding::Linear,
+            samples: 1,
         }
     }
 }

@@ -31,7 +31,10 @@ pub fn mesh_scene(mesh: &str, min: Vec3, max: Vec3) -> Scene {
         ..LightDef::default()
     };
     Scene {
-        render: RenderSettings::default(),
+        render: RenderSettings {
+            samples: 4,
+            ..RenderSettings::default()
+        },
         camera: CameraSettings {
             position: t(eye),
             target: t(centre),

@@ -2,6 +2,7 @@
 //! (`lights[1].attenuation.radius`) and what was expected.
 
 use super::format::*;
+use crate::pipeline::samples::SAMPLE_COUNTS;
 use std::fmt;
 
 /// The largest image side accepted.
@@ -127,6 +128,12 @@ impl RenderSettings {
             if v == 0 || v > MAX_IMAGE_SIDE {
                 return fail(key, format!("must be in [1, {MAX_IMAGE_SIDE}], got {v}"));
             }
+        }
+        if !SAMPLE_COUNTS.contains(&self.samples) {
+            return fail(
+                "render.samples",
+                format!("must be 1, 4, 8 or 16, got {}", self.samples),
+            );
         }
         color("render.background", self.background, 1.0)
     }

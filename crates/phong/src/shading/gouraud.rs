@@ -6,6 +6,7 @@ use super::phong::Terms;
 use super::sample::{Sample, evaluate};
 use crate::pipeline::setup::ScreenTri;
 use crate::world::World;
+use glam::Vec3;
 use rayon::prelude::*;
 
 /// Each vertex lit from the front (`[0]`, its normal) and from the back (`[1]`, `−n`).
@@ -31,7 +32,25 @@ pub(crate) fn pixel_sample(
     y: i32,
 ) -> Sample {
     let e = t.edges_at(ScreenTri::pixel_centre(x, y));
-    let b = t.source_bary(e);
+    sample_with_bary(w, lit, t, t.source_bary(e))
+}
+
+/// [`pixel_sample`] at `offset` pixels from the centre of pixel `[x, y]` (a fragment of a
+/// multisampled pixel).
+pub(crate) fn sample_at(
+    w: &World,
+    lit: &[[Sample; 2]],
+    t: &ScreenTri,
+    [x, y]: [i32; 2],
+    offset: [f32; 2],
+) -> Sample {
+    let e = t.edges_at_offset(x, y, offset);
+    sample_with_bary(w, lit, t, t.source_bary_f64(e))
+}
+
+/// The interpolated sample of `t` at the barycentrics `b` in its source triangle.
+#[inline(always)]
+fn sample_with_bary(w: &World, lit: &[[Sample; 2]], t: &ScreenTri, b: Vec3) -> Sample {
     let vi = w.triangles[t.source as usize].map(|i| i as usize);
     let sign = if t.back_facing { -1.0 } else { 1.0 };
     let normal = (w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z)

@@ -7,12 +7,14 @@
 //! - `gouraud`: vertices lit ahead, colours interpolated per pixel;
 //! - `flat`: each triangle lit once at its centroid;
 //! - `pass`: the frame's shading inputs and the walk over a rasterised tile;
+//! - `multisample`: pixels whose samples show several triangles, and their resolve;
 //! - `sample`: one shaded pixel and how it is stored.
 
 pub(crate) mod flat;
 pub(crate) mod gouraud;
 pub(crate) mod kernel;
 pub(crate) mod lanes;
+pub(crate) mod multisample;
 pub(crate) mod pass;
 pub(crate) mod per_pixel;
 pub mod phong;

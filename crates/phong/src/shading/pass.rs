@@ -9,15 +9,17 @@
 use super::gouraud;
 use super::kernel::{FoldedMaterial, LightingCtx};
 use super::lanes::LANES;
+use super::multisample::MultisampleScratch;
 use super::per_pixel::{Packet, PhongInputs, PhongScratch, two_triangle_run};
-use super::sample::{Sample, store};
+use super::sample::{PixelValue, Sample, store};
 use crate::color::{Encoding, pack_rgba, quantize};
 use crate::pipeline::TILE;
 use crate::pipeline::bin::split_id;
 use crate::pipeline::front::TriStore;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles};
+use crate::pipeline::samples::{Pattern, centroid};
 use crate::pipeline::segment::{Background, Segment};
-use crate::pipeline::tile::TileShader;
+use crate::pipeline::tile::{Shaded, TileShader};
 use crate::world::World;
 
 /// Lighting computed ahead of rasterisation.
@@ -114,8 +116,15 @@ impl<'a> ShadePass<'a> {
     }
 }
 
+/// A thread's working memory for the shading of its tiles.
+#[derive(Default)]
+pub(crate) struct TileShading {
+    phong: PhongScratch,
+    multisample: MultisampleScratch,
+}
+
 impl TileShader for ShadePass<'_> {
-    type Scratch = PhongScratch;
+    type Scratch = TileShading;
 
     #[inline(always)]
     fn background(&self) -> Background {
@@ -123,7 +132,42 @@ impl TileShader for ShadePass<'_> {
     }
 
     #[inline(always)]
-    fn shade_tile(
+    fn shade_tile<P: Pattern>(
+        &self,
+        list: &[u32],
+        raster: &mut TileBuffers,
+        scratch: &mut TileShading,
+        seg: &mut Segment,
+    ) -> Shaded {
+        let [x0, y0, x1, y1] = seg.rect;
+        let size = [x1 - x0, y1 - y0];
+        if P::N == 1 {
+            let shaded = self.shade_shown(list, raster, &mut scratch.phong, seg);
+            return Shaded {
+                evaluations: shaded,
+                samples_covered: shaded,
+            };
+        }
+        let TileShading { phong, multisample } = scratch;
+        let covered = multisample.split::<P>(raster, size, !seg.depth.is_empty());
+        let mut shaded = self.shade_shown(list, raster, phong, seg);
+        shaded += self.shade_fragments::<P>(list, phong, multisample, seg.rect);
+        let background = PixelValue::uniform(self.background.linear);
+        let depth = &raster.planes[0].depth[..];
+        multisample.resolve::<P>(seg, &background, depth, self.world.encoding);
+        Shaded {
+            evaluations: shaded,
+            samples_covered: covered,
+        }
+    }
+}
+
+impl ShadePass<'_> {
+    /// Shades every pixel of `seg` that a triangle of `list` won in plane 0 of `raster` (each
+    /// pixel's winner as a position in `list`), writes the background into the others, and
+    /// returns the pixels shaded.
+    #[inline(always)]
+    fn shade_shown(
         &self,
         list: &[u32],
         raster: &mut TileBuffers,
@@ -132,18 +176,13 @@ impl TileShader for ShadePass<'_> {
     ) -> u64 {
         let [x0, y0, x1, y1] = seg.rect;
         let w = x1 - x0;
+        let plane = &mut raster.planes[0];
         let per_pixel = matches!(self.prelit, Prelit::PerPixel);
         if per_pixel {
-            scratch.prepare(
-                self.world,
-                &self.tris,
-                list,
-                &mut raster.shown,
-                [w, y1 - y0],
-            );
+            scratch.prepare(self.world, &self.tris, list, &mut plane.shown, [w, y1 - y0]);
         }
         // What each pixel shows: a plane slot (per-pixel Phong) or a position in `list`.
-        let shown = &*raster.shown;
+        let shown = &*plane.shown;
         let mut packet = Packet::default();
         let mut span = Packet::default();
         let mut shaded = 0;
@@ -165,7 +204,7 @@ impl TileShader for ShadePass<'_> {
             }
             if let Some(depth) = seg.depth.get_mut(y - y0) {
                 // Uncovered pixels of the tile buffer still hold the far value.
-                depth.copy_from_slice(&raster.depth[line..line + w]);
+                depth.copy_from_slice(&plane.depth[line..line + w]);
             }
             let row = Row { ids, line, x0, y };
             shaded += if per_pixel {
@@ -177,12 +216,63 @@ impl TileShader for ShadePass<'_> {
         packet.flush(&self.phong, &scratch.planes, seg);
         shaded
     }
+
+    /// Shades the triangles' fragments of the split pixels (see [`MultisampleScratch`]) of the
+    /// tile `rect` into their results; returns how many.
+    #[inline(always)]
+    fn shade_fragments<P: Pattern>(
+        &self,
+        list: &[u32],
+        phong: &mut PhongScratch,
+        multisample: &mut MultisampleScratch,
+        rect: [usize; 4],
+    ) -> u64 {
+        let MultisampleScratch { fragments, results } = multisample;
+        let mut packet = Packet::default();
+        let mut shaded = 0;
+        for (at, f) in fragments.iter().enumerate() {
+            if f.entry == NO_TRIANGLE {
+                continue;
+            }
+            let pixel = f.pixel as usize;
+            let xy = [
+                (rect[0] + pixel % TILE) as i32,
+                (rect[1] + pixel / TILE) as i32,
+            ];
+            let id = list[f.entry as usize];
+            let t = self.tris.tri(id);
+            let sub = if t.covers(xy[0], xy[1]) {
+                [0.0; 2]
+            } else {
+                centroid(&P::OFFSETS[..P::N], f.mask)
+            };
+            shaded += 1;
+            match &self.prelit {
+                Prelit::PerPixel => {
+                    let slot = phong.slot(self.world, &self.tris, list, f.entry);
+                    packet.push_at(slot, at, xy, sub);
+                    if packet.count == LANES {
+                        packet.flush_into(&self.phong, &phong.planes, results);
+                    }
+                }
+                Prelit::Triangles(samples) => {
+                    let (chunk, i) = split_id(id);
+                    results[at] = samples[chunk][i];
+                }
+                Prelit::Vertices(lit) => {
+                    results[at] = gouraud::sample_at(self.world, lit, t, xy, sub);
+                }
+            }
+        }
+        packet.flush_into(&self.phong, &phong.planes, results);
+        shaded
+    }
 }
 
 /// One row of a tile as the shading walks it.
 #[derive(Clone, Copy)]
 struct Row<'a> {
-    /// What each pixel of the row shows (see [`ShadePass::shade_tile`]).
+    /// What each pixel of the row shows (see [`ShadePass::shade_shown`]).
     ids: &'a [u32],
     /// The segment-local index of the row's first pixel.
     line: usize,

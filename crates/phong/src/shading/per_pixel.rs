@@ -78,6 +78,19 @@ impl PhongScratch {
             }
         }
     }
+
+    /// The plane slot of list entry `entry`, adding the triangle's planes when it has none yet
+    /// (for the fragments of multisampled pixels, after [`PhongScratch::prepare`]).
+    #[inline(always)]
+    pub fn slot(&mut self, world: &World, tris: &TriStore, list: &[u32], entry: u32) -> u32 {
+        let slot = &mut self.slot_of_entry[entry as usize];
+        if *slot == NO_TRIANGLE {
+            *slot = self.planes.len() as u32;
+            self.planes
+                .push(PhongTri::new(world, tris.tri(list[entry as usize])));
+        }
+        *slot
+    }
 }
 
 /// Which lanes of a run of [`LANES`] pixels show which of (at most) two triangles.
@@ -128,6 +141,9 @@ pub(crate) struct Packet {
     slot: [u32; LANES],
     /// Each lane's pixel.
     xy: [[i32; 2]; LANES],
+    /// Each lane's shading point, in pixels from its pixel's centre (fragments of
+    /// multisampled pixels; see [`Packet::push_at`]).
+    sub: [[f32; 2]; LANES],
     /// World position.
     p: Lane3,
     /// Shading normal (unnormalised until the flush).
@@ -271,6 +287,37 @@ impl Packet {
             let dy = (self.xy[k][1] - t.planes.origin[1]) as f32;
             self.set_lane(k, t, &folded[t.material as usize], dx, dy);
         }
+    }
+
+    /// Adds the shading point `sub` pixels from the centre of pixel (x, y), covered by plane
+    /// slot `slot`, whose result goes to entry `i` of [`Packet::flush_into`]'s output.
+    #[inline(always)]
+    pub fn push_at(&mut self, slot: u32, i: usize, [x, y]: [i32; 2], sub: [f32; 2]) {
+        let k = self.count;
+        self.sub[k] = sub;
+        self.push(slot, i, x, y);
+    }
+
+    /// Shades the points gathered by [`Packet::push_at`] into `out`.
+    #[inline(always)]
+    pub fn flush_into(&mut self, inputs: &PhongInputs, tris: &[PhongTri], out: &mut [Sample]) {
+        for k in 0..self.count {
+            let t = &tris[self.slot[k] as usize];
+            let dx = (self.xy[k][0] - t.planes.origin[0]) as f32 + self.sub[k][0];
+            let dy = (self.xy[k][1] - t.planes.origin[1]) as f32 + self.sub[k][1];
+            self.set_lane(k, t, &inputs.folded[t.material as usize], dx, dy);
+        }
+        normalize_lanes(&mut self.n, &self.sign);
+        let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m);
+        for k in 0..self.count {
+            let material = self.material[k] as usize;
+            out[self.index[k]] = Sample {
+                terms: lane_terms(&lit, k, inputs.folded[material].ambient),
+                unlit: inputs.materials[material].color,
+                normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+            };
+        }
+        self.count = 0;
     }
 
     /// Shades the gathered pixels and stores them in `band`.

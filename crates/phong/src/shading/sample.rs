@@ -1,5 +1,6 @@
 //! One shaded pixel as the outputs need it: the model's three terms, the unlit colour and the
-//! shading normal, and how it is written into a segment of the frame.
+//! shading normal; the values a pixel's outputs show (one sample's, or the mean of several);
+//! and how they are written into a segment of the frame.
 
 use super::phong::{Material, ShadePoint, Terms, shade};
 use crate::color::{Encoding, pack_rgba, quantize};
@@ -34,21 +35,93 @@ pub(crate) fn evaluate(w: &World, material: &Material, p_world: Vec3, normal: Ve
     }
 }
 
+/// What a pixel's outputs show, in linear values: one [`Sample`]'s, or (with several samples
+/// per pixel) the mean of its samples' (SPEC §8).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PixelValue {
+    /// Ambient, diffuse and specular.
+    pub terms: Terms,
+    /// Their sum, the final image's value.
+    pub total: Vec3,
+    /// `Cd`.
+    pub unlit: Vec3,
+    /// The normal image's value, `0.5·n + 0.5`.
+    pub normal_image: Vec3,
+}
+
+impl PixelValue {
+    /// The values of one sample.
+    #[inline(always)]
+    pub fn of(s: &Sample) -> Self {
+        PixelValue {
+            terms: s.terms,
+            total: s.terms.total(),
+            unlit: s.unlit,
+            normal_image: s.normal * 0.5 + 0.5,
+        }
+    }
+
+    /// Every output showing `colour` (the background).
+    pub fn uniform(colour: Vec3) -> Self {
+        PixelValue {
+            terms: Terms {
+                ambient: colour,
+                diffuse: colour,
+                specular: colour,
+            },
+            total: colour,
+            unlit: colour,
+            normal_image: colour,
+        }
+    }
+
+    /// `self + weight · other`, value by value.
+    #[inline(always)]
+    pub fn add_weighted(&mut self, weight: f32, other: &PixelValue) {
+        self.terms.ambient += weight * other.terms.ambient;
+        self.terms.diffuse += weight * other.terms.diffuse;
+        self.terms.specular += weight * other.terms.specular;
+        self.total += weight * other.total;
+        self.unlit += weight * other.unlit;
+        self.normal_image += weight * other.normal_image;
+    }
+
+    /// Every value times `k`.
+    #[inline(always)]
+    pub fn scaled(&self, k: f32) -> Self {
+        PixelValue {
+            terms: Terms {
+                ambient: self.terms.ambient * k,
+                diffuse: self.terms.diffuse * k,
+                specular: self.terms.specular * k,
+            },
+            total: self.total * k,
+            unlit: self.unlit * k,
+            normal_image: self.normal_image * k,
+        }
+    }
+}
+
 /// Writes `s` into segment-local pixel `i` of `seg`: the final image in `encoding`, and each
 /// requested per-term image.
 #[inline(always)]
 pub(crate) fn store(seg: &mut Segment, i: usize, s: &Sample, encoding: Encoding) {
-    let total = s.terms.total();
-    let [r, g, b] = total.to_array().map(|c| quantize(c, encoding) as u32);
+    store_value(seg, i, &PixelValue::of(s), encoding);
+}
+
+/// Writes `v` into segment-local pixel `i` of `seg`, as [`store`] does.
+#[inline(always)]
+pub(crate) fn store_value(seg: &mut Segment, i: usize, v: &PixelValue, encoding: Encoding) {
+    let [r, g, b] = v.total.to_array().map(|c| quantize(c, encoding) as u32);
     *seg.rgb_at(i) = pack_rgba(r, g, b);
     for (aov, layer) in seg.layers.iter_mut() {
         layer[i / TILE][i % TILE] = match aov {
-            Aov::Ambient => s.terms.ambient,
-            Aov::Diffuse => s.terms.diffuse,
-            Aov::Specular => s.terms.specular,
-            Aov::Unlit => s.unlit,
-            Aov::Normal => s.normal * 0.5 + 0.5,
-            Aov::Final | Aov::Depth => total,
+            Aov::Ambient => v.terms.ambient,
+            Aov::Diffuse => v.terms.diffuse,
+            Aov::Specular => v.terms.specular,
+            Aov::Unlit => v.unlit,
+            Aov::Normal => v.normal_image,
+            Aov::Final | Aov::Depth => v.total,
         };
     }
 }

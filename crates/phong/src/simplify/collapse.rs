@@ -492,7 +492,7 @@ mod tests {
     impl crate::simd::Kernel for Batch<'_> {
         type Output = Vec<Option<u64>>;
         #[inline(always)]
-        fn run(self) -> Vec<Option<u64>> {
+        fn run<I: crate::simd::Isa>(self, _isa: I) -> Vec<Option<u64>> {
             let Batch(state, edges) = self;
             let mut out = Vec::new();
             for group in edges.chunks(LANES) {
@@ -535,7 +535,7 @@ mod tests {
                     .iter()
                     .map(|&[a, b]| plan_edge(&ends, a, b).map(|p| p.priority.to_bits()))
                     .collect();
-                assert_eq!(Batch(&state, &edges).run(), single);
+                assert_eq!(Batch(&state, &edges).run(crate::simd::Portable), single);
                 assert_eq!(crate::simd::with_best_simd(Batch(&state, &edges)), single);
                 for &[a, b] in &edges {
                     let q = state.quad[a as usize].sum(state.quad[b as usize]);

@@ -124,7 +124,7 @@ struct PlanChunk<'a, F> {
 impl<F: Fn(u32) -> bool> crate::simd::Kernel for PlanChunk<'_, F> {
     type Output = ();
     #[inline(always)]
-    fn run(self) {
+    fn run<I: crate::simd::Isa>(self, _isa: I) {
         let PlanChunk {
             state,
             faces,

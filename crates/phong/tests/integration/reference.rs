@@ -1,6 +1,6 @@
 //! The fast renderer against the plain one (`phong::reference`): on the default scene, the
-//! shared meshes and random triangle soups, coverage and depth are identical and every colour
-//! of every image is within one 8-bit code.
+//! shared meshes and random triangle soups, with 1, 4, 8 and 16 samples per pixel, coverage and
+//! depth are identical and every colour of every image is within one 8-bit code.
 //!
 //! The one place where one code cannot hold is a step of the model itself: the specular term
 //! is cut where `L·n` crosses 0 (with shininess 0 it jumps from 0 to `ks`), so where `L·n` is
@@ -129,14 +129,17 @@ fn assert_equivalent(world: &World, what: &str) {
     );
 }
 
-/// `scene` in every shading mode and both specular models.
-fn assert_scene_equivalent(mut scene: Scene, base: &Path, what: &str) {
-    for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
-        for specular in [SpecularModel::Phong, SpecularModel::Blinn] {
-            scene.render.shading = shading;
-            scene.render.specular = specular;
-            let world = scene.to_world(base).unwrap_or_else(|e| panic!("{e}"));
-            assert_equivalent(&world, &format!("{what} {shading:?} {specular:?}"));
+/// `scene` in every shading mode and both specular models, with each of `samples` per pixel.
+fn assert_scene_equivalent(mut scene: Scene, base: &Path, what: &str, samples: &[u32]) {
+    for &n in samples {
+        for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
+            for specular in [SpecularModel::Phong, SpecularModel::Blinn] {
+                scene.render.shading = shading;
+                scene.render.specular = specular;
+                scene.render.samples = n;
+                let world = scene.to_world(base).unwrap_or_else(|e| panic!("{e}"));
+                assert_equivalent(&world, &format!("{what} {shading:?} {specular:?} x{n}"));
+            }
         }
     }
 }
@@ -146,9 +149,14 @@ fn default_scene_matches_the_reference() {
     let mut scene = Scene::default_scene();
     scene.render.width = 320;
     scene.render.height = 180;
-    assert_scene_equivalent(scene.clone(), Path::new("."), "default scene");
+    assert_scene_equivalent(
+        scene.clone(),
+        Path::new("."),
+        "default scene",
+        &[1, 4, 8, 16],
+    );
     scene.render.encoding = Encoding::Srgb;
-    assert_scene_equivalent(scene, Path::new("."), "default scene, sRGB");
+    assert_scene_equivalent(scene, Path::new("."), "default scene, sRGB", &[1, 4]);
 }
 
 #[test]
@@ -157,7 +165,7 @@ fn test_scenes_match_the_reference() {
     for name in ["lights", "inside"] {
         let scene =
             Scene::load(&dir.join(format!("{name}.toml"))).unwrap_or_else(|e| panic!("{e}"));
-        assert_scene_equivalent(scene, &dir, name);
+        assert_scene_equivalent(scene, &dir, name, &[1, 4]);
     }
 }
 
@@ -171,7 +179,7 @@ fn shared_meshes_match_the_reference() {
             Scene::load(&dir.join(format!("{name}.toml"))).unwrap_or_else(|e| panic!("{e}"));
         scene.render.width = 480;
         scene.render.height = 270;
-        assert_scene_equivalent(scene, &dir, name);
+        assert_scene_equivalent(scene, &dir, name, &[1, 4]);
     }
 }
 
@@ -322,6 +330,7 @@ fn random_world(seed: u64) -> World {
     world.shading = r.pick(&[Shading::Phong, Shading::Gouraud, Shading::Flat]);
     world.specular = r.pick(&[SpecularModel::Phong, SpecularModel::Blinn]);
     world.encoding = r.pick(&[Encoding::Linear, Encoding::Srgb]);
+    world.samples = phong::Samples::standard(r.pick(&[1, 1, 4, 8, 16])).unwrap();
     world.background = r.vec(0.0, 1.0);
     world.ambient = r.vec(0.0, 0.4);
     world.lights = (0..1 + (r.unit() * 4.0) as usize)
