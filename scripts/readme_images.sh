@@ -12,6 +12,22 @@ for s in flat gouraud phong; do
   "$phong" render -o "$out/shading-$s.png" --width 480 --height 270 --shading "$s"
 done
 
+# Anti-aliasing: a crop of the default scene at 1 and 4 samples, each pixel drawn 4×4 (pillow,
+# from the venv tests/llvmpipe/run.sh makes).
+venv=target/llvmpipe-venv
+[ -x "$venv/bin/python" ] || { python3 -m venv "$venv" && "$venv/bin/pip" install -q pillow; }
+tmp_aa=$(mktemp -d)
+for n in 1 4; do
+  "$phong" render --samples "$n" -o "$tmp_aa/aa-$n.png" >/dev/null
+  "$venv/bin/python" -c "
+import sys
+from PIL import Image
+im = Image.open(sys.argv[1]).crop((300, 150, 420, 240))
+im.resize((im.width * 4, im.height * 4), Image.NEAREST).save(sys.argv[2])
+" "$tmp_aa/aa-$n.png" "$out/aa-$n.png"
+done
+rm -r "$tmp_aa"
+
 # The viewer's screenshots, taken by its browser test.
 PHONG_SCREENSHOTS="$PWD/$out" bash scripts/browser_test.sh --test-name-pattern='screenshots' page.test.js
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every test of the project: formatting, lints, the import-cycle check, the library's and the
-# CLI's tests, the tests that need the large shared meshes (where they are found), and the
-# viewer in headless Chromium.
+# CLI's tests, the tests that need the large shared meshes (where they are found), the
+# comparison with Mesa's llvmpipe, and the viewer in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
@@ -26,5 +26,7 @@ else
   count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
   echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"
 fi
+# Multisampling against Mesa's llvmpipe (installs Mesa's EGL and a venv when missing).
+bash tests/llvmpipe/run.sh
 # The viewer in headless Chromium (installs chromium and the npm packages when missing).
 bash scripts/browser_test.sh

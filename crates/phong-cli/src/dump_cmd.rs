@@ -88,6 +88,7 @@ fn header(w: &World) -> Value {
     json!({
         "width": w.viewport.width, "height": w.viewport.height,
         "shading": w.shading, "specular": w.specular, "encoding": w.encoding,
+        "samples": w.samples.count(),
         "background": w.background.to_array(), "ambient": w.ambient.to_array(),
         "camera": {"position": c.position.to_array(), "target": c.target.to_array(), "up": c.up.to_array(),
             "fov_y": c.fov_y, "near": c.near, "far": c.far},

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The comparisons with Mesa's llvmpipe that the test command runs: multisampling (SPEC §8)
+# against GL_SAMPLES = 4 and against the mean of offset single-sample renders. Installs what is
+# missing first: Debian's Mesa EGL/llvmpipe (apt-get, as root) and, in a venv under target/,
+# moderngl, numpy and pillow.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if [ ! -e /usr/lib/x86_64-linux-gnu/dri/swrast_dri.so ] || ! ldconfig -p | grep -q libEGL.so.1; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 >/dev/null
+fi
+venv=target/llvmpipe-venv
+if ! "$venv/bin/python" -c "import moderngl, numpy, PIL" 2>/dev/null; then
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install -q --disable-pip-version-check moderngl numpy pillow
+fi
+cargo build --release --locked -q -p phong-cli
+args=()
+if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
+  args+=(--meshes "$meshes")
+fi
+"$venv/bin/python" tests/llvmpipe/msaa_parity.py "${args[@]}"
