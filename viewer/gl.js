@@ -1,7 +1,7 @@
 // gl.js: WebGL2 drawing. Programs from phong.vert / phong.frag (the vertex shader's
 // `#include "phong.frag" model` line is replaced by the fragment shader's model region), mesh
 // buffers (indexed for Gouraud and Phong; expanded per triangle with its world centroid and face
-// normal for flat), a wireframe overlay, and one or three viewports.
+// normal for flat), a wireframe overlay, one or three viewports, and multisampling (SPEC §8).
 
 import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
   perspective } from './mat.js';
@@ -9,6 +9,7 @@ import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObjec
 const INCLUDE = /^#include "phong\.frag" model\s*$/m;
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
 export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth'];
+export const SAMPLE_COUNTS = [1, 4, 8, 16];
 const LIGHT_KINDS = { point: 0, directional: 1, spot: 2 };
 const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
 
@@ -35,6 +36,20 @@ export class Renderer {
     this.program = null;
     this.wire = this.link(WIRE_VERT, WIRE_FRAG);
     this.meshes = new Map();
+    this.maxSamples = gl.getParameter(gl.MAX_SAMPLES);
+    this.msaa = null;
+    this.samples = { asked: 1, drawn: 1, max: this.maxSamples };
+  }
+
+  /** The multisampled target for `samples` at the canvas size; rebuilt only when either
+   * changes. */
+  target(samples) {
+    const { width, height } = this.canvas;
+    const t = this.msaa;
+    if (t && t.requested === samples && t.width === width && t.height === height) return t;
+    if (t) deleteTarget(this.gl, t);
+    this.msaa = createTarget(this.gl, samples, width, height);
+    return this.msaa;
   }
 
   compile(type, source) {
@@ -157,6 +172,63 @@ export class Renderer {
   }
 }
 
+function renderbuffer(gl, samples, format, width, height) {
+  const rb = gl.createRenderbuffer();
+  gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
+  if (samples > 1) gl.renderbufferStorageMultisample(gl.RENDERBUFFER, samples, format, width, height);
+  else gl.renderbufferStorage(gl.RENDERBUFFER, format, width, height);
+  return rb;
+}
+
+/** A framebuffer with `attachments` ([attachment point, renderbuffer]…), or null when the
+ * driver cannot draw to that combination. */
+function framebuffer(gl, attachments) {
+  const fb = gl.createFramebuffer();
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  for (const [point, rb] of attachments) gl.framebufferRenderbuffer(gl.FRAMEBUFFER, point, gl.RENDERBUFFER, rb);
+  const complete = gl.checkFramebufferStatus(gl.FRAMEBUFFER) === gl.FRAMEBUFFER_COMPLETE;
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  if (complete) return fb;
+  gl.deleteFramebuffer(fb);
+  return null;
+}
+
+/** Multisampled colour (RGBA8) and depth (DEPTH_COMPONENT24) buffers of one sample count, and
+ * the single-sample colour buffer they resolve into. The driver may give more samples than
+ * requested (`samples` is what it gave); the depth buffer takes the colour buffer's count, as
+ * completeness requires. `draw` or `resolve` is null when the driver cannot draw to it. */
+function createTarget(gl, requested, width, height) {
+  const color = renderbuffer(gl, requested, gl.RGBA8, width, height);
+  const samples = gl.getRenderbufferParameter(gl.RENDERBUFFER, gl.RENDERBUFFER_SAMPLES);
+  const depth = renderbuffer(gl, samples, gl.DEPTH_COMPONENT24, width, height);
+  const resolved = renderbuffer(gl, 1, gl.RGBA8, width, height);
+  return {
+    requested, samples, width, height, buffers: [color, depth, resolved],
+    draw: framebuffer(gl, [[gl.COLOR_ATTACHMENT0, color], [gl.DEPTH_ATTACHMENT, depth]]),
+    resolve: framebuffer(gl, [[gl.COLOR_ATTACHMENT0, resolved]]),
+  };
+}
+
+function deleteTarget(gl, t) {
+  gl.deleteFramebuffer(t.draw);
+  gl.deleteFramebuffer(t.resolve);
+  for (const rb of t.buffers) gl.deleteRenderbuffer(rb);
+}
+
+/** Averages the samples into the resolve buffer, then copies that to the canvas upside down
+ * (a multisample resolve must keep the rectangle as it is; a single-sample blit may mirror). */
+function resolve(gl, t) {
+  const { width: w, height: h } = t;
+  gl.disable(gl.SCISSOR_TEST);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.draw);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, t.resolve);
+  gl.blitFramebuffer(0, 0, w, h, 0, 0, w, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.resolve);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+  gl.blitFramebuffer(0, 0, w, h, 0, h, w, 0, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+}
+
 const WIRE_VERT = `#version 300 es
 in vec3 a_position;
 uniform mat4 u_clip_from_object;
@@ -274,8 +346,11 @@ function drawWire(r, scene, clipFromWorld, view) {
   }
 }
 
-/** Draws the scene in the viewport [x, y, w, h] with one shading. */
-function drawView(r, scene, rect, view, shading, wire) {
+// Clip y negated: the image's top row lands in the framebuffer's row 0.
+const FLIP_Y = Float64Array.from([1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+
+/** Draws the scene in the viewport [x, y, w, h] with one shading (upside down when `flip`). */
+function drawView(r, scene, rect, { view, shading, wire, flip }) {
   const gl = r.gl;
   const [x, y, w, h] = rect;
   gl.viewport(x, y, w, h);
@@ -284,7 +359,8 @@ function drawView(r, scene, rect, view, shading, wire) {
   gl.clearColor(bg[0], bg[1], bg[2], 1);
   gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
   const c = scene.camera;
-  const clipFromWorld = mul(perspective(c.fov_y, w / h, c.near, c.far), lookAt(c.position, c.target, c.up));
+  const projection = perspective(c.fov_y, w / h, c.near, c.far);
+  const clipFromWorld = mul(flip ? mul(FLIP_Y, projection) : projection, lookAt(c.position, c.target, c.up));
   gl.useProgram(r.program);
   gl.uniformMatrix4fv(r.loc('u_clip_from_world'), false, f32(clipFromWorld));
   setSceneUniforms(r, scene, view, shading);
@@ -295,31 +371,54 @@ function drawView(r, scene, rect, view, shading, wire) {
   if (wire) drawWire(r, scene, clipFromWorld, view);
 }
 
-/** Draws a frame: the scene's shading, or flat | Gouraud | Phong side by side. */
+/** The multisampled target to draw `scene` into (its `render.samples`, at most MAX_SAMPLES),
+ * or null to draw straight to the canvas (one sample, or a target the driver cannot draw to).
+ * Sets `r.samples`: the count asked, the count drawn, MAX_SAMPLES. */
+function frameTarget(r, scene) {
+  const asked = scene.render.samples ?? 1;
+  const samples = Math.max(1, Math.min(asked, r.maxSamples));
+  const t = samples > 1 ? r.target(samples) : null;
+  const ms = t && t.draw && t.resolve ? t : null;
+  r.samples = { asked, drawn: ms ? ms.samples : 1, max: r.maxSamples };
+  return ms;
+}
+
+/** Draws a frame: the scene's shading, or flat | Gouraud | Phong side by side. With more than
+ * one sample it draws into the multisampled target and resolves that into the canvas. The
+ * target is drawn upside down (front faces then wind clockwise): drivers report the standard
+ * sample positions with y up, the CPU reads them with y down (SPEC §8), and the flip makes the
+ * two patterns the same in the image. */
 export function drawFrame(r, scene, { view, split, wire }) {
   const gl = r.gl;
   if (!r.program) return;
+  const ms = frameTarget(r, scene);
+  const flip = ms !== null;
+  gl.bindFramebuffer(gl.FRAMEBUFFER, flip ? ms.draw : null);
+  gl.frontFace(flip ? gl.CW : gl.CCW);
   gl.enable(gl.DEPTH_TEST);
   gl.depthFunc(gl.LESS);
   gl.disable(gl.CULL_FACE);
   gl.enable(gl.SCISSOR_TEST);
   const { width, height } = r.canvas;
   if (!split) {
-    drawView(r, scene, [0, 0, width, height], view, scene.render.shading, wire);
-    return;
+    drawView(r, scene, [0, 0, width, height], { view, shading: scene.render.shading, wire, flip });
+  } else {
+    SHADINGS.forEach((s, i) => {
+      const x0 = Math.round((i * width) / 3);
+      const x1 = Math.round(((i + 1) * width) / 3);
+      drawView(r, scene, [x0, 0, x1 - x0, height], { view, shading: s, wire, flip });
+    });
   }
-  SHADINGS.forEach((s, i) => {
-    const x0 = Math.round((i * width) / 3);
-    const x1 = Math.round(((i + 1) * width) / 3);
-    drawView(r, scene, [x0, 0, x1 - x0, height], view, s, wire);
-  });
+  if (flip) resolve(gl, ms);
 }
 
-/** The canvas as RGBA bytes, row 0 at the top (like the CPU's PNG). */
+/** The canvas (the resolved image when multisampled) as RGBA bytes, row 0 at the top (like
+ * the CPU's PNG). */
 export function readImage(r) {
   const gl = r.gl;
   const { width, height } = r.canvas;
   const px = new Uint8Array(width * height * 4);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
   gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, px);
   const out = new Uint8ClampedArray(px.length);
   const row = width * 4;

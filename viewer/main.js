@@ -4,7 +4,7 @@
 
 import { fetchObjectMesh, fetchScene, toToml, uploadMesh } from './api.js';
 import { attachControls, orbit } from './camera.js';
-import { Renderer, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
+import { Renderer, SAMPLE_COUNTS, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
 import { buildLights } from './lights.js';
 import { compare } from './reference.js';
 import { decodeHash, defaultUi, encodeHash } from './state.js';
@@ -18,6 +18,7 @@ const app = {
   pending: 0,
   scheduled: false,
   lastTime: null,
+  samplesNote: '',
   changed: () => {},
 };
 window.phongViewer = app;
@@ -62,7 +63,18 @@ function frame(time) {
   }
   resize();
   drawFrame(app.renderer, app.scene, app.ui);
+  showSamples();
   app.frames++;
+}
+
+/** Says in the status line when the frame's sample count is not the scene's (the GPU's
+ * MAX_SAMPLES is lower, or it cannot draw that many), and when that stops. */
+function showSamples() {
+  const { asked, drawn, max } = app.renderer.samples;
+  const note = drawn !== asked ? `${asked} samples asked, ${drawn} drawn (MAX_SAMPLES ${max})` : '';
+  if (note === app.samplesNote) return;
+  app.samplesNote = note;
+  status(note || `${drawn} sample${drawn === 1 ? '' : 's'}`);
 }
 
 function resize() {
@@ -187,7 +199,7 @@ async function main() {
   const fromHash = decodeHash(location.hash);
   app.scene = fromHash ? fromHash.scene : await fetchScene();
   app.ui = fromHash ? fromHash.ui : defaultUi();
-  app.refresh = buildPanels(app, { SHADINGS, VIEWS, buildLights });
+  app.refresh = buildPanels(app, { SHADINGS, VIEWS, SAMPLE_COUNTS, buildLights });
   attachControls(canvas, () => app.scene.camera, changed);
   canvas.addEventListener('dragover', (e) => e.preventDefault());
   canvas.addEventListener('drop', (e) => {

@@ -1,6 +1,6 @@
 // panels.js: the side panels: view (shading, image, specular lobe, side by side, wireframe,
-// auto-rotate, size, background), camera (fov, near, far), object and material (model menu,
-// ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
+// auto-rotate, size, samples, background), camera (fov, near, far), object and material (model
+// menu, ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
 import { length, sub, transformPoint, worldFromObject } from './mat.js';
@@ -8,7 +8,7 @@ import { length, sub, transformPoint, worldFromObject } from './mat.js';
 const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
 const names = (list) => list.map((v) => [v, v]);
 
-function viewPanel(app, p, { SHADINGS, VIEWS }, changed) {
+function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
   const ui = () => app.ui;
   const r = () => app.scene.render;
   select(p, { id: 'shading', label: 'shading', options: names(SHADINGS), get: () => r().shading, set: (v) => (r().shading = v), changed });
@@ -20,6 +20,8 @@ function viewPanel(app, p, { SHADINGS, VIEWS }, changed) {
   checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui().rotate, set: (v) => (ui().rotate = v), changed });
   number(p, { id: 'width', label: 'width', min: 16, max: 4096, step: 1, get: () => r().width, set: (v) => (r().width = Math.round(v)), changed });
   number(p, { id: 'height', label: 'height', min: 16, max: 4096, step: 1, get: () => r().height, set: (v) => (r().height = Math.round(v)), changed });
+  select(p, { id: 'samples', label: 'samples', options: names(SAMPLE_COUNTS.map(String)),
+    get: () => String(r().samples ?? 1), set: (v) => (r().samples = Number(v)), changed });
   color(p, { id: 'background', label: 'background', get: () => r().background, set: (v) => (r().background = v), changed });
 }
 

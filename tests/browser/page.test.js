@@ -1,6 +1,7 @@
 // The page end to end in headless Chromium (WebGL2 on SwiftShader): loads cleanly, every control
-// changes the image, lights and modes, shader editing, CPU reference, TOML export reproduced by
-// `phong render` byte for byte, mesh upload, slider-to-frame latency, the README's screenshots.
+// changes the image, multisampling, lights and modes, shader editing, CPU reference, TOML export
+// reproduced by `phong render` byte for byte, mesh upload, slider-to-frame latency, the README's
+// screenshots.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -79,6 +80,8 @@ const CONTROLS = [
   [[], 'view', 'ambient'], [[], 'view', 'diffuse'], [[], 'view', 'specular'], [[], 'view', 'unlit'],
   [[], 'view', 'normal'], [[], 'view', 'depth'], [[], 'specular', 'blinn'],
   [[], 'split', true], [[], 'wire', true], [[], 'width', '240'], [[], 'height', '200'],
+  [[], 'samples', '1'], [[['samples', '1']], 'samples', '4'],
+  [[['samples', '1']], 'split', true], [[['samples', '1']], 'wire', true],
   [[['fov', '120']], 'background', '#ff0000'], [[], 'fov', '60'], [[], 'near', '6'], [[], 'far', '8'],
   [[], 'model', 'primitive:torus'], [[], 'simplify', '5'], [[], 'ka', '0'], [[], 'kd', '0'], [[], 'ks', '0'], [[], 'shininess', '100'],
   [[], 'ambient-color', '#00ff00'], [[], 'diffuse-color', '#00ff00'], [[], 'specular-color', '#00ff00'],
@@ -105,6 +108,92 @@ test('every control changes the image', async () => {
   }
   await page.evaluate(() => window.phongViewer.restore());
   assert.deepEqual(unchanged, [], 'controls that did not change the image');
+});
+
+/** The samples control set to `n`, then the canvas and the sample count drawn (checking that
+ * WebGL raised no error). */
+async function withSamples(n) {
+  await page.evaluate((v) => window.phongViewer.setControl('samples', v), String(n));
+  await settle(page);
+  const shot = await page.evaluate(() => {
+    const app = window.phongViewer;
+    const error = app.renderer.gl.getError();
+    const img = app.readImage();
+    return { digest: app.digest(), width: img.width, data: Array.from(img.data), drawn: app.renderer.samples.drawn, error };
+  });
+  assert.equal(shot.error, 0, `WebGL error ${shot.error} at ${n} samples`);
+  return shot;
+}
+
+/** The RGB value of pixel `p` of RGBA `data`. */
+const rgb = (data, p) => [data[p * 4], data[p * 4 + 1], data[p * 4 + 2]];
+
+/** The distinct RGB values of RGBA `data`, as 'r,g,b' strings. */
+function colours(data) {
+  const seen = new Set();
+  for (let p = 0; p * 4 < data.length; p++) seen.add(rgb(data, p).join(','));
+  return [...seen];
+}
+
+/** Whether pixel `p` of `shot` has a 4-neighbour of another value. */
+function onEdge(shot, p) {
+  const { width, data } = shot;
+  const x = p % width;
+  const near = [p - 1, p + 1, p - width, p + width]
+    .filter((q) => q >= 0 && q * 4 < data.length && Math.abs((q % width) - x) <= 1);
+  return near.some((q) => rgb(data, q).join(',') !== rgb(data, p).join(','));
+}
+
+test('4 samples anti-alias a silhouette that 1 sample draws with two values', async () => {
+  // One sphere, unlit (its colour Cd wherever it is drawn), on the background.
+  await page.evaluate(() => {
+    const app = window.phongViewer;
+    app.scene.objects = [app.scene.objects[1]];
+    app.ui.view = 'unlit';
+    app.refresh();
+    app.changed();
+  });
+  const one = await withSamples(1);
+  const four = await withSamples(4);
+  assert.equal(four.drawn, 4);
+  assert.notEqual(one.digest, four.digest);
+  const two = colours(one.data);
+  assert.equal(two.length, 2, `1 sample: ${two.join(' ')}`);
+  const [a, b] = two.map((c) => c.split(',').map(Number));
+  // Every 4-sample pixel holds k of 4 samples of one value and the rest of the other (to within
+  // one level of rounding); the mixed ones (0 < k < 4) lie where the 1-sample image changes.
+  let mixed = 0;
+  const wrong = [];
+  for (let p = 0; p * 4 < four.data.length; p++) {
+    const v = rgb(four.data, p);
+    const k = [0, 1, 2, 3, 4].find((n) => v.every((x, c) => Math.abs(x - (a[c] + ((b[c] - a[c]) * n) / 4)) <= 1));
+    const inside = k === 0 || k === 4;
+    if (k === undefined || (!inside && !onEdge(one, p))) wrong.push(`${p % four.width},${Math.floor(p / four.width)}: ${v}`);
+    else if (!inside) mixed++;
+  }
+  assert.deepEqual(wrong.slice(0, 10), [], 'pixels that are no 4-sample mixture at the silhouette');
+  assert.ok(mixed > 50, `${mixed} anti-aliased pixels`);
+  console.log(`silhouette of one sphere (320x180, unlit): 1 sample ${two.length} values; 4 samples ${colours(four.data).length} values, ${mixed} mixed pixels`);
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('the samples control lands in the URL hash; more samples than MAX_SAMPLES are said in the status line', async () => {
+  const max = await page.evaluate(() => window.phongViewer.renderer.maxSamples);
+  for (const n of [1, 16, 4]) {
+    const shot = await withSamples(n);
+    assert.equal(await page.inputValue('#samples'), String(n));
+    assert.equal(shot.drawn, Math.min(n, max));
+    const status = await page.textContent('#status');
+    if (n > max) assert.equal(status, `${n} samples asked, ${max} drawn (MAX_SAMPLES ${max})`);
+    else assert.doesNotMatch(status, /asked/);
+    await page.waitForFunction((v) => {
+      const m = location.hash.match(/^#v=([A-Za-z0-9_-]+)$/);
+      if (!m) return false;
+      const json = new TextDecoder().decode(Uint8Array.from(atob(m[1].replace(/-/g, '+').replace(/_/g, '/')), (c) => c.charCodeAt(0)));
+      return JSON.parse(json).scene.render.samples === v;
+    }, n, { timeout: 5000 });
+  }
+  await page.evaluate(() => window.phongViewer.restore());
 });
 
 test('auto-rotate turns the view between frames', async () => {
@@ -161,6 +250,20 @@ test('the CPU reference shows an image and a PSNR; exported TOML renders to the 
   execFileSync(PHONG, ['render', 'scene.toml', '-o', 'out.png'], { cwd: dir });
   assert.ok(readFileSync(join(dir, 'out.png')).equals(png), 'phong render of the exported TOML differs from the page\'s CPU reference');
   console.log(`CPU reference PSNR (default scene, 320x180, phong, final): ${psnr}`);
+});
+
+test('the exported TOML says the samples set with the control and renders to the CPU reference', async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'phong-view-'));
+  for (const n of ['1', '4']) {
+    await withSamples(n);
+    const png = Buffer.from(await page.evaluate(async () => Array.from((await window.phongViewer.reference()).png)));
+    const toml = await page.evaluate(() => window.phongViewer.exportToml());
+    assert.match(toml, new RegExp(`^samples = ${n}$`, 'm'));
+    writeFileSync(join(dir, `scene-${n}.toml`), toml);
+    execFileSync(PHONG, ['render', `scene-${n}.toml`, '-o', `out-${n}.png`], { cwd: dir });
+    assert.ok(readFileSync(join(dir, `out-${n}.png`)).equals(png), `samples = ${n}: phong render of the exported TOML differs from the CPU reference`);
+  }
+  await page.evaluate(() => window.phongViewer.restore());
 });
 
 test('a mesh file opened in the page is drawn and rendered on the CPU', async () => {
@@ -245,6 +348,13 @@ test('controls and the view work from the keyboard', async () => {
   await page.keyboard.press('ArrowLeft');
   await settle(page);
   assert.equal(await page.inputValue('#ka'), '0.59');
+  assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
+  await page.evaluate(() => window.phongViewer.restore());
+  await page.focus('#samples');
+  await page.keyboard.press('ArrowUp');
+  await settle(page);
+  assert.equal(await page.inputValue('#samples'), '1');
+  assert.equal(await page.evaluate(() => window.phongViewer.scene.render.samples), 1);
   assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
   await page.evaluate(() => window.phongViewer.restore());
   await page.focus('#gl');
