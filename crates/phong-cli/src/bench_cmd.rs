@@ -45,7 +45,7 @@ fn spread(mut ms: Vec<f64>) -> Spread {
 type StageOf = fn(&StageTimes) -> Duration;
 
 /// The stages reported, by name.
-const STAGES: [(&str, StageOf); 7] = [
+const STAGES: [(&str, StageOf); 8] = [
     ("vertex", |t| t.vertex),
     ("setup_binning", |t| t.setup + t.binning),
     ("setup", |t| t.setup),
@@ -53,6 +53,7 @@ const STAGES: [(&str, StageOf); 7] = [
     ("raster", |t| t.raster),
     ("shading", |t| t.shading),
     ("resolve", |t| t.resolve),
+    ("shadows", |t| t.shadows),
 ];
 
 pub fn run(args: &BenchArgs) -> Result<(), String> {

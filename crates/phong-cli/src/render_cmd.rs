@@ -18,7 +18,7 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "OUT.png", default_value = "phong.png")]
     output: PathBuf,
     /// Per-term images to write as well: a comma-separated list of ambient, diffuse, specular,
-    /// unlit, normal, depth, or `all` [default: none].
+    /// unlit, normal, depth, shadow, or `all` [default: none].
     #[arg(long, value_name = "TERMS", value_delimiter = ',')]
     aov: Vec<String>,
     /// Print triangle, fragment and per-stage time counts.
@@ -121,7 +121,11 @@ fn print_stats(world: &World, s: &RenderStats) {
         world.viewport.width,
         world.viewport.height
     );
-    let total = t.vertex + t.setup + t.binning + t.raster + t.shading + t.resolve;
+    let total = t.shadows + t.vertex + t.setup + t.binning + t.raster + t.shading + t.resolve;
+    if world.shadows.mode != phong::ShadowMode::None {
+        // Shadow rays are traced while shading; this is what they are tested against.
+        println!("shadows (ms): {:.2} to build the hierarchy", ms(t.shadows));
+    }
     println!(
         "time (ms): vertex {:.2}, setup {:.2}, binning {:.2}, raster {:.2}, shading {:.2}, resolve {:.2}, total {:.2}",
         ms(t.vertex),

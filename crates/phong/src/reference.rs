@@ -17,7 +17,8 @@ use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
 use crate::pipeline::samples::centroid;
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::shading::Shading;
-use crate::shading::phong::{Material, ShadePoint, Terms, shade};
+use crate::shading::phong::{Material, Terms};
+use crate::shadow::{Occluders, ShadedPoint, shade_point};
 use crate::target::{Aov, Frame};
 use crate::world::World;
 use glam::Vec3;
@@ -34,6 +35,12 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
     let mut rank = vec![u32::MAX; n * pixels];
     let mut winner: Vec<Option<usize>> = vec![None; n * pixels];
     let tris = screen_triangles(world);
+    // Shadow rays test every triangle in turn (no hierarchy).
+    let occluders = Occluders::prepare_plain(world);
+    let shading = Shader {
+        world,
+        occluders: occluders.as_ref(),
+    };
     for (k, tri) in tris.iter().enumerate() {
         let [x0, y0, x1, y1] = tri.bbox;
         for y in y0..=y1 {
@@ -79,7 +86,7 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
                     } else {
                         centroid(world.samples.offsets(), mask)
                     };
-                    shade_at(world, tri, x, y, offset)
+                    shading.shade_at(tri, x, y, offset)
                 }
             };
             sum.add(mask.count_ones() as f32, &value);
@@ -97,6 +104,7 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
                 Aov::Specular => px.terms.specular,
                 Aov::Unlit => px.unlit,
                 Aov::Normal => px.normal_image,
+                Aov::Shadow => Vec3::splat(px.shadow),
                 Aov::Final | Aov::Depth => px.total,
             };
         }
@@ -142,6 +150,7 @@ struct Pixel {
     total: Vec3,
     unlit: Vec3,
     normal_image: Vec3,
+    shadow: f32,
 }
 
 impl Pixel {
@@ -155,6 +164,7 @@ impl Pixel {
             total: c,
             unlit: c,
             normal_image: c,
+            shadow: 1.0,
         }
     }
 
@@ -166,6 +176,7 @@ impl Pixel {
         self.total += weight * other.total;
         self.unlit += weight * other.unlit;
         self.normal_image += weight * other.normal_image;
+        self.shadow += weight * other.shadow;
     }
 
     fn times(&self, k: f32) -> Pixel {
@@ -175,50 +186,58 @@ impl Pixel {
     }
 }
 
-/// Shades `tri` at `offset` pixels from the centre of pixel (x, y), in the world's shading
-/// mode.
-fn shade_at(world: &World, tri: &ScreenTri, x: i32, y: i32, offset: [f32; 2]) -> Pixel {
-    let b = tri.source_bary_f64(tri.edges_at_offset(x, y, offset));
-    let vi = world.triangles[tri.source as usize].map(|i| i as usize);
-    let material = &world.materials[world.triangle_material[tri.source as usize] as usize];
-    let sign = if tri.back_facing { -1.0 } else { 1.0 };
-    let along = |v: &[Vec3]| v[vi[0]] * b.x + v[vi[1]] * b.y + v[vi[2]] * b.z;
-    let mut normal = along(&world.normals).normalize_or_zero() * sign;
-    let terms = match world.shading {
-        Shading::Phong => lit(world, material, along(&world.positions), normal),
-        Shading::Gouraud => {
-            let at = |k: usize| {
-                lit(
-                    world,
-                    material,
-                    world.positions[vi[k]],
-                    world.normals[vi[k]] * sign,
-                )
-            };
-            let [t0, t1, t2] = [at(0), at(1), at(2)];
-            Terms::weighted([&t0, &t1, &t2], b.to_array())
-        }
-        Shading::Flat => {
-            let p = vi.map(|i| world.positions[i]);
-            normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero() * sign;
-            let centroid = (p[0] + p[1] + p[2]) / 3.0;
-            lit(world, material, centroid, normal)
-        }
-    };
-    Pixel {
-        terms,
-        total: terms.total(),
-        unlit: material.color,
-        normal_image: normal * 0.5 + 0.5,
-    }
+/// The world and its shadow casters.
+struct Shader<'a> {
+    world: &'a World,
+    occluders: Option<&'a Occluders>,
 }
 
-/// The reflection model at `p_world` with unit normal `normal`.
-fn lit(world: &World, material: &Material, p_world: Vec3, normal: Vec3) -> Terms {
-    let at = ShadePoint {
-        p_world,
-        normal,
-        eye: world.camera.position,
-    };
-    shade(&at, material, world.ambient, &world.lights, world.specular)
+impl Shader<'_> {
+    /// Shades `tri` at `offset` pixels from the centre of pixel (x, y), in the world's shading
+    /// mode.
+    fn shade_at(&self, tri: &ScreenTri, x: i32, y: i32, offset: [f32; 2]) -> Pixel {
+        let world = self.world;
+        let b = tri.source_bary_f64(tri.edges_at_offset(x, y, offset));
+        let vi = world.triangles[tri.source as usize].map(|i| i as usize);
+        let material = &world.materials[world.triangle_material[tri.source as usize] as usize];
+        let sign = if tri.back_facing { -1.0 } else { 1.0 };
+        let along = |v: &[Vec3]| v[vi[0]] * b.x + v[vi[1]] * b.y + v[vi[2]] * b.z;
+        let mut normal = along(&world.normals).normalize_or_zero() * sign;
+        let p = vi.map(|i| world.positions[i]);
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        let shaded = match world.shading {
+            Shading::Phong => self.lit(material, along(&world.positions), normal, face),
+            Shading::Gouraud => {
+                // Each vertex lit with its own normal, shadow rays leaving along it.
+                let at = |k: usize| {
+                    let n = world.normals[vi[k]];
+                    self.lit(material, world.positions[vi[k]], n * sign, n)
+                };
+                let [s0, s1, s2] = [at(0), at(1), at(2)];
+                let w = b.to_array();
+                ShadedPoint {
+                    terms: Terms::weighted([&s0.terms, &s1.terms, &s2.terms], w),
+                    shadow: s0.shadow * w[0] + s1.shadow * w[1] + s2.shadow * w[2],
+                }
+            }
+            Shading::Flat => {
+                normal = face * sign;
+                let centroid = (p[0] + p[1] + p[2]) / 3.0;
+                self.lit(material, centroid, normal, face)
+            }
+        };
+        Pixel {
+            terms: shaded.terms,
+            total: shaded.terms.total(),
+            unlit: material.color,
+            normal_image: normal * 0.5 + 0.5,
+            shadow: shaded.shadow,
+        }
+    }
+
+    /// The reflection model at `p_world` with unit normal `normal`, on a face of unit normal
+    /// `face`.
+    fn lit(&self, material: &Material, p_world: Vec3, normal: Vec3, face: Vec3) -> ShadedPoint {
+        shade_point(self.world, self.occluders, material, p_world, normal, face)
+    }
 }

@@ -14,6 +14,7 @@ use crate::shading::Shading;
 use crate::shading::flat::light_triangles;
 use crate::shading::gouraud::light_vertices;
 use crate::shading::pass::{Prelit, ShadePass, ShadePaths};
+use crate::shadow::Occluders;
 use crate::simd::SimdLevel;
 use crate::target::{Aov, Frame};
 use crate::world::World;
@@ -47,6 +48,8 @@ pub struct StageTimes {
     pub shading: Duration,
     /// Preparing the frame's buffers (allocated only when the size or the layers change).
     pub resolve: Duration,
+    /// Building what shadow rays are tested against (SPEC §7; zero without shadows).
+    pub shadows: Duration,
 }
 
 /// What a frame cost.
@@ -123,15 +126,19 @@ pub(crate) fn render_frame(
 ) -> RenderStats {
     let mut t = StageTimes::default();
     let FrameScratch { front, bins } = scratch;
+    let occluders = timed(&mut t.shadows, || Occluders::prepare(world));
+    let occluders = occluders.as_ref();
     timed(&mut t.vertex, || front::transform(world, front));
     let mut prelit = Prelit::PerPixel;
     if world.shading == Shading::Gouraud {
-        prelit = Prelit::Vertices(timed(&mut t.vertex, || light_vertices(world)));
+        prelit = Prelit::Vertices(timed(&mut t.vertex, || light_vertices(world, occluders)));
     }
     let clipped = timed(&mut t.setup, || front::clip_and_setup(world, front));
     let tris = front.triangles();
     if world.shading == Shading::Flat {
-        prelit = Prelit::Triangles(timed(&mut t.setup, || light_triangles(world, tris)));
+        prelit = Prelit::Triangles(timed(&mut t.setup, || {
+            light_triangles(world, tris, occluders)
+        }));
     }
     timed(&mut t.binning, || {
         bin_ranges(&front.ranges, world.viewport, bins)
@@ -141,7 +148,7 @@ pub(crate) fn render_frame(
         frame.reset(width, height, world.encoding, options.layers)
     });
     let layered = !frame.layers.is_empty();
-    let shader = ShadePass::new(world, tris, prelit, layered, paths.shade);
+    let shader = ShadePass::new(world, tris, prelit, occluders, layered, paths.shade);
     let pass = TilePass {
         shader: &shader,
         tris,

@@ -22,17 +22,20 @@ pub enum Aov {
     Normal,
     /// The depth buffer as 16-bit grey, far = white.
     Depth,
+    /// The mean visibility of the shadow-casting lights (SPEC §7) as 8-bit grey.
+    Shadow,
 }
 
 impl Aov {
     /// Every per-term image, in the order `--aov all` writes them.
-    pub const TERMS: [Aov; 6] = [
+    pub const TERMS: [Aov; 7] = [
         Aov::Ambient,
         Aov::Diffuse,
         Aov::Specular,
         Aov::Unlit,
         Aov::Normal,
         Aov::Depth,
+        Aov::Shadow,
     ];
 
     /// The name used on the command line and in file names (`out.diffuse.png`).
@@ -45,6 +48,7 @@ impl Aov {
             Aov::Unlit => "unlit",
             Aov::Normal => "normal",
             Aov::Depth => "depth",
+            Aov::Shadow => "shadow",
         }
     }
 }
@@ -63,7 +67,7 @@ impl FromStr for Aov {
             .chain(Aov::TERMS)
             .find(|a| a.name() == s)
             .ok_or_else(|| {
-                format!("unknown image '{s}': expected ambient, diffuse, specular, unlit, normal, depth or all")
+                format!("unknown image '{s}': expected ambient, diffuse, specular, unlit, normal, depth, shadow or all")
             })
     }
 }
@@ -187,7 +191,8 @@ impl Frame {
             .collect()
     }
 
-    /// PNG file bytes of one image: 8-bit RGB for colour images, 16-bit grey for `Depth`.
+    /// PNG file bytes of one image: 8-bit RGB for colour images, 16-bit grey for `Depth`,
+    /// 8-bit grey `round(255·v)` for `Shadow` (a visibility, not a colour: never sRGB-encoded).
     pub fn png(&self, aov: Aov, encoding: Encoding) -> Result<Vec<u8>, ImageError> {
         let mut out = Vec::new();
         let mut enc = png::Encoder::new(&mut out, self.width, self.height);
@@ -201,12 +206,22 @@ impl Frame {
                 .iter()
                 .flat_map(|d| d.to_be_bytes())
                 .collect()
+        } else if aov == Aov::Shadow {
+            enc.set_color(png::ColorType::Grayscale);
+            enc.set_depth(png::BitDepth::Eight);
+            let layer = self
+                .layer(Aov::Shadow)
+                .ok_or(ImageError::Missing(Aov::Shadow))?;
+            layer
+                .iter()
+                .map(|v| quantize(v.x, Encoding::Linear))
+                .collect()
         } else {
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
             self.rgb8(aov, encoding)?
         };
-        if encoding == Encoding::Srgb && aov != Aov::Depth {
+        if encoding == Encoding::Srgb && aov != Aov::Depth && aov != Aov::Shadow {
             enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         }
         let png_err = |e: png::EncodingError| ImageError::Png(e.to_string());

@@ -8,6 +8,7 @@ use crate::mesh::normals::face_normal_weighted;
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
+use crate::shadow::ShadowSettings;
 use glam::{Mat3, Mat4, Vec3};
 use rayon::prelude::*;
 
@@ -61,6 +62,10 @@ pub struct World {
     pub ambient: Vec3,
     /// The light sources.
     pub lights: Vec<Light>,
+    /// Shadows (SPEC §7): how they are computed.
+    pub shadows: ShadowSettings,
+    /// Per light, whether it casts shadows (a light past the end of this list does).
+    pub shadow_casting: Vec<bool>,
     /// One material per object.
     pub materials: Vec<Material>,
     /// World-space vertex positions of all objects.
@@ -94,6 +99,8 @@ impl World {
             samples: Samples::default(),
             ambient: Vec3::splat(0.2),
             lights: Vec::new(),
+            shadows: ShadowSettings::default(),
+            shadow_casting: Vec::new(),
             materials: Vec::new(),
             positions: Vec::new(),
             normals: Vec::new(),
@@ -103,6 +110,11 @@ impl World {
             triangle_rank: Vec::new(),
             degenerate_triangles: 0,
         }
+    }
+
+    /// Whether light `i` casts shadows (when the world's shadows are on).
+    pub fn light_casts_shadows(&self, i: usize) -> bool {
+        self.shadow_casting.get(i).copied().unwrap_or(true)
     }
 
     /// `clip_from_world` for this world's camera and image aspect.

@@ -19,6 +19,19 @@ pub(crate) struct Background {
     pub linear: Vec3,
 }
 
+impl Background {
+    /// What per-term image `aov` shows where nothing is drawn: the background colour, and no
+    /// shadow (1) in the `shadow` image (SPEC §7).
+    #[inline(always)]
+    pub fn value(&self, aov: Aov) -> Vec3 {
+        if aov == Aov::Shadow {
+            Vec3::ONE
+        } else {
+            self.linear
+        }
+    }
+}
+
 /// A rectangle of the frame drawn as one piece of parallel work.
 pub(crate) struct Segment<'a> {
     /// `[x0, y0, x1, y1)` in the image.
@@ -116,8 +129,8 @@ impl Segment<'_> {
         if let Some(depth) = self.depth.get_mut(row) {
             depth.fill(1.0);
         }
-        for (_, layer) in &mut self.layers {
-            layer[row].fill(background.linear);
+        for (aov, layer) in &mut self.layers {
+            layer[row].fill(background.value(*aov));
         }
     }
 
@@ -131,8 +144,8 @@ impl Segment<'_> {
     #[inline(always)]
     pub fn background_pixel(&mut self, background: Background, i: usize) {
         *self.rgb_at(i) = background.word;
-        for (_, layer) in &mut self.layers {
-            layer[i / TILE][i % TILE] = background.linear;
+        for (aov, layer) in &mut self.layers {
+            layer[i / TILE][i % TILE] = background.value(*aov);
         }
     }
 }

@@ -7,6 +7,7 @@ use crate::mesh::{Mesh, load_mesh, shapes};
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Attenuation, Light, LightKind, Material};
+use crate::shadow::ShadowSettings;
 use crate::world::{Camera, World};
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use std::collections::HashMap;
@@ -48,6 +49,12 @@ impl Scene {
         })?;
         world.ambient = v3(self.ambient.color) * self.ambient.intensity as f32;
         world.lights = self.lights.iter().map(LightDef::to_light).collect();
+        world.shadows = ShadowSettings {
+            mode: self.render.shadows,
+            map_size: self.render.shadow_map_size,
+            filter: self.render.shadow_filter,
+        };
+        world.shadow_casting = self.lights.iter().map(|l| l.shadows).collect();
         for object in &self.objects {
             let mesh = match (&object.mesh, object.primitive) {
                 (Some(file), _) => {

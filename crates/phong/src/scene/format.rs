@@ -3,6 +3,7 @@
 
 use crate::color::Encoding;
 use crate::shading::{Shading, SpecularModel};
+use crate::shadow::{ShadowFilter, ShadowMode};
 use serde::{Deserialize, Serialize};
 
 /// An RGB colour or a 3-vector as written in a scene file.
@@ -44,6 +45,12 @@ pub struct RenderSettings {
     pub encoding: Encoding,
     /// Samples per pixel: 1 (the pixel-centre rules of SPEC §3), 4, 8 or 16 (SPEC §8).
     pub samples: u32,
+    /// `none` | `map` | `ray` (SPEC §7).
+    pub shadows: ShadowMode,
+    /// Texels per side of each shadow map (and cube-map face), 16..=8192.
+    pub shadow_map_size: u32,
+    /// `hard` | `pcf`.
+    pub shadow_filter: ShadowFilter,
 }
 
 impl Default for RenderSettings {
@@ -56,6 +63,9 @@ impl Default for RenderSettings {
             background: [0.0; 3],
             encoding: Encoding::Linear,
             samples: 1,
+            shadows: ShadowMode::None,
+            shadow_map_size: 2048,
+            shadow_filter: ShadowFilter::Pcf,
         }
     }
 }
@@ -149,6 +159,13 @@ pub struct LightDef {
     /// Spot lights: outer half-angle in degrees (default 30).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub outer_angle: Option<f64>,
+    /// Whether the light casts shadows where `render.shadows` is not `none` (default true).
+    #[serde(skip_serializing_if = "is_true")]
+    pub shadows: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for LightDef {
@@ -162,6 +179,7 @@ impl Default for LightDef {
             attenuation: None,
             inner_angle: None,
             outer_angle: None,
+            shadows: true,
         }
     }
 }

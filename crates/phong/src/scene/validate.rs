@@ -3,6 +3,7 @@
 
 use super::format::*;
 use crate::pipeline::samples::SAMPLE_COUNTS;
+use crate::shadow::ShadowMode;
 use std::fmt;
 
 /// The largest image side accepted.
@@ -105,6 +106,10 @@ fn absent<T>(key: &str, v: &Option<T>, why: &str) -> Check {
     }
 }
 
+/// The range of `render.shadow_map_size` (a cube map of the largest is 1.5 GiB of depth).
+const MIN_SHADOW_MAP: u32 = 16;
+const MAX_SHADOW_MAP: u32 = 8192;
+
 impl Scene {
     /// Checks every value against its range and every key against its context.
     pub fn validate(&self) -> Result<(), Invalid> {
@@ -133,6 +138,19 @@ impl RenderSettings {
             return fail(
                 "render.samples",
                 format!("must be 1, 4, 8 or 16, got {}", self.samples),
+            );
+        }
+        if self.shadows == ShadowMode::Map {
+            return fail(
+                "render.shadows",
+                "\"map\" (shadow maps) is not built yet; \"ray\" gives the exact shadows".into(),
+            );
+        }
+        let size = self.shadow_map_size;
+        if !(MIN_SHADOW_MAP..=MAX_SHADOW_MAP).contains(&size) {
+            return fail(
+                "render.shadow_map_size",
+                format!("must be in [{MIN_SHADOW_MAP}, {MAX_SHADOW_MAP}], got {size}"),
             );
         }
         color("render.background", self.background, 1.0)

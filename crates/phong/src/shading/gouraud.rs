@@ -5,19 +5,25 @@
 use super::phong::Terms;
 use super::sample::{Sample, evaluate};
 use crate::pipeline::setup::ScreenTri;
+use crate::shadow::Occluders;
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// Each vertex lit from the front (`[0]`, its normal) and from the back (`[1]`, `−n`).
-pub(crate) fn light_vertices(w: &World) -> Vec<[Sample; 2]> {
+/// Each vertex lit from the front (`[0]`, its normal) and from the back (`[1]`, `−n`). Each
+/// light's visibility is taken at the vertex (SPEC §7: per vertex, then interpolated), the ray
+/// leaving along the vertex normal (a vertex has no one face).
+pub(crate) fn light_vertices(w: &World, occluders: Option<&Occluders>) -> Vec<[Sample; 2]> {
     (0..w.positions.len())
         .into_par_iter()
         .with_min_len(1024)
         .map(|i| {
             let m = &w.materials[w.vertex_material[i] as usize];
             let (p, n) = (w.positions[i], w.normals[i]);
-            [evaluate(w, m, p, n), evaluate(w, m, p, -n)]
+            [
+                evaluate(w, occluders, m, p, [n, n]),
+                evaluate(w, occluders, m, p, [-n, n]),
+            ]
         })
         .collect()
 }
@@ -66,9 +72,13 @@ fn sample_with_bary(w: &World, lit: &[[Sample; 2]], t: &ScreenTri, b: Vec3) -> S
         b.to_array(),
     );
     let unlit = lit[vi[0]][0].unlit * b.x + lit[vi[1]][0].unlit * b.y + lit[vi[2]][0].unlit * b.z;
+    let shadow = lit[vi[0]][side].shadow * b.x
+        + lit[vi[1]][side].shadow * b.y
+        + lit[vi[2]][side].shadow * b.z;
     Sample {
         terms,
         unlit,
         normal,
+        shadow,
     }
 }

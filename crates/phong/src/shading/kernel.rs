@@ -291,18 +291,17 @@ fn add_light(
 #[inline(always)]
 fn window_points<const BLINN: bool>(
     lights: &[WindowPoint],
-    p: &Lane3,
-    n: &Lane3,
-    v: &Lane3,
+    Surface { p, n, v }: Surface,
     m: &MaterialLanes,
     int_shininess: Option<u32>,
+    visibility: Option<&[Lane]>,
     sums: &mut LightSums,
 ) {
     let mut n_dot_v = [0.0; LANES];
     for i in 0..LANES {
         n_dot_v[i] = n[0][i] * v[0][i] + n[1][i] * v[1][i] + n[2][i] * v[2][i];
     }
-    for light in lights {
+    for (li, light) in lights.iter().enumerate() {
         let pos = light.position;
         let mut w = [0.0; LANES];
         let mut n_dot_l = [0.0; LANES];
@@ -329,6 +328,9 @@ fn window_points<const BLINN: bool>(
             n_dot_l[i] = ndl.max(0.0);
             base[i] = lobe.max(0.0);
         }
+        if let Some(seen) = visibility {
+            see(&mut w, &seen[li]);
+        }
         let lanes = [&w, &n_dot_l, &base];
         add_light(sums, light.radiance, lanes, int_shininess, &m.shininess);
     }
@@ -338,14 +340,13 @@ fn window_points<const BLINN: bool>(
 #[inline(always)]
 fn any_lights(
     ctx: &LightingCtx,
-    p: &Lane3,
-    n: &Lane3,
-    v: &Lane3,
+    Surface { p, n, v }: Surface,
     m: &MaterialLanes,
     int_shininess: Option<u32>,
+    visibility: Option<&[Lane]>,
     sums: &mut LightSums,
 ) {
-    for light in &ctx.lights {
+    for (li, light) in ctx.lights.iter().enumerate() {
         let (l, f_att) = incident_lanes(&light.kind, p);
         let mut n_dot_l = [0.0; LANES];
         for i in 0..LANES {
@@ -361,25 +362,52 @@ fn any_lights(
             n_dot_l[i] = n_dot_l[i].max(0.0);
             base[i] = lobe[i].max(0.0);
         }
+        if let Some(seen) = visibility {
+            see(&mut w, &seen[li]);
+        }
         let lanes = [&w, &n_dot_l, &base];
         add_light(sums, light.radiance, lanes, int_shininess, &m.shininess);
     }
 }
 
-/// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`.
+/// The points being lit: positions, unit normals, unit vectors to the eye.
+#[derive(Clone, Copy)]
+struct Surface<'a> {
+    p: &'a Lane3,
+    n: &'a Lane3,
+    v: &'a Lane3,
+}
+
+/// A light's weights `w` times its visibility per lane (SPEC §7; `f_att · 1 = f_att`).
 #[inline(always)]
-pub fn light_lanes(ctx: &LightingCtx, p: &Lane3, n: &Lane3, m: &MaterialLanes) -> LitLanes {
+fn see(w: &mut Lane, seen: &Lane) {
+    for i in 0..LANES {
+        w[i] *= seen[i];
+    }
+}
+
+/// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`; with
+/// `visibility`, light i's share in lane k is scaled by `visibility[i][k]`.
+#[inline(always)]
+pub fn light_lanes(
+    ctx: &LightingCtx,
+    p: &Lane3,
+    n: &Lane3,
+    m: &MaterialLanes,
+    visibility: Option<&[Lane]>,
+) -> LitLanes {
     let v = to_eye_lanes(ctx.eye, p);
     let int_shininess = shared_int_shininess(&m.shininess);
+    let surface = Surface { p, n, v: &v };
     let mut sums = LightSums::default();
     match (&ctx.window_points, ctx.specular) {
         (Some(lights), SpecularModel::Phong) => {
-            window_points::<false>(lights, p, n, &v, m, int_shininess, &mut sums)
+            window_points::<false>(lights, surface, m, int_shininess, visibility, &mut sums)
         }
         (Some(lights), SpecularModel::Blinn) => {
-            window_points::<true>(lights, p, n, &v, m, int_shininess, &mut sums)
+            window_points::<true>(lights, surface, m, int_shininess, visibility, &mut sums)
         }
-        _ => any_lights(ctx, p, n, &v, m, int_shininess, &mut sums),
+        _ => any_lights(ctx, surface, m, int_shininess, visibility, &mut sums),
     }
     let mut out = LitLanes::default();
     for c in 0..3 {
@@ -502,7 +530,7 @@ mod tests {
                     m.set(i, &folded);
                     points.push((pi, ni));
                 }
-                let lit = light_lanes(&ctx, &p, &n, &m);
+                let lit = light_lanes(&ctx, &p, &n, &m, None);
                 for (i, &(pi, ni)) in points.iter().enumerate() {
                     let want = shade(
                         &ShadePoint {

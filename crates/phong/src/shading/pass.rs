@@ -20,6 +20,7 @@ use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles};
 use crate::pipeline::samples::{Pattern, centroid};
 use crate::pipeline::segment::{Background, Segment};
 use crate::pipeline::tile::{Shaded, TileShader};
+use crate::shadow::Occluders;
 use crate::world::World;
 
 /// Lighting computed ahead of rasterisation.
@@ -63,11 +64,13 @@ pub(crate) struct ShadePass<'a> {
 
 impl<'a> ShadePass<'a> {
     /// The pass for `world`'s screen triangles `tris`, with the lighting done ahead in
-    /// `prelit`; `layered` when per-term images are written besides the final one.
+    /// `prelit` and the shadow casters `shadows`; `layered` when per-term images are written
+    /// besides the final one.
     pub fn new(
         world: &'a World,
         tris: TriStore<'a>,
         prelit: Prelit,
+        shadows: Option<&'a Occluders>,
         layered: bool,
         paths: ShadePaths,
     ) -> Self {
@@ -86,6 +89,8 @@ impl<'a> ShadePass<'a> {
             fast_store: paths.fast_store && !layered && encoding == Encoding::Linear,
             background_word,
             encoding,
+            shadows,
+            lights: &world.lights,
         };
         ShadePass {
             world,

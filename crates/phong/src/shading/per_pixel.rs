@@ -10,7 +10,7 @@
 
 use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, light_lanes};
 use super::lanes::{LANES, Lane, Lane3};
-use super::phong::Material;
+use super::phong::{Light, Material};
 use super::sample::{Sample, store};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
 use crate::pipeline::TILE;
@@ -19,6 +19,7 @@ use crate::pipeline::interp::Planes;
 use crate::pipeline::raster::{NO_TRIANGLE, TILE_PIXELS, Triangles};
 use crate::pipeline::segment::Segment;
 use crate::pipeline::setup::ScreenTri;
+use crate::shadow::{Occluders, visibility_of};
 use crate::world::World;
 use glam::Vec3;
 
@@ -36,6 +37,10 @@ pub(crate) struct PhongInputs<'a> {
     pub background_word: u32,
     /// The final image's encoding.
     pub encoding: Encoding,
+    /// The frame's shadow casters, when it has shadows.
+    pub shadows: Option<&'a Occluders>,
+    /// The world's lights (what the shadow rays aim at).
+    pub lights: &'a [Light],
 }
 
 /// A tile's per-pixel working memory.
@@ -154,6 +159,10 @@ pub(crate) struct Packet {
     sign: [f32; LANES],
     /// The rest of each lane's material.
     m: MaterialLanes,
+    /// With shadows: each light's visibility per lane.
+    visibility: Vec<Lane>,
+    /// With shadows: each lane's `shadow` value.
+    shadow: Lane,
 }
 
 /// What per-pixel Phong needs of a screen triangle: planes of world position and normal
@@ -162,6 +171,8 @@ pub(crate) struct PhongTri {
     planes: Planes<6>,
     sign: f32,
     material: u32,
+    /// The unit geometric normal of the source triangle (where shadow rays leave from).
+    face: Vec3,
 }
 
 impl PhongTri {
@@ -173,10 +184,12 @@ impl PhongTri {
             let n = w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z;
             [p.x, p.y, p.z, n.x, n.y, n.z]
         });
+        let p = vi.map(|i| w.positions[i]);
         PhongTri {
             planes: Planes::new(t, attrs),
             sign: if t.back_facing { -1.0 } else { 1.0 },
             material: w.triangle_material[t.source as usize],
+            face: (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(),
         }
     }
 }
@@ -289,6 +302,42 @@ impl Packet {
         }
     }
 
+    /// With shadows, each light's visibility in each shown lane (a shadow ray per lane and
+    /// light that can light it) and the lanes' `shadow` values; false without shadows.
+    #[inline(always)]
+    fn see(&mut self, inputs: &PhongInputs, tris: &[PhongTri]) -> bool {
+        let Some(occluders) = inputs.shadows else {
+            self.shadow = [1.0; LANES];
+            return false;
+        };
+        self.visibility.resize(inputs.lights.len(), [1.0; LANES]);
+        for k in 0..LANES {
+            let (shown, slot) = match self.run {
+                Some(run) => {
+                    let second = (run.second_lanes >> k) & 1 == 1;
+                    let slot = if second { run.second } else { self.slot[0] };
+                    ((run.covered >> k) & 1 == 1, slot)
+                }
+                None => (k < self.count, self.slot[k]),
+            };
+            if !shown {
+                for lane in self.visibility.iter_mut() {
+                    lane[k] = 1.0;
+                }
+                self.shadow[k] = 1.0;
+                continue;
+            }
+            let p = Vec3::new(self.p[0][k], self.p[1][k], self.p[2][k]);
+            let n = Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]);
+            let face = tris[slot as usize].face;
+            let visibility = &mut self.visibility;
+            self.shadow[k] = visibility_of(inputs.lights, occluders, [p, n, face], |i, v| {
+                visibility[i][k] = v;
+            });
+        }
+        true
+    }
+
     /// Adds the shading point `sub` pixels from the centre of pixel (x, y), covered by plane
     /// slot `slot`, whose result goes to entry `i` of [`Packet::flush_into`]'s output.
     #[inline(always)]
@@ -308,13 +357,16 @@ impl Packet {
             self.set_lane(k, t, &inputs.folded[t.material as usize], dx, dy);
         }
         normalize_lanes(&mut self.n, &self.sign);
-        let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m);
+        let shadowed = self.see(inputs, tris);
+        let visibility = shadowed.then_some(&self.visibility[..]);
+        let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m, visibility);
         for k in 0..self.count {
             let material = self.material[k] as usize;
             out[self.index[k]] = Sample {
                 terms: lane_terms(&lit, k, inputs.folded[material].ambient),
                 unlit: inputs.materials[material].color,
                 normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+                shadow: self.shadow[k],
             };
         }
         self.count = 0;
@@ -328,7 +380,9 @@ impl Packet {
         }
         self.interpolate(tris, &inputs.folded);
         normalize_lanes(&mut self.n, &self.sign);
-        let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m);
+        let shadowed = self.see(inputs, tris);
+        let visibility = shadowed.then_some(&self.visibility[..]);
+        let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m, visibility);
         if inputs.fast_store {
             // Terms::total's order: ambient + diffuse + specular.
             let mut codes = [[0u32; LANES]; 3];
@@ -372,6 +426,7 @@ impl Packet {
                     terms: lane_terms(&lit, k, inputs.folded[material].ambient),
                     unlit: inputs.materials[material].color,
                     normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
+                    shadow: self.shadow[k],
                 };
                 store(band, self.index[k], &s, inputs.encoding);
             }

@@ -240,32 +240,63 @@ pub fn shade(
     lights: &[Light],
     specular: SpecularModel,
 ) -> Terms {
+    shade_with(at, material, ambient, lights, specular, |_, _| 1.0)
+}
+
+/// [`shade`] with each light's share scaled by its visibility (SPEC §7): `visibility(i,
+/// to_light)` is asked only for the lights that can light the point (`f_att > 0`, `L·n > 0`),
+/// in order, and a light seen with visibility v adds v times its diffuse and specular.
+pub fn shade_with(
+    at: &ShadePoint,
+    material: &Material,
+    ambient: Vec3,
+    lights: &[Light],
+    specular: SpecularModel,
+    mut visibility: impl FnMut(usize, Vec3) -> f32,
+) -> Terms {
     let n = at.normal;
     let to_eye = (at.eye - at.p_world).normalize_or_zero();
     let mut terms = Terms {
         ambient: ambient * material.ka * material.ambient_color,
         ..Terms::default()
     };
-    for light in lights {
+    for (i, light) in lights.iter().enumerate() {
         let (to_light, f_att) = incident(&light.kind, at.p_world);
-        // A light exactly at the point has no direction (and 1/d² is infinite): it adds nothing.
-        if f_att.is_nan() || f_att <= 0.0 || f_att.is_infinite() || to_light == Vec3::ZERO {
+        if !can_light(f_att, to_light, n) {
+            continue;
+        }
+        let seen = visibility(i, to_light);
+        if seen <= 0.0 {
             continue;
         }
         let n_dot_l = n.dot(to_light);
-        if n_dot_l <= 0.0 {
-            continue;
-        }
         let lobe = match specular {
             SpecularModel::Phong => reflect_about(to_light, n).dot(to_eye),
             SpecularModel::Blinn => n.dot((to_light + to_eye).normalize_or_zero()),
         };
         let spec = pow_spec(lobe.max(0.0), material.shininess);
-        let energy = light.radiance * f_att;
+        // `f_att · 1` is `f_att` exactly: an unshadowed light adds what `shade` always added.
+        let energy = light.radiance * (f_att * seen);
         terms.diffuse += energy * (material.kd * n_dot_l) * material.color;
         terms.specular += energy * (material.ks * spec) * material.specular_color;
     }
     terms
+}
+
+/// Whether a light arriving from `to_light` with `f_att` (× cone) reaches a surface of normal
+/// `n`: `f_att` finite and positive, `L·n > 0`. A light exactly at the point has no direction
+/// (and 1/d² is infinite): it adds nothing.
+#[inline(always)]
+fn can_light(f_att: f32, to_light: Vec3, n: Vec3) -> bool {
+    !(f_att.is_nan() || f_att <= 0.0 || f_att.is_infinite() || to_light == Vec3::ZERO)
+        && n.dot(to_light) > 0.0
+}
+
+/// The unit direction to `light` from `p` when it can light a surface of unit normal `n`
+/// there (see [`shade_with`]), else `None`.
+pub fn lighting_direction(light: &Light, p: Vec3, n: Vec3) -> Option<Vec3> {
+    let (to_light, f_att) = incident(&light.kind, p);
+    can_light(f_att, to_light, n).then_some(to_light)
 }
 
 #[cfg(test)]

@@ -2,10 +2,11 @@
 //! shading normal; the values a pixel's outputs show (one sample's, or the mean of several);
 //! and how they are written into a segment of the frame.
 
-use super::phong::{Material, ShadePoint, Terms, shade};
+use super::phong::{Material, Terms};
 use crate::color::{Encoding, pack_rgba, quantize};
 use crate::pipeline::TILE;
 use crate::pipeline::segment::Segment;
+use crate::shadow::{Occluders, shade_point};
 use crate::target::Aov;
 use crate::world::World;
 use glam::Vec3;
@@ -19,19 +20,25 @@ pub(crate) struct Sample {
     pub unlit: Vec3,
     /// The unit shading normal (flipped for a back face).
     pub normal: Vec3,
+    /// The `shadow` image's value (SPEC §7).
+    pub shadow: f32,
 }
 
-/// The reflection model at one point with the world's lights.
-pub(crate) fn evaluate(w: &World, material: &Material, p_world: Vec3, normal: Vec3) -> Sample {
-    let at = ShadePoint {
-        p_world,
-        normal,
-        eye: w.camera.position,
-    };
+/// The reflection model at one point with the world's lights, each seen through `occluders`
+/// from `p_world` on a surface of unit geometric normal `face`.
+pub(crate) fn evaluate(
+    w: &World,
+    occluders: Option<&Occluders>,
+    material: &Material,
+    p_world: Vec3,
+    [normal, face]: [Vec3; 2],
+) -> Sample {
+    let shaded = shade_point(w, occluders, material, p_world, normal, face);
     Sample {
-        terms: shade(&at, material, w.ambient, &w.lights, w.specular),
+        terms: shaded.terms,
         unlit: material.color,
         normal,
+        shadow: shaded.shadow,
     }
 }
 
@@ -47,6 +54,8 @@ pub(crate) struct PixelValue {
     pub unlit: Vec3,
     /// The normal image's value, `0.5·n + 0.5`.
     pub normal_image: Vec3,
+    /// The `shadow` image's value.
+    pub shadow: f32,
 }
 
 impl PixelValue {
@@ -58,10 +67,11 @@ impl PixelValue {
             total: s.terms.total(),
             unlit: s.unlit,
             normal_image: s.normal * 0.5 + 0.5,
+            shadow: s.shadow,
         }
     }
 
-    /// Every output showing `colour` (the background).
+    /// Every colour output showing `colour` (the background), and no shadow.
     pub fn uniform(colour: Vec3) -> Self {
         PixelValue {
             terms: Terms {
@@ -72,6 +82,7 @@ impl PixelValue {
             total: colour,
             unlit: colour,
             normal_image: colour,
+            shadow: 1.0,
         }
     }
 
@@ -84,6 +95,7 @@ impl PixelValue {
         self.total += weight * other.total;
         self.unlit += weight * other.unlit;
         self.normal_image += weight * other.normal_image;
+        self.shadow += weight * other.shadow;
     }
 
     /// Every value times `k`.
@@ -98,6 +110,7 @@ impl PixelValue {
             total: self.total * k,
             unlit: self.unlit * k,
             normal_image: self.normal_image * k,
+            shadow: self.shadow * k,
         }
     }
 }
@@ -121,6 +134,7 @@ pub(crate) fn store_value(seg: &mut Segment, i: usize, v: &PixelValue, encoding:
             Aov::Specular => v.terms.specular,
             Aov::Unlit => v.unlit,
             Aov::Normal => v.normal_image,
+            Aov::Shadow => Vec3::splat(v.shadow),
             Aov::Final | Aov::Depth => v.total,
         };
     }

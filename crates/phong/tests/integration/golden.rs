@@ -121,7 +121,11 @@ fn golden_feature_scenes_are_byte_identical() {
     for path in scenes {
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        let aovs: &[Aov] = if stem == "terms" { &Aov::TERMS } else { &[] };
+        let aovs: &[Aov] = match stem.as_str() {
+            "terms" => &Aov::TERMS,
+            "shadows_ray" => &[Aov::Shadow],
+            _ => &[],
+        };
         failures.extend(check(&stem, &scene, aovs));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

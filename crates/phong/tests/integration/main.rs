@@ -8,3 +8,4 @@ mod raster_rules;
 mod reference;
 mod scenes;
 mod shading_modes;
+mod shadows;

@@ -19,7 +19,7 @@ use phong::{
 use proptest::prelude::*;
 use std::path::Path;
 
-const ALL: [Aov; 7] = [
+const ALL: [Aov; 8] = [
     Aov::Final,
     Aov::Ambient,
     Aov::Diffuse,
@@ -27,6 +27,7 @@ const ALL: [Aov; 7] = [
     Aov::Unlit,
     Aov::Normal,
     Aov::Depth,
+    Aov::Shadow,
 ];
 
 /// The 8-bit codes of every colour image of `frame`, image by image.
@@ -157,6 +158,34 @@ fn default_scene_matches_the_reference() {
     );
     scene.render.encoding = Encoding::Srgb;
     assert_scene_equivalent(scene, Path::new("."), "default scene, sRGB", &[1, 4]);
+}
+
+/// Exact shadows (SPEC §7, `"ray"`): the hierarchy and the fast kernels against every
+/// triangle tested in turn by the plain renderer. Small spheres keep the plain one quick.
+#[test]
+fn ray_shadows_match_the_reference() {
+    let mut scene = Scene::default_scene();
+    scene.render.width = 200;
+    scene.render.height = 112;
+    scene.render.shadows = phong::ShadowMode::Ray;
+    for object in &mut scene.objects {
+        object.resolution = object.resolution.map(|_| 12).or(Some(12));
+    }
+    // One light casts shadows, one does not.
+    scene.lights[1].shadows = false;
+    assert_scene_equivalent(
+        scene.clone(),
+        Path::new("."),
+        "default scene, ray shadows",
+        &[1, 4],
+    );
+    scene.lights[1].shadows = true;
+    assert_scene_equivalent(
+        scene,
+        Path::new("."),
+        "default scene, ray shadows, both",
+        &[1],
+    );
 }
 
 #[test]
