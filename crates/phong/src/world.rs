@@ -8,7 +8,7 @@ use crate::mesh::normals::face_normal_weighted;
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
-use crate::shadow::ShadowSettings;
+use crate::shadow::settings::ShadowSettings;
 use glam::{Mat3, Mat4, Vec3};
 use rayon::prelude::*;
 

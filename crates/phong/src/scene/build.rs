@@ -7,7 +7,7 @@ use crate::mesh::{Mesh, load_mesh, shapes};
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Attenuation, Light, LightKind, Material};
-use crate::shadow::ShadowSettings;
+use crate::shadow::settings::ShadowSettings;
 use crate::world::{Camera, World};
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use std::collections::HashMap;

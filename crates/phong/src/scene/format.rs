@@ -3,7 +3,7 @@
 
 use crate::color::Encoding;
 use crate::shading::{Shading, SpecularModel};
-use crate::shadow::{ShadowFilter, ShadowMode};
+use crate::shadow::settings::{ShadowFilter, ShadowMode};
 use serde::{Deserialize, Serialize};
 
 /// An RGB colour or a 3-vector as written in a scene file.

@@ -3,7 +3,7 @@
 
 use super::format::*;
 use crate::pipeline::samples::SAMPLE_COUNTS;
-use crate::shadow::ShadowMode;
+use crate::shadow::settings::ShadowMode;
 use std::fmt;
 
 /// The largest image side accepted.

@@ -8,60 +8,17 @@
 //!   `shadow` image's value there; the lane kernels take the same visibilities per lane.
 
 pub(crate) mod bvh;
+pub mod settings;
 pub(crate) mod watertight;
+
+pub use settings::{ShadowFilter, ShadowMode, ShadowSettings};
 
 use crate::shading::phong::{Material, ShadePoint, Terms, lighting_direction, shade_with};
 use crate::shading::{Light, LightKind};
 use crate::world::World;
 use bvh::Bvh;
 use glam::Vec3;
-use serde::{Deserialize, Serialize};
 use watertight::ShearedRay;
-
-/// `render.shadows`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShadowMode {
-    /// The local model of the lecture: nothing is obstructed.
-    #[default]
-    None,
-    /// Depth maps rendered from each light.
-    Map,
-    /// Exact: a ray per point and light.
-    Ray,
-}
-
-/// `render.shadow_filter`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShadowFilter {
-    /// One comparison per lookup.
-    Hard,
-    /// A fixed kernel of comparisons (percentage-closer filtering).
-    #[default]
-    Pcf,
-}
-
-/// The frame's shadow settings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ShadowSettings {
-    /// How visibility is computed.
-    pub mode: ShadowMode,
-    /// Texels per side of each map (and of each cube-map face).
-    pub map_size: u32,
-    /// The maps' lookup.
-    pub filter: ShadowFilter,
-}
-
-impl Default for ShadowSettings {
-    fn default() -> Self {
-        ShadowSettings {
-            mode: ShadowMode::None,
-            map_size: 2048,
-            filter: ShadowFilter::Pcf,
-        }
-    }
-}
 
 /// What a frame's shadow rays are tested against.
 enum Occlusion {
