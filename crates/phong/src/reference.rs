@@ -204,7 +204,7 @@ impl Shader<'_> {
         let along = |v: &[Vec3]| v[vi[0]] * b.x + v[vi[1]] * b.y + v[vi[2]] * b.z;
         let mut normal = along(&world.normals).normalize_or_zero() * sign;
         let p = vi.map(|i| world.positions[i]);
-        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+        let face = world.face_normal(tri.source as usize);
         let shaded = match world.shading {
             Shading::Phong => self.lit(material, along(&world.positions), normal, face),
             Shading::Gouraud => {

@@ -117,6 +117,12 @@ impl World {
         self.shadow_casting.get(i).copied().unwrap_or(true)
     }
 
+    /// The unit geometric normal of triangle `t` (counter-clockwise front).
+    pub fn face_normal(&self, t: usize) -> Vec3 {
+        let corners = self.triangles[t].map(|i| self.positions[i as usize]);
+        face_normal_weighted(corners).normalize_or_zero()
+    }
+
     /// `clip_from_world` for this world's camera and image aspect.
     pub fn clip_from_world(&self) -> Mat4 {
         let aspect = self.viewport.width as f32 / self.viewport.height as f32;

@@ -48,7 +48,7 @@ pub fn mesh_info(mesh: &Mesh) -> MeshInfo {
 }
 
 /// Bounding box of `points`, or zero for none.
-fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
+pub(crate) fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
     if points.is_empty() {
         return (Vec3::ZERO, Vec3::ZERO);
     }

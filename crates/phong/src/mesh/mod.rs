@@ -11,7 +11,7 @@
 
 mod base64;
 mod gltf_io;
-mod info;
+pub(crate) mod info;
 pub mod normals;
 mod obj;
 mod ply;

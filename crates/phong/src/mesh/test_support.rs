@@ -4,6 +4,14 @@ use glam::Vec3;
 
 use super::Mesh;
 
+/// A small deterministic generator for test inputs: the next value of `seed` in [0, 1).
+pub(crate) fn lcg(seed: &mut u64) -> f32 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*seed >> 40) as f32 / (1u64 << 24) as f32
+}
+
 /// The cube `[-1, 1]³` as 8 vertices and 12 outward-facing triangles.
 pub(crate) fn cube() -> Mesh {
     let sign = |i: u32, bit: u32| if i & bit != 0 { 1.0 } else { -1.0 };

@@ -31,7 +31,7 @@ fn flat_sample(w: &World, occluders: Option<&Occluders>, t: &ScreenTri) -> Sampl
     let vi = w.triangles[t.source as usize];
     let p = vi.map(|i| w.positions[i as usize]);
     let centroid = (p[0] + p[1] + p[2]) / 3.0;
-    let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    let face = w.face_normal(t.source as usize);
     let normal = if t.back_facing { -face } else { face };
     let material = &w.materials[w.triangle_material[t.source as usize] as usize];
     evaluate(w, occluders, material, centroid, [normal, face])

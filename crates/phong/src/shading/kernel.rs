@@ -386,6 +386,27 @@ fn see(w: &mut Lane, seen: &Lane) {
     }
 }
 
+/// The lights' sums by the loop that fits the frame's lights.
+#[inline(always)]
+fn sum_lights(
+    ctx: &LightingCtx,
+    surface: Surface,
+    m: &MaterialLanes,
+    int_shininess: Option<u32>,
+    visibility: Option<&[Lane]>,
+    sums: &mut LightSums,
+) {
+    match (&ctx.window_points, ctx.specular) {
+        (Some(lights), SpecularModel::Phong) => {
+            window_points::<false>(lights, surface, m, int_shininess, visibility, sums)
+        }
+        (Some(lights), SpecularModel::Blinn) => {
+            window_points::<true>(lights, surface, m, int_shininess, visibility, sums)
+        }
+        _ => any_lights(ctx, surface, m, int_shininess, visibility, sums),
+    }
+}
+
 /// Diffuse and specular sums for the points `p` with unit normals `n` and materials `m`; with
 /// `visibility`, light i's share in lane k is scaled by `visibility[i][k]`.
 #[inline(always)]
@@ -400,14 +421,10 @@ pub fn light_lanes(
     let int_shininess = shared_int_shininess(&m.shininess);
     let surface = Surface { p, n, v: &v };
     let mut sums = LightSums::default();
-    match (&ctx.window_points, ctx.specular) {
-        (Some(lights), SpecularModel::Phong) => {
-            window_points::<false>(lights, surface, m, int_shininess, visibility, &mut sums)
-        }
-        (Some(lights), SpecularModel::Blinn) => {
-            window_points::<true>(lights, surface, m, int_shininess, visibility, &mut sums)
-        }
-        _ => any_lights(ctx, surface, m, int_shininess, visibility, &mut sums),
+    // Two copies of the light loops: without shadows the visibility test folds away.
+    match visibility {
+        None => sum_lights(ctx, surface, m, int_shininess, None, &mut sums),
+        Some(seen) => sum_lights(ctx, surface, m, int_shininess, Some(seen), &mut sums),
     }
     let mut out = LitLanes::default();
     for c in 0..3 {
@@ -432,15 +449,8 @@ pub fn lane_terms(lit: &LitLanes, i: usize, ambient: Vec3) -> Terms {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::test_support::lcg;
     use crate::shading::phong::{ShadePoint, shade};
-
-    /// A small deterministic generator for test inputs.
-    fn lcg(seed: &mut u64) -> f32 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 40) as f32 / (1u64 << 24) as f32
-    }
 
     #[test]
     fn kernel_matches_reference_model() {

@@ -90,7 +90,7 @@ impl<'a> ShadePass<'a> {
             background_word,
             encoding,
             shadows,
-            lights: &world.lights,
+            world,
         };
         ShadePass {
             world,

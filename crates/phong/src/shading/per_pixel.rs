@@ -10,7 +10,7 @@
 
 use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, light_lanes};
 use super::lanes::{LANES, Lane, Lane3};
-use super::phong::{Light, Material};
+use super::phong::Material;
 use super::sample::{Sample, store};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
 use crate::pipeline::TILE;
@@ -39,8 +39,8 @@ pub(crate) struct PhongInputs<'a> {
     pub encoding: Encoding,
     /// The frame's shadow casters, when it has shadows.
     pub shadows: Option<&'a Occluders>,
-    /// The world's lights (what the shadow rays aim at).
-    pub lights: &'a [Light],
+    /// The world (its lights and triangles, for the shadow rays).
+    pub world: &'a World,
 }
 
 /// A tile's per-pixel working memory.
@@ -161,8 +161,18 @@ pub(crate) struct Packet {
     m: MaterialLanes,
     /// With shadows: each light's visibility per lane.
     visibility: Vec<Lane>,
-    /// With shadows: each lane's `shadow` value.
-    shadow: Lane,
+    /// Each lane's `shadow` value (1 without shadows).
+    shadow: ShadowLanes,
+}
+
+/// The lanes' `shadow` values: no shadow (1) until a frame with shadows sets them.
+#[derive(Clone, Copy)]
+struct ShadowLanes(Lane);
+
+impl Default for ShadowLanes {
+    fn default() -> Self {
+        ShadowLanes([1.0; LANES])
+    }
 }
 
 /// What per-pixel Phong needs of a screen triangle: planes of world position and normal
@@ -171,8 +181,8 @@ pub(crate) struct PhongTri {
     planes: Planes<6>,
     sign: f32,
     material: u32,
-    /// The unit geometric normal of the source triangle (where shadow rays leave from).
-    face: Vec3,
+    /// The source triangle (whose face normal shadow rays leave along).
+    source: u32,
 }
 
 impl PhongTri {
@@ -184,12 +194,11 @@ impl PhongTri {
             let n = w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z;
             [p.x, p.y, p.z, n.x, n.y, n.z]
         });
-        let p = vi.map(|i| w.positions[i]);
         PhongTri {
             planes: Planes::new(t, attrs),
             sign: if t.back_facing { -1.0 } else { 1.0 },
             material: w.triangle_material[t.source as usize],
-            face: (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(),
+            source: t.source,
         }
     }
 }
@@ -307,10 +316,10 @@ impl Packet {
     #[inline(always)]
     fn see(&mut self, inputs: &PhongInputs, tris: &[PhongTri]) -> bool {
         let Some(occluders) = inputs.shadows else {
-            self.shadow = [1.0; LANES];
             return false;
         };
-        self.visibility.resize(inputs.lights.len(), [1.0; LANES]);
+        let lights = &inputs.world.lights;
+        self.visibility.resize(lights.len(), [1.0; LANES]);
         for k in 0..LANES {
             let (shown, slot) = match self.run {
                 Some(run) => {
@@ -324,14 +333,16 @@ impl Packet {
                 for lane in self.visibility.iter_mut() {
                     lane[k] = 1.0;
                 }
-                self.shadow[k] = 1.0;
+                self.shadow.0[k] = 1.0;
                 continue;
             }
             let p = Vec3::new(self.p[0][k], self.p[1][k], self.p[2][k]);
             let n = Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]);
-            let face = tris[slot as usize].face;
+            let face = inputs
+                .world
+                .face_normal(tris[slot as usize].source as usize);
             let visibility = &mut self.visibility;
-            self.shadow[k] = visibility_of(inputs.lights, occluders, [p, n, face], |i, v| {
+            self.shadow.0[k] = visibility_of(lights, occluders, [p, n, face], |i, v| {
                 visibility[i][k] = v;
             });
         }
@@ -366,7 +377,7 @@ impl Packet {
                 terms: lane_terms(&lit, k, inputs.folded[material].ambient),
                 unlit: inputs.materials[material].color,
                 normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
-                shadow: self.shadow[k],
+                shadow: self.shadow.0[k],
             };
         }
         self.count = 0;
@@ -426,7 +437,7 @@ impl Packet {
                     terms: lane_terms(&lit, k, inputs.folded[material].ambient),
                     unlit: inputs.materials[material].color,
                     normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
-                    shadow: self.shadow[k],
+                    shadow: self.shadow.0[k],
                 };
                 store(band, self.index[k], &s, inputs.encoding);
             }

@@ -282,14 +282,7 @@ fn sah_split(items: &mut [Item], bounds: &Bounds) -> Option<usize> {
 mod tests {
     use super::*;
     use crate::mesh::shapes;
-
-    /// A small deterministic generator for test inputs.
-    fn lcg(seed: &mut u64) -> f32 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 40) as f32 / (1u64 << 24) as f32
-    }
+    use crate::mesh::test_support::lcg;
 
     /// The hierarchy answers exactly what testing every triangle answers, on a triangle soup
     /// and on a closed mesh, for segments and for rays.

@@ -13,6 +13,7 @@ pub(crate) mod watertight;
 
 pub use settings::{ShadowFilter, ShadowMode, ShadowSettings};
 
+use crate::mesh::info::bounds;
 use crate::shading::phong::{Material, ShadePoint, Terms, lighting_direction, shade_with};
 use crate::shading::{Light, LightKind};
 use crate::world::World;
@@ -71,22 +72,12 @@ impl Occluders {
         if !casts.contains(&true) {
             return None;
         }
-        let (lo, hi) = world
-            .positions
-            .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
-                (lo.min(p), hi.max(p))
-            });
-        let diagonal = if lo.x <= hi.x {
-            (hi - lo).length()
-        } else {
-            0.0
-        };
+        let (lo, hi) = bounds(&world.positions);
         Some(Occluders {
             occlusion: occlusion(world),
             casts,
             positions: world.lights.iter().map(light_position).collect(),
-            offset: 1e-4 * diagonal,
+            offset: 1e-4 * (hi - lo).length(),
         })
     }
 
