@@ -90,7 +90,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             .iter()
             .map(|(name, f)| format!("\"{name}\": {:.4}", stage(*f).median))
             .collect();
-        println!(
+        say!(
             "{{\"ms_median\": {:.4}, \"ms_min\": {:.4}, \"ms_max\": {:.4}, \"frames\": {}, \"threads\": {threads}, \"width\": {w}, \"height\": {h}, \"triangles\": {}, \"lights\": {}, \"samples\": {}, \"fragments_shaded\": {}, \"samples_covered\": {}, \"fragments_rasterized\": {}, \"stages_ms_median\": {{{}}}}}",
             total.median,
             total.min,
@@ -106,7 +106,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         );
         return Ok(());
     }
-    println!(
+    say!(
         "{w}x{h}, {} samples, {} triangles, {} lights, {threads} threads, {} frames, {} fragments shaded, {} samples covered",
         world.samples.count(),
         last.triangles_in,
@@ -115,14 +115,17 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         last.fragments_shaded,
         last.samples_covered
     );
-    println!("{:<14} {:>9} {:>9} {:>9}", "ms", "median", "min", "max");
-    println!(
+    say!("{:<14} {:>9} {:>9} {:>9}", "ms", "median", "min", "max");
+    say!(
         "{:<14} {:>9.3} {:>9.3} {:>9.3}",
-        "frame", total.median, total.min, total.max
+        "frame",
+        total.median,
+        total.min,
+        total.max
     );
     for (name, f) in &STAGES {
         let s = stage(*f);
-        println!("{name:<14} {:>9.3} {:>9.3} {:>9.3}", s.median, s.min, s.max);
+        say!("{name:<14} {:>9.3} {:>9.3} {:>9.3}", s.median, s.min, s.max);
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ pub struct ConvertArgs {
 pub fn run(args: &ConvertArgs) -> Result<(), String> {
     let loaded = phong::mesh::load_mesh(&args.input).map_err(|e| e.to_string())?;
     phong::mesh::save_mesh(&args.output, &loaded.mesh).map_err(|e| e.to_string())?;
-    println!(
+    say!(
         "wrote {} ({} vertices, {} triangles)",
         args.output.display(),
         loaded.mesh.positions.len(),

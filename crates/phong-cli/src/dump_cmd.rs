@@ -116,6 +116,6 @@ pub fn run(args: &DumpArgs) -> Result<(), String> {
         bytes.extend(world.triangles[i].iter().flat_map(|v| v.to_le_bytes()));
     }
     write_atomic(&args.output, &bytes)?;
-    println!("wrote {}", args.output.display());
+    say!("wrote {}", args.output.display());
     Ok(())
 }

@@ -19,22 +19,27 @@ pub fn run(args: &InfoArgs) -> Result<(), String> {
     let loaded = phong::mesh::load_mesh(&args.file).map_err(|e| e.to_string())?;
     let info = phong::mesh::mesh_info(&loaded.mesh);
     let (lo, hi) = (info.bounds_min, info.bounds_max);
-    println!("file:        {}", args.file.display());
-    println!("vertices:    {}", info.vertices);
-    println!("triangles:   {}", info.triangles);
-    println!(
+    say!("file:        {}", args.file.display());
+    say!("vertices:    {}", info.vertices);
+    say!("triangles:   {}", info.triangles);
+    say!(
         "bounds:      ({}, {}, {}) .. ({}, {}, {})",
-        lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+        lo.x,
+        lo.y,
+        lo.z,
+        hi.x,
+        hi.y,
+        hi.z
     );
-    println!(
+    say!(
         "size:        {} x {} x {}",
         hi.x - lo.x,
         hi.y - lo.y,
         hi.z - lo.z
     );
-    println!("normals:     {}", yes_no(!loaded.mesh.normals.is_empty()));
-    println!("closed:      {}", yes_no(info.closed));
-    println!("manifold:    {}", yes_no(info.manifold));
-    println!("degenerate:  {}", info.degenerate_triangles);
+    say!("normals:     {}", yes_no(!loaded.mesh.normals.is_empty()));
+    say!("closed:      {}", yes_no(info.closed));
+    say!("manifold:    {}", yes_no(info.manifold));
+    say!("degenerate:  {}", info.degenerate_triangles);
     Ok(())
 }

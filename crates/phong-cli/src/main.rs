@@ -1,7 +1,36 @@
 //! `phong`: render scenes and meshes with the Phong reflection model from the command line.
 //! Glue only: parse arguments, load, call the library, write files, print progress and stats.
 
-#![allow(clippy::print_stdout, clippy::print_stderr)]
+#![allow(clippy::print_stderr)]
+
+/// `println!` that survives a closed pipe: when standard output is gone (`phong info FILE |
+/// head -1`), nothing more can be said, and the program ends quietly with success instead of
+/// panicking (what it wrote to files is complete: they are written whole, then renamed).
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// [`say!`] without the newline.
+macro_rules! say_raw {
+    ($($arg:tt)*) => {
+        $crate::write_stdout(format_args!($($arg)*))
+    };
+}
+
+/// Writes to standard output; a closed pipe ends the program (see [`say!`]), any other error
+/// is reported on standard error and ends it with failure.
+fn write_stdout(text: std::fmt::Arguments) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(text).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(1);
+    }
+}
 
 mod bench_cmd;
 mod convert_cmd;
@@ -14,6 +43,7 @@ mod simplify_cmd;
 mod view;
 
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::process::ExitCode;
 
 /// The Phong reflection model on a z-buffer rasterizer: exact reference renders on the CPU.
@@ -70,9 +100,9 @@ fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
         }
     };
     if args.json {
-        println!("{}", scene.to_json_string());
+        say!("{}", scene.to_json_string());
     } else {
-        print!("{}", scene.to_toml_string());
+        say_raw!("{}", scene.to_toml_string());
     }
     Ok(())
 }

@@ -58,6 +58,16 @@ fn progress_bar() -> (ProgressBar, Instant, AtomicBool) {
 
 pub fn run(args: &RenderArgs) -> Result<(), String> {
     let aovs = parse_aovs(&args.aov)?;
+    let png = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        return Err(format!(
+            "{}: phong writes PNG images; give the output a .png name",
+            args.output.display()
+        ));
+    }
     let world = args.scene.world()?;
     let (bar, start, shown) = progress_bar();
     let progress = |done: usize, total: usize| {
@@ -85,7 +95,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     for (path, png) in files {
         let bytes = png.map_err(|e| format!("{}: {e}", path.display()))?;
         write_atomic(&path, &bytes)?;
-        println!(
+        say!(
             "wrote {} ({}x{})",
             path.display(),
             frame.width,
@@ -104,18 +114,18 @@ fn ms(d: Duration) -> f64 {
 
 fn print_stats(world: &World, s: &RenderStats) {
     let t = &s.times;
-    println!("triangles in:          {}", s.triangles_in);
-    println!("  degenerate skipped:  {}", s.triangles_degenerate);
-    println!("  cut by clipping:     {}", s.triangles_clipped);
-    println!("triangles after clip:  {}", s.triangles_after_clip);
-    println!("fragments rasterized:  {}", s.fragments_rasterized);
-    println!(
+    say!("triangles in:          {}", s.triangles_in);
+    say!("  degenerate skipped:  {}", s.triangles_degenerate);
+    say!("  cut by clipping:     {}", s.triangles_clipped);
+    say!("triangles after clip:  {}", s.triangles_after_clip);
+    say!("fragments rasterized:  {}", s.fragments_rasterized);
+    say!(
         "samples covered:       {} ({} per pixel)",
         s.samples_covered,
         world.samples.count()
     );
-    println!("fragments shaded:      {}", s.fragments_shaded);
-    println!(
+    say!("fragments shaded:      {}", s.fragments_shaded);
+    say!(
         "lights: {}, image: {}x{}",
         world.lights.len(),
         world.viewport.width,
@@ -124,9 +134,9 @@ fn print_stats(world: &World, s: &RenderStats) {
     let total = t.shadows + t.vertex + t.setup + t.binning + t.raster + t.shading + t.resolve;
     if world.shadows.mode != phong::ShadowMode::None {
         // Shadow rays are traced while shading; this is what they are tested against.
-        println!("shadows (ms): {:.2} to build the hierarchy", ms(t.shadows));
+        say!("shadows (ms): {:.2} to build the hierarchy", ms(t.shadows));
     }
-    println!(
+    say!(
         "time (ms): vertex {:.2}, setup {:.2}, binning {:.2}, raster {:.2}, shading {:.2}, resolve {:.2}, total {:.2}",
         ms(t.vertex),
         ms(t.setup),

@@ -2,7 +2,7 @@
 //! file, the default scene or `--mesh`, and the overrides of its `[render]` settings.
 
 use clap::{Args, ValueEnum};
-use phong::scene::{MeshCache, Scene, mesh_scene};
+use phong::scene::{MAX_IMAGE_SIDE, MeshCache, Scene, mesh_scene};
 use phong::{Shading, SpecularModel, World};
 use std::path::{Path, PathBuf};
 
@@ -15,12 +15,14 @@ pub struct SceneArgs {
     /// Render one mesh file (OBJ, PLY, STL, glTF) with an automatic camera and light rig instead.
     #[arg(long, value_name = "FILE")]
     pub mesh: Option<PathBuf>,
+    // The integer flags take any integer (negative ones included) so that a value out of
+    // range gets the scene key's own message rather than clap's.
     /// Image width in pixels [default: the scene's, 800 if unset].
-    #[arg(long, value_name = "W")]
-    pub width: Option<u32>,
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub width: Option<i64>,
     /// Image height in pixels [default: the scene's, 600 if unset].
-    #[arg(long, value_name = "H")]
-    pub height: Option<u32>,
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub height: Option<i64>,
     /// Where the model is evaluated [default: the scene's, phong if unset].
     #[arg(long, value_enum)]
     pub shading: Option<ShadingArg>,
@@ -29,10 +31,10 @@ pub struct SceneArgs {
     pub specular: Option<SpecularArg>,
     /// Samples per pixel: 1, 4, 8 or 16 (multisampling) [default: the scene's; 4 for the
     /// default scene and --mesh, 1 for scene files that do not say].
-    #[arg(long, value_name = "N")]
-    pub samples: Option<u32>,
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub samples: Option<i64>,
     /// Worker threads [default: one per core]. The output is the same for any count.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub threads: Option<usize>,
 }
 
@@ -59,6 +61,17 @@ impl SceneArgs {
         }
         let (mut scene, dir, mut cache) = self.load_scene()?;
         self.apply_overrides(&mut scene)?;
+        // Likely mistakes that still render.
+        let name = self
+            .scene
+            .as_ref()
+            .map_or_else(|| "the scene".to_string(), |p| p.display().to_string());
+        if scene.lights.is_empty() {
+            eprintln!("warning: {name} has no lights: only the ambient term lights the image");
+        }
+        if scene.objects.is_empty() {
+            eprintln!("warning: {name} has no objects: the image is the background only");
+        }
         scene
             .to_world_cached(&dir, &mut cache)
             .map_err(|e| e.to_string())
@@ -88,11 +101,12 @@ impl SceneArgs {
 
     /// Applies the command-line overrides and checks the result like a scene file.
     fn apply_overrides(&self, scene: &mut Scene) -> Result<(), String> {
+        let side = format!("must be in [1, {MAX_IMAGE_SIDE}]");
         if let Some(w) = self.width {
-            scene.render.width = w;
+            scene.render.width = flag_u32("--width", w, &side)?;
         }
         if let Some(h) = self.height {
-            scene.render.height = h;
+            scene.render.height = flag_u32("--height", h, &side)?;
         }
         if let Some(s) = self.shading {
             scene.render.shading = match s {
@@ -102,7 +116,7 @@ impl SceneArgs {
             };
         }
         if let Some(n) = self.samples {
-            scene.render.samples = n;
+            scene.render.samples = flag_u32("--samples", n, "must be 1, 4, 8 or 16")?;
         }
         if let Some(s) = self.specular {
             scene.render.specular = match s {
@@ -115,4 +129,11 @@ impl SceneArgs {
             format!("--{flag} {}", bad.problem)
         })
     }
+}
+
+/// The value `v` of integer flag `flag` as the `u32` its scene key holds; one that does not fit
+/// is out of the key's range, `range` (checked again, with the same words, by the scene's
+/// validation).
+fn flag_u32(flag: &str, v: i64, range: &str) -> Result<u32, String> {
+    u32::try_from(v).map_err(|_| format!("{flag} {range}, got {v}"))
 }

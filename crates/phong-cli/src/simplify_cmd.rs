@@ -63,21 +63,24 @@ pub fn run(args: &SimplifyArgs) -> Result<(), String> {
     let result = simplify(&loaded.mesh, &options);
     let ms = start.elapsed().as_secs_f64() * 1e3;
     phong::mesh::save_mesh(&args.output, &result.mesh).map_err(|e| e.to_string())?;
-    println!("wrote {}", args.output.display());
-    println!(
+    say!("wrote {}", args.output.display());
+    say!(
         "triangles: {before} -> {} (target {})",
-        result.triangles_after, options.target_triangles
+        result.triangles_after,
+        options.target_triangles
     );
-    println!("time:      {ms:.1} ms");
+    say!("time:      {ms:.1} ms");
     if result.stopped_by_error {
-        println!("stopped short of the target: the next collapse would exceed --max-error");
+        say!("stopped short of the target: the next collapse would exceed --max-error");
     }
     if args.samples > 0 {
         let e = surface_error(&loaded.mesh, &result.mesh, args.samples, 1);
         let diag = bbox_diagonal(&loaded.mesh.positions);
-        println!(
+        say!(
             "error:     mean {:.3e}, Hausdorff {:.3e} (of the bounding-box diagonal {diag:.4}; {} samples each way)",
-            e.mean, e.hausdorff, args.samples
+            e.mean,
+            e.hausdorff,
+            args.samples
         );
     }
     Ok(())

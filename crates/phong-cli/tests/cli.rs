@@ -70,7 +70,9 @@ fn aov_all_writes_every_term_beside_the_output() {
         ],
     );
     assert!(out.status.success(), "{}", text(&out));
-    for term in ["ambient", "diffuse", "specular", "unlit", "normal", "depth"] {
+    for term in [
+        "ambient", "diffuse", "specular", "unlit", "normal", "depth", "shadow",
+    ] {
         let path = dir.path().join(format!("out.{term}.png"));
         assert_eq!(png_size(&path), (64, 40), "{term}");
     }
@@ -202,6 +204,27 @@ fn bad_input_fails_with_a_clear_message() {
         &["render", "--height", "20000"],
         None,
         "--height must be in [1, 16384], got 20000",
+    );
+    // Negative values, in both spellings, get the range (not clap's "unexpected argument").
+    assert_fails(
+        &["render", "--width", "-100"],
+        None,
+        "--width must be in [1, 16384], got -100",
+    );
+    assert_fails(
+        &["render", "--width=-100"],
+        None,
+        "--width must be in [1, 16384], got -100",
+    );
+    assert_fails(
+        &["render", "--samples", "-3"],
+        None,
+        "--samples must be 1, 4, 8 or 16, got -3",
+    );
+    assert_fails(
+        &["render", "-o", "out.jpg"],
+        None,
+        "out.jpg: phong writes PNG images; give the output a .png name",
     );
     assert_fails(
         &["render", "missing.toml"],
@@ -434,4 +457,51 @@ fn simplify_reaches_the_target_and_reports_the_error() {
         &["simplify", mesh.to_str().unwrap(), "-o", "x.obj"],
     );
     assert!(!none.status.success(), "a target is required");
+}
+
+/// A scene without lights or objects still renders, with a one-line warning for each.
+#[test]
+fn likely_mistakes_render_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("dark.toml"),
+        "[[objects]]\nprimitive = \"sphere\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("empty.toml"), "[[lights]]\n").unwrap();
+    let dark = phong(dir.path(), &["render", "dark.toml", "-o", "dark.png"]);
+    assert!(dark.status.success(), "{}", text(&dark));
+    let log = String::from_utf8_lossy(&dark.stderr);
+    assert_eq!(
+        log.trim(),
+        "warning: dark.toml has no lights: only the ambient term lights the image"
+    );
+    let empty = phong(dir.path(), &["render", "empty.toml", "-o", "empty.png"]);
+    assert!(empty.status.success(), "{}", text(&empty));
+    let log = String::from_utf8_lossy(&empty.stderr);
+    assert_eq!(
+        log.trim(),
+        "warning: empty.toml has no objects: the image is the background only"
+    );
+    let fine = phong(dir.path(), &["render", "--width", "32", "--height", "24"]);
+    assert!(fine.stderr.is_empty(), "{}", text(&fine));
+}
+
+/// Output into a pipe whose reader has gone (`phong info FILE | head -1`) ends quietly with
+/// success, not with a panic.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_phong"))
+        .args(["info"])
+        .arg(assets().join("teapot.obj"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run phong");
+    // The reader goes before the mesh is parsed, so every line meets a closed pipe.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}: {log}", out.status);
+    assert!(log.is_empty(), "{log}");
 }

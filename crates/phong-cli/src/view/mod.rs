@@ -99,7 +99,7 @@ pub fn run(args: &ViewArgs) -> Result<(), String> {
             "warning: serving on {bound}, reachable from other machines; the viewer has no authentication"
         );
     }
-    println!("phong view: http://{bound}/  (Ctrl-C to stop)");
+    say!("phong view: http://{bound}/  (Ctrl-C to stop)");
     let mut state = State::new(scene, dir, cache);
     state.slot_wait = std::time::Duration::from_millis(args.render_wait_ms);
     server::serve(listener, Arc::new(state));
