@@ -268,6 +268,20 @@ fn bad_input_fails_with_a_clear_message() {
         Some("[[objects]]\nmesh = \"nowhere.obj\"\n"),
         "nowhere.obj",
     );
+    let teapot = assets().join("teapot.obj");
+    let teapot = teapot.to_str().unwrap().replace('\\', "/");
+    assert_fails(
+        &["render", "scene.toml"],
+        Some(&format!(
+            "[[objects]]\nmesh = \"{teapot}\"\nnormals = \"file\"\n"
+        )),
+        "objects[0].normals = \"file\"",
+    );
+    assert_fails(
+        &["render", "scene.toml"],
+        Some("[[objects]]\nprimitive = \"cube\"\ncrease_angle = 200.0\n"),
+        "objects[0].crease_angle must be in [0, 180], got 200",
+    );
     assert_fails(
         &["render", "--samples", "3"],
         None,

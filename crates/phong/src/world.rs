@@ -4,6 +4,7 @@
 
 use crate::color::Encoding;
 use crate::mesh::Mesh;
+use crate::mesh::corner_normals::DEFAULT_CREASE_ANGLE;
 use crate::mesh::normals::face_normal_weighted;
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
@@ -130,20 +131,17 @@ impl World {
     }
 
     /// Adds `mesh` placed by `world_from_object` with `material`. Normals are transformed by the
-    /// inverse transpose; a mesh without normals gets area-weighted ones first; zero-area
+    /// inverse transpose; a mesh without normals gets smooth ones first (welded by position,
+    /// split at the default crease angle: `normals = "auto"` of SPEC §6); zero-area
     /// triangles (in world space) are skipped and counted.
     pub fn add_mesh(&mut self, mesh: &Mesh, world_from_object: Mat4, material: Material) {
         let id = self.materials.len() as u32;
         self.materials.push(material);
         let base = self.positions.len() as u32;
         let normal_from_object = Mat3::from_mat4(world_from_object).inverse().transpose();
-        let computed;
-        let normals = if mesh.normals.len() == mesh.positions.len() {
-            &mesh.normals
-        } else {
-            computed = crate::mesh::normals::area_weighted_normals(&mesh.positions, &mesh.indices);
-            &computed
-        };
+        // A mesh without normals gets `normals = "auto"`'s smooth ones (SPEC §6).
+        let mesh = &*mesh.auto_normals(DEFAULT_CREASE_ANGLE);
+        let normals = &mesh.normals;
         // Triangles along a Morton curve through the mesh's bounding box, then vertices in the
         // order those triangles first use them: every stage that walks the triangles, and every
         // tile's triangle list, then reads nearby memory (meshes such as subdivided scans list

@@ -6,25 +6,21 @@
 //! ```text
 //! "PHM1"  u32 vertex_count  u32 triangle_count
 //! f32 positions[3·vertex_count]   object space
-//! f32 normals[3·vertex_count]     the file's, or area-weighted when it has none
+//! f32 normals[3·vertex_count]     the file's, or smooth ones when it has none (SPEC §6's
+//!                                  `normals = "auto"`, vertices split at creases)
 //! u32 indices[3·triangle_count]   counter-clockwise front faces
 //! ```
 
 use phong::mesh::Mesh;
-use phong::mesh::normals::area_weighted_normals;
+use phong::mesh::corner_normals::DEFAULT_CREASE_ANGLE;
 
 /// The magic bytes that open the format.
 pub const MAGIC: &[u8; 4] = b"PHM1";
 
-/// Encodes `mesh` (normals computed when it has none).
+/// Encodes `mesh` with the normals the CPU renderer gives it by default (`auto`).
 pub fn encode(mesh: &Mesh) -> Vec<u8> {
-    let computed;
-    let normals = if mesh.normals.len() == mesh.positions.len() {
-        &mesh.normals
-    } else {
-        computed = area_weighted_normals(&mesh.positions, &mesh.indices);
-        &computed
-    };
+    let mesh = &*mesh.auto_normals(DEFAULT_CREASE_ANGLE);
+    let normals = &mesh.normals;
     let floats = mesh.positions.len() * 3;
     let mut out = Vec::with_capacity(12 + floats * 8 + mesh.indices.len() * 12);
     out.extend_from_slice(MAGIC);

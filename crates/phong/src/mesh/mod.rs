@@ -10,6 +10,7 @@
 //! the same folder and rename it over the target.
 
 mod base64;
+pub mod corner_normals;
 mod gltf_io;
 pub(crate) mod info;
 pub mod normals;

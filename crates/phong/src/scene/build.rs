@@ -3,6 +3,7 @@
 
 use super::SceneError;
 use super::format::*;
+use crate::mesh::corner_normals::{DEFAULT_CREASE_ANGLE, NoFileNormals};
 use crate::mesh::{Mesh, load_mesh, shapes};
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
@@ -55,7 +56,7 @@ impl Scene {
             filter: self.render.shadow_filter,
         };
         world.shadow_casting = self.lights.iter().map(|l| l.shadows).collect();
-        for object in &self.objects {
+        for (index, object) in self.objects.iter().enumerate() {
             let mesh = match (&object.mesh, object.primitive) {
                 (Some(file), _) => {
                     let path = base_dir.join(file);
@@ -75,6 +76,17 @@ impl Scene {
             };
             let reduced = object.simplify.map(|spec| simplified(mesh, spec));
             let mesh = reduced.as_ref().unwrap_or(mesh);
+            let mode = object.normals.unwrap_or_default();
+            let crease = object
+                .crease_angle
+                .map_or(DEFAULT_CREASE_ANGLE, |a| a as f32);
+            let mesh = &*mesh.with_normals(mode, crease).map_err(|NoFileNormals| {
+                let what = object.mesh.as_deref().unwrap_or("the primitive");
+                SceneError::in_file(
+                    base_dir,
+                    format!("objects[{index}].normals = \"file\": {what} has no normals"),
+                )
+            })?;
             world.add_mesh(
                 mesh,
                 object.world_from_object(),

@@ -2,6 +2,7 @@
 //! unknown keys rejected. The JSON form uses the same keys.
 
 use crate::color::Encoding;
+use crate::mesh::corner_normals::NormalsMode;
 use crate::shading::{Shading, SpecularModel};
 use crate::shadow::settings::{ShadowFilter, ShadowMode};
 use serde::{Deserialize, Serialize};
@@ -273,6 +274,12 @@ pub struct ObjectDef {
     /// Reduce the mesh before drawing: a ratio in (0, 1] or `{ triangles = N }`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub simplify: Option<SimplifyDef>,
+    /// Where the normals come from: `auto` (default), `file`, `smooth`, `faceted` (SPEC §6).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normals: Option<NormalsMode>,
+    /// The largest angle between faces smoothed across, in degrees, [0, 180] (default 60).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crease_angle: Option<f64>,
     /// The surface.
     pub material: MaterialDef,
 }

@@ -337,6 +337,9 @@ impl ObjectDef {
                 format!("must not be 0 on any axis, got {scale:?}"),
             );
         }
+        if let Some(a) = self.crease_angle {
+            within(&key("crease_angle"), a, 0.0, 180.0)?;
+        }
         match self.simplify {
             Some(SimplifyDef::Ratio(r)) if !(r > 0.0 && r <= 1.0) => {
                 return fail(&key("simplify"), format!("must be in (0, 1], got {r}"));

@@ -1,0 +1,252 @@
+//! Normals per corner (SPEC §6): `normals = "auto" | "file" | "smooth" | "faceted"` with a
+//! crease angle, resolved into a mesh with one normal per vertex by splitting the vertices
+//! whose corners get different normals.
+//!
+//! `smooth` welds the vertices of equal positions (bit for bit) for this purpose only, so texture
+//! seams, duplicated vertices and separate groups do not show as hard edges; each corner then
+//! takes the area-weighted sum of the normals of the faces around its position whose unit
+//! normal is within the crease angle (≤) of its own face's. The faces around a position are
+//! summed in face order, so the corners of one vertex that keep the same faces get bitwise the
+//! same normal and the vertex is not split.
+
+use super::Mesh;
+use super::normals::face_normal_weighted;
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+use std::collections::HashMap;
+
+/// The default `crease_angle`, degrees.
+pub const DEFAULT_CREASE_ANGLE: f32 = 60.0;
+
+/// Where a mesh's normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalsMode {
+    /// The file's normals where it has them, else `Smooth`.
+    #[default]
+    Auto,
+    /// The file's normals; an error where it has none.
+    File,
+    /// Welded by position, area-weighted, split at creases.
+    Smooth,
+    /// The face normal at every corner.
+    Faceted,
+}
+
+/// `normals = "file"` on a mesh without normals.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoFileNormals;
+
+impl Mesh {
+    /// The mesh with one normal per vertex as `mode` says (`crease_angle` in degrees, for
+    /// `Smooth` and an `Auto` that smooths); vertices are split where their corners differ,
+    /// the triangles keep their order. A mesh whose own normals are used is borrowed as it is.
+    pub fn with_normals(
+        &self,
+        mode: NormalsMode,
+        crease_angle: f32,
+    ) -> Result<Cow<'_, Mesh>, NoFileNormals> {
+        match mode {
+            NormalsMode::Auto => Ok(self.auto_normals(crease_angle)),
+            NormalsMode::File if self.has_normals() || self.positions.is_empty() => {
+                Ok(Cow::Borrowed(self))
+            }
+            NormalsMode::File => Err(NoFileNormals),
+            NormalsMode::Smooth => Ok(Cow::Owned(self.smooth_normals(crease_angle))),
+            NormalsMode::Faceted => Ok(Cow::Owned(self.split(&faceted(self)))),
+        }
+    }
+
+    /// `normals = "auto"`: the mesh itself when it has normals, else with smooth ones.
+    pub fn auto_normals(&self, crease_angle: f32) -> Cow<'_, Mesh> {
+        if self.has_normals() {
+            Cow::Borrowed(self)
+        } else {
+            Cow::Owned(self.smooth_normals(crease_angle))
+        }
+    }
+
+    /// Whether the mesh has a normal per vertex.
+    fn has_normals(&self) -> bool {
+        self.normals.len() == self.positions.len() && !self.positions.is_empty()
+    }
+
+    /// The mesh with `smooth` normals (see the module docs), whatever normals it had.
+    pub fn smooth_normals(&self, crease_angle: f32) -> Mesh {
+        self.split(&smooth(self, crease_angle))
+    }
+
+    /// The mesh with corner normals `corners` (one per corner of each triangle): a vertex per
+    /// distinct (vertex, normal) pair, in order of first use.
+    fn split(&self, corners: &[[Vec3; 3]]) -> Mesh {
+        let mut out = Mesh {
+            positions: Vec::with_capacity(self.positions.len()),
+            normals: Vec::with_capacity(self.positions.len()),
+            indices: Vec::with_capacity(self.indices.len()),
+        };
+        let mut made: HashMap<(u32, [u32; 3]), u32> = HashMap::with_capacity(self.positions.len());
+        for (tri, normals) in self.indices.iter().zip(corners) {
+            let mut new = [0u32; 3];
+            for c in 0..3 {
+                let (v, n) = (tri[c], normals[c]);
+                let key = (v, n.to_array().map(f32::to_bits));
+                new[c] = *made.entry(key).or_insert_with(|| {
+                    out.positions.push(self.positions[v as usize]);
+                    out.normals.push(n);
+                    out.positions.len() as u32 - 1
+                });
+            }
+            out.indices.push(new);
+        }
+        out
+    }
+}
+
+/// Each face's unit normal at its three corners.
+fn faceted(mesh: &Mesh) -> Vec<[Vec3; 3]> {
+    (mesh.indices.par_iter())
+        .map(|t| {
+            [face_normal_weighted(t.map(|i| mesh.positions[i as usize])).normalize_or_zero(); 3]
+        })
+        .collect()
+}
+
+/// SPEC §6's smooth corner normals (see the module docs).
+fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
+    let p = &mesh.positions;
+    // Weld: one id per distinct position, in order of first appearance.
+    let mut weld_of_bits: HashMap<[u32; 3], u32> = HashMap::with_capacity(p.len());
+    let weld: Vec<u32> = p
+        .iter()
+        .map(|v| {
+            let next = weld_of_bits.len() as u32;
+            *weld_of_bits
+                .entry(v.to_array().map(f32::to_bits))
+                .or_insert(next)
+        })
+        .collect();
+    // The faces around each welded position, in face order (counting sort).
+    let mut starts = vec![0u32; weld_of_bits.len() + 1];
+    for t in &mesh.indices {
+        for &v in t {
+            starts[weld[v as usize] as usize + 1] += 1;
+        }
+    }
+    for i in 1..starts.len() {
+        starts[i] += starts[i - 1];
+    }
+    let mut fill = starts.clone();
+    let mut around = vec![0u32; starts[starts.len() - 1] as usize];
+    for (f, t) in mesh.indices.iter().enumerate() {
+        for &v in t {
+            let w = weld[v as usize] as usize;
+            around[fill[w] as usize] = f as u32;
+            fill[w] += 1;
+        }
+    }
+    let weighted: Vec<Vec3> = (mesh.indices.par_iter())
+        .map(|t| face_normal_weighted(t.map(|i| p[i as usize])))
+        .collect();
+    let unit: Vec<Vec3> = weighted.par_iter().map(|n| n.normalize_or_zero()).collect();
+    let cos_crease = crease_angle.to_radians().cos();
+    (mesh.indices.par_iter().enumerate())
+        .map(|(f, t)| {
+            t.map(|v| {
+                let w = weld[v as usize] as usize;
+                let faces = &around[starts[w] as usize..starts[w + 1] as usize];
+                let mut sum = Vec3::ZERO;
+                let mut last = u32::MAX;
+                for &g in faces {
+                    // A face using the position twice (a degenerate one) counts once.
+                    if g != last && unit[g as usize].dot(unit[f]) >= cos_crease {
+                        sum += weighted[g as usize];
+                    }
+                    last = g;
+                }
+                sum.normalize_or_zero()
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::test_support::cube;
+
+    /// The 8-vertex cube: smooth with the default crease keeps its 90° edges (24 vertices, each
+    /// normal a face's), smooth with a crease of 180° rounds it (8 vertices, normals out through
+    /// the corners), faceted is the face normals.
+    #[test]
+    fn a_cube_keeps_its_edges_under_the_default_crease() {
+        let cube = cube();
+        let sharp = cube
+            .with_normals(NormalsMode::Smooth, DEFAULT_CREASE_ANGLE)
+            .unwrap();
+        assert_eq!(sharp.positions.len(), 24);
+        for (t, tri) in sharp.indices.iter().enumerate() {
+            let face = face_normal_weighted(tri.map(|i| sharp.positions[i as usize])).normalize();
+            for &i in tri {
+                assert!(
+                    (sharp.normals[i as usize] - face).length() < 1e-6,
+                    "face {t}"
+                );
+            }
+        }
+        let round = cube.with_normals(NormalsMode::Smooth, 180.0).unwrap();
+        assert_eq!(round.positions.len(), 8);
+        // Each corner's normal points out through its corner (the triangles' areas weigh the
+        // three faces unevenly, so it is not exactly the diagonal).
+        for (p, n) in round.positions.iter().zip(&round.normals) {
+            let outward = (0..3).all(|c| n[c] * p[c] > 0.2);
+            assert!(outward && (n.length() - 1.0).abs() < 1e-6, "{p} {n}");
+        }
+        let faceted = cube.with_normals(NormalsMode::Faceted, 0.0).unwrap();
+        assert_eq!(faceted.positions.len(), 24);
+        assert_eq!(faceted.indices.len(), cube.indices.len());
+    }
+
+    /// Duplicated vertices along a seam (as a UV-mapped mesh has) are welded: the two halves of
+    /// a flat-ish strip get one normal along their shared edge.
+    #[test]
+    fn duplicated_positions_are_welded_for_smoothing() {
+        // Two triangles folded 30° along x = 0, the edge's vertices duplicated.
+        let (c, s) = (30f32.to_radians().cos(), 30f32.to_radians().sin());
+        let mesh = Mesh {
+            positions: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(-1.0, 0.5, 0.0),
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(c, 0.5, -s),
+                Vec3::new(0.0, 1.0, 0.0),
+            ],
+            normals: Vec::new(),
+            indices: vec![[0, 2, 1], [3, 5, 4]],
+        };
+        let smooth = mesh
+            .with_normals(NormalsMode::Auto, DEFAULT_CREASE_ANGLE)
+            .unwrap();
+        let at = |v: usize| smooth.normals[smooth.indices[v / 3][v % 3] as usize];
+        // Corner 0 of face 0 and corner 0 of face 1 are the same position.
+        assert_eq!(at(0), at(3));
+        assert_eq!(at(2), at(4));
+        // With a crease below the fold, the seam is hard again.
+        let hard = mesh.with_normals(NormalsMode::Smooth, 20.0).unwrap();
+        let at = |v: usize| hard.normals[hard.indices[v / 3][v % 3] as usize];
+        assert!((at(0) - at(3)).length() > 0.1);
+    }
+
+    #[test]
+    fn file_normals_are_kept_or_required() {
+        let with = crate::mesh::test_support::cube_with_normals();
+        assert_eq!(*with.with_normals(NormalsMode::Auto, 60.0).unwrap(), with);
+        assert_eq!(*with.with_normals(NormalsMode::File, 60.0).unwrap(), with);
+        assert_eq!(
+            cube().with_normals(NormalsMode::File, 60.0).unwrap_err(),
+            NoFileNormals
+        );
+    }
+}
