@@ -11,6 +11,7 @@
 
 use super::Mesh;
 use super::normals::face_normal_weighted;
+use super::weld::weld_by_position;
 use glam::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -116,19 +117,9 @@ fn faceted(mesh: &Mesh) -> Vec<[Vec3; 3]> {
 /// SPEC §6's smooth corner normals (see the module docs).
 fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
     let p = &mesh.positions;
-    // Weld: one id per distinct position, in order of first appearance.
-    let mut weld_of_bits: HashMap<[u32; 3], u32> = HashMap::with_capacity(p.len());
-    let weld: Vec<u32> = p
-        .iter()
-        .map(|v| {
-            let next = weld_of_bits.len() as u32;
-            *weld_of_bits
-                .entry(v.to_array().map(f32::to_bits))
-                .or_insert(next)
-        })
-        .collect();
+    let (weld, welded) = weld_by_position(p);
     // The faces around each welded position, in face order (counting sort).
-    let mut starts = vec![0u32; weld_of_bits.len() + 1];
+    let mut starts = vec![0u32; welded + 1];
     for t in &mesh.indices {
         for &v in t {
             starts[weld[v as usize] as usize + 1] += 1;

@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use super::Mesh;
+use super::weld::weld_by_position;
 
 /// Size, bounds and topology of a mesh, as computed by [`mesh_info`].
 #[derive(Clone, Debug, PartialEq)]
@@ -15,7 +16,9 @@ pub struct MeshInfo {
     pub bounds_min: Vec3,
     /// Component-wise maximum of all positions (zero for an empty mesh).
     pub bounds_max: Vec3,
-    /// Every edge is shared by exactly two triangles (watertight).
+    /// Every edge is shared by exactly two triangles (watertight). Here and in `manifold`,
+    /// vertices at equal positions are one point: seams that duplicate vertices (texture
+    /// coordinates, normals) do not open a mesh.
     pub closed: bool,
     /// No edge has more than two triangles and the orientation is consistent
     /// (each directed edge is used at most once).
@@ -26,12 +29,24 @@ pub struct MeshInfo {
 
 /// Computes [`MeshInfo`] for `mesh`.
 ///
-/// Triangles with a repeated index have no proper edges and are left out of the
-/// `closed`/`manifold` analysis (they still count as degenerate). Zero-area triangles with
-/// three distinct indices take part in it. An empty mesh is neither closed nor manifold.
+/// Triangles with a repeated index (or two corners at one position) have no proper edges and
+/// are left out of the `closed`/`manifold` analysis (they still count as degenerate). Zero-area
+/// triangles with three distinct positions take part in it. An empty mesh is neither closed nor
+/// manifold.
 pub fn mesh_info(mesh: &Mesh) -> MeshInfo {
     let (bounds_min, bounds_max) = bounds(&mesh.positions);
-    let (closed, manifold) = edge_topology(&mesh.indices);
+    let (weld, welded) = weld_by_position(&mesh.positions);
+    // An out-of-range index stays apart from every position.
+    let by_position: Vec<[u32; 3]> = (mesh.indices.iter())
+        .map(|t| {
+            t.map(|i| {
+                weld.get(i as usize)
+                    .copied()
+                    .unwrap_or((welded as u32).wrapping_add(i))
+            })
+        })
+        .collect();
+    let (closed, manifold) = edge_topology(&by_position);
     MeshInfo {
         vertices: mesh.positions.len(),
         triangles: mesh.indices.len(),

@@ -19,6 +19,7 @@ mod ply;
 pub mod shapes;
 mod stl;
 mod text;
+mod weld;
 
 #[cfg(test)]
 mod fuzz_tests;

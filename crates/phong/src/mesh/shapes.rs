@@ -2,6 +2,10 @@
 //! outside, with analytic normals:
 //! `sphere` radius 1 at the origin; `plane` the square [−1, 1]² in y = 0 facing +y;
 //! `cube` [−1, 1]³ with a normal per face; `torus` around the y axis, radii 1 and 0.25.
+//!
+//! Sphere and torus repeat their first column of vertices at the seam (and the sphere its pole
+//! vertices) with positions and normals bitwise equal to the first's, so welding by position
+//! closes them.
 
 use super::Mesh;
 use glam::Vec3;
@@ -13,14 +17,20 @@ pub fn sphere(segments: u32) -> Mesh {
     let rings = (seg / 2).max(2);
     let mut mesh = Mesh::default();
     for r in 0..=rings {
-        let theta = PI * r as f32 / rings as f32;
+        // The poles exactly on the axis (sin π is not 0 in f32).
+        let (sin_t, cos_t) = match r {
+            0 => (0.0, 1.0),
+            _ if r == rings => (0.0, -1.0),
+            _ => (PI * r as f32 / rings as f32).sin_cos(),
+        };
         for s in 0..=seg {
-            let phi = TAU * s as f32 / seg as f32;
-            let n = Vec3::new(
-                theta.sin() * phi.sin(),
-                theta.cos(),
-                theta.sin() * phi.cos(),
-            );
+            // The seam column repeats column 0 exactly.
+            let (sin_p, cos_p) = (TAU * (s % seg) as f32 / seg as f32).sin_cos();
+            let n = if sin_t == 0.0 {
+                Vec3::new(0.0, cos_t, 0.0)
+            } else {
+                Vec3::new(sin_t * sin_p, cos_t, sin_t * cos_p)
+            };
             mesh.positions.push(n);
             mesh.normals.push(n);
         }
@@ -102,11 +112,12 @@ pub fn torus(segments: u32) -> Mesh {
     let tube = (seg / 2).max(3);
     let mut mesh = Mesh::default();
     for i in 0..=seg {
-        let phi = TAU * i as f32 / seg as f32;
-        let radial = Vec3::new(phi.sin(), 0.0, phi.cos());
+        // The seam rings repeat ring 0 (and each ring's last vertex its first) exactly.
+        let (sin_p, cos_p) = (TAU * (i % seg) as f32 / seg as f32).sin_cos();
+        let radial = Vec3::new(sin_p, 0.0, cos_p);
         for j in 0..=tube {
-            let psi = TAU * j as f32 / tube as f32;
-            let n = radial * psi.cos() + Vec3::Y * psi.sin();
+            let (sin_q, cos_q) = (TAU * (j % tube) as f32 / tube as f32).sin_cos();
+            let n = radial * cos_q + Vec3::Y * sin_q;
             mesh.positions.push(radial * major + n * minor);
             mesh.normals.push(n);
         }
@@ -146,6 +157,16 @@ mod tests {
         for mesh in [sphere(16), plane(3), cube(), torus(12)] {
             assert!(!mesh.indices.is_empty());
             assert_outward(&mesh);
+        }
+    }
+
+    /// Welded by position, the curved shapes are closed manifolds: their seam and pole
+    /// vertices repeat the first ones bit for bit.
+    #[test]
+    fn sphere_and_torus_close_at_their_seams() {
+        for mesh in [sphere(5), sphere(64), torus(7), torus(64)] {
+            let info = crate::mesh::mesh_info(&mesh);
+            assert!(info.closed && info.manifold, "{info:?}");
         }
     }
 
