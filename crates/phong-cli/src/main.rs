@@ -92,7 +92,9 @@ fn scene_cmd(args: &PrintSceneArgs) -> Result<(), String> {
         (Some(path), _) => {
             let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
             let info = phong::mesh::mesh_info(&loaded.mesh);
-            phong::scene::mesh_scene(&path.to_string_lossy(), info.bounds_min, info.bounds_max)
+            let has_materials = !loaded.mesh.face_materials.is_empty();
+            let (min, max) = (info.bounds_min, info.bounds_max);
+            phong::scene::mesh_scene(&path.to_string_lossy(), min, max, has_materials)
         }
         (None, true) => phong::scene::Scene::default_scene(),
         (None, false) => {

@@ -72,9 +72,12 @@ impl SceneArgs {
         if scene.objects.is_empty() {
             eprintln!("warning: {name} has no objects: the image is the background only");
         }
-        scene
-            .to_world_cached(&dir, &mut cache)
-            .map_err(|e| e.to_string())
+        let world = scene.to_world_cached(&dir, &mut cache);
+        // The meshes' warnings (a missing MTL or texture, ignored MTL keywords), once each.
+        for warning in cache.take_warnings() {
+            eprintln!("{warning}");
+        }
+        world.map_err(|e| e.to_string())
     }
 
     /// The scene to render, its folder (for relative mesh paths) and meshes already loaded.
@@ -83,7 +86,10 @@ impl SceneArgs {
         if let Some(path) = &self.mesh {
             let loaded = phong::mesh::load_mesh(path).map_err(|e| e.to_string())?;
             let info = phong::mesh::mesh_info(&loaded.mesh);
-            let scene = mesh_scene(&path.to_string_lossy(), info.bounds_min, info.bounds_max);
+            let has_materials = !loaded.mesh.face_materials.is_empty();
+            let (min, max) = (info.bounds_min, info.bounds_max);
+            let scene = mesh_scene(&path.to_string_lossy(), min, max, has_materials);
+            cache.warn(loaded.warnings);
             cache.insert(PathBuf::from(".").join(path), loaded.mesh);
             return Ok((scene, PathBuf::from("."), cache));
         }

@@ -519,3 +519,88 @@ fn a_closed_output_pipe_is_not_a_panic() {
     assert!(out.status.success(), "{:?}: {log}", out.status);
     assert!(log.is_empty(), "{log}");
 }
+
+/// The first pixel of a PNG's middle row, as RGB.
+fn centre_rgb(path: &Path) -> [u8; 3] {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.line_size / info.width as usize;
+    let at = (info.height as usize / 2) * info.line_size + (info.width as usize / 2) * channels;
+    [buf[at], buf[at + 1], buf[at + 2]]
+}
+
+/// A triangle facing +z with a red MTL material (SPEC §6: `--mesh` uses the file's materials).
+fn red_obj(dir: &Path, mtl: Option<&str>) {
+    let obj = "mtllib red.mtl\nv -1 -1 0\nv 1 -1 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+    std::fs::write(dir.join("red.obj"), obj).unwrap();
+    if let Some(mtl) = mtl {
+        std::fs::write(dir.join("red.mtl"), mtl).unwrap();
+    }
+}
+
+#[test]
+fn mesh_renders_use_the_files_materials_and_warn_about_what_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    red_obj(
+        dir.path(),
+        Some("newmtl red\nKd 0.9 0.1 0.1\nmap_Bump b.png\nbump c.png\n"),
+    );
+    let args = [
+        "render", "--mesh", "red.obj", "--aov", "unlit", "-o", "r.png",
+    ];
+    let out = phong(dir.path(), &args);
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(centre_rgb(&dir.path().join("r.unlit.png")), [230, 26, 26]);
+    // One warning per ignored keyword.
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(log.lines().count(), 2, "{log}");
+    assert!(
+        log.contains("warning: ./red.mtl:3: MTL keyword 'map_Bump' is ignored"),
+        "{log}"
+    );
+    // Without the MTL: a warning, and the rig's grey.
+    std::fs::remove_file(dir.path().join("red.mtl")).unwrap();
+    let out = phong(dir.path(), &args);
+    assert!(out.status.success(), "{}", text(&out));
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        log.contains("warning: ") && log.contains("red.mtl not found"),
+        "{log}"
+    );
+    let grey = centre_rgb(&dir.path().join("r.unlit.png"));
+    assert!(grey[0] == grey[1] && grey[0] > 150, "{grey:?}");
+}
+
+#[test]
+fn info_lists_materials_and_convert_keeps_them() {
+    let dir = tempfile::tempdir().unwrap();
+    red_obj(
+        dir.path(),
+        Some("newmtl red\nKd 0.9 0.1 0.1\nKs 0.5 0.5 0.5\nNs 20\n"),
+    );
+    let out = phong(dir.path(), &["info", "red.obj"]);
+    assert!(out.status.success(), "{}", text(&out));
+    let info = text(&out);
+    assert!(info.contains("materials:   1"), "{info}");
+    assert!(
+        info.contains("0: red (1 triangles): Kd 0.9 0.1 0.1, ks 1, shininess 20"),
+        "{info}"
+    );
+    for target in ["red.glb", "copy.obj"] {
+        let out = phong(dir.path(), &["convert", "red.obj", target]);
+        assert!(out.status.success(), "{}", text(&out));
+        let info = text(&phong(dir.path(), &["info", target]));
+        assert!(
+            info.contains("0: red (1 triangles): Kd 0.9 0.1 0.1"),
+            "{target}: {info}"
+        );
+    }
+    assert!(dir.path().join("copy.mtl").is_file());
+    let spot = assets().join("spot/spot_triangulated.obj");
+    let info = text(&phong(dir.path(), &["info", spot.to_str().unwrap()]));
+    assert!(info.contains("closed:      yes (by position)"), "{info}");
+    assert!(info.contains("seam vertices: 295"), "{info}");
+    assert!(info.contains("spot_texture.png (1024x1024)"), "{info}");
+}

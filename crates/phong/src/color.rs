@@ -22,6 +22,15 @@ pub fn srgb_encode(c: f32) -> f32 {
     }
 }
 
+/// The inverse of [`srgb_encode`]: the linear value of an sRGB-encoded value in [0, 1].
+pub fn srgb_decode(e: f32) -> f32 {
+    if e <= 0.040_45 {
+        e / 12.92
+    } else {
+        ((e + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 /// `round(255·v)` of a value clamped to [0, 1] after the encoding's transfer function.
 pub fn quantize(v: f32, encoding: Encoding) -> u8 {
     let c = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };

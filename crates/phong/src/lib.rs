@@ -44,6 +44,7 @@ pub mod shadow;
 mod simd;
 pub mod simplify;
 mod target;
+pub mod texture;
 mod world;
 
 pub use color::Encoding;
@@ -57,4 +58,4 @@ pub use shading::{Attenuation, Light, LightKind, Material, Shading, SpecularMode
 pub use shadow::{ShadowFilter, ShadowMode, ShadowSettings};
 pub use simplify::{SimplifyOptions, simplify};
 pub use target::{Aov, Frame, ImageError};
-pub use world::{Camera, World};
+pub use world::{Camera, ObjectMaterials, World};

@@ -186,6 +186,64 @@ impl Pixel {
     }
 }
 
+/// The filtered texel of `material` (white without a texture) on `tri` at `offset` pixels from
+/// the centre of pixel `xy`: texture coordinates from perspective-correct barycentrics in
+/// `f64`, their screen derivatives by central differences (the plain route: the renderer takes
+/// them exactly from its planes).
+fn texel_at(
+    world: &World,
+    material: &Material,
+    tri: &ScreenTri,
+    xy: [i32; 2],
+    offset: [f32; 2],
+) -> Vec3 {
+    let Some(texture) = material.texture else {
+        return Vec3::ONE;
+    };
+    let vi = world.triangles[tri.source as usize].map(|i| i as usize);
+    let uv_at = |dx: f64, dy: f64| -> [f64; 2] {
+        let o = [offset[0] + dx as f32, offset[1] + dy as f32];
+        let e = tri.edges_at_offset(xy[0], xy[1], o);
+        let pw: [f64; 3] = std::array::from_fn(|k| e[k] * f64::from(tri.inv_w[k]));
+        let sum = pw[0] + pw[1] + pw[2];
+        // Barycentrics in the clipped triangle, then in the source triangle.
+        let source: [f64; 3] = std::array::from_fn(|j| {
+            (pw.iter().zip(&tri.bary))
+                .map(|(w, b)| w / sum * f64::from(b[j]))
+                .sum()
+        });
+        let uvs = vi.map(|i| world.uvs[i]);
+        let along = |c: fn(glam::Vec2) -> f32| -> f64 {
+            source
+                .iter()
+                .zip(&uvs)
+                .map(|(b, t)| b * f64::from(c(*t)))
+                .sum()
+        };
+        [along(|t| t.x), along(|t| t.y)]
+    };
+    let h = 1.0 / 64.0;
+    let (c, px, nx, py, ny) = (
+        uv_at(0.0, 0.0),
+        uv_at(h, 0.0),
+        uv_at(-h, 0.0),
+        uv_at(0.0, h),
+        uv_at(0.0, -h),
+    );
+    let derivative = |a: [f64; 2], b: [f64; 2]| {
+        glam::Vec2::new(
+            ((a[0] - b[0]) / (2.0 * h)) as f32,
+            ((a[1] - b[1]) / (2.0 * h)) as f32,
+        )
+    };
+    let d = crate::texture::TexCoordDerivatives {
+        d_dx: derivative(px, nx),
+        d_dy: derivative(py, ny),
+    };
+    let uv = glam::Vec2::new(c[0] as f32, c[1] as f32);
+    world.textures[texture.id as usize].filtered(uv, &d, texture.wrap)
+}
+
 /// The world and its shadow casters.
 struct Shader<'a> {
     world: &'a World,
@@ -199,13 +257,22 @@ impl Shader<'_> {
         let world = self.world;
         let b = tri.source_bary_f64(tri.edges_at_offset(x, y, offset));
         let vi = world.triangles[tri.source as usize].map(|i| i as usize);
-        let material = &world.materials[world.triangle_material[tri.source as usize] as usize];
+        let untextured = &world.materials[world.triangle_material[tri.source as usize] as usize];
+        let texel = texel_at(world, untextured, tri, [x, y], offset);
+        // Phong evaluates the model with the textured colours; Gouraud and flat evaluate it
+        // untextured (at the vertices, at the centroid) and multiply the diffuse and ambient
+        // sums by the pixel's texel afterwards (SPEC §6).
+        let textured = untextured.textured(texel);
+        let material = match world.shading {
+            Shading::Phong => &textured,
+            _ => untextured,
+        };
         let sign = if tri.back_facing { -1.0 } else { 1.0 };
         let along = |v: &[Vec3]| v[vi[0]] * b.x + v[vi[1]] * b.y + v[vi[2]] * b.z;
         let mut normal = along(&world.normals).normalize_or_zero() * sign;
         let p = vi.map(|i| world.positions[i]);
         let face = world.face_normal(tri.source as usize);
-        let shaded = match world.shading {
+        let mut shaded = match world.shading {
             Shading::Phong => self.lit(material, along(&world.positions), normal, face),
             Shading::Gouraud => {
                 // Each vertex lit with its own normal, shadow rays leaving along it.
@@ -226,10 +293,16 @@ impl Shader<'_> {
                 self.lit(material, centroid, normal, face)
             }
         };
+        if world.shading != Shading::Phong {
+            shaded.terms.diffuse *= texel;
+            if untextured.ambient_textured {
+                shaded.terms.ambient *= texel;
+            }
+        }
         Pixel {
             terms: shaded.terms,
             total: shaded.terms.total(),
-            unlit: material.color,
+            unlit: textured.color,
             normal_image: normal * 0.5 + 0.5,
             shadow: shaded.shadow,
         }

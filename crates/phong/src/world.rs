@@ -3,15 +3,18 @@
 //! file format that builds one).
 
 use crate::color::Encoding;
-use crate::mesh::Mesh;
 use crate::mesh::corner_normals::DEFAULT_CREASE_ANGLE;
 use crate::mesh::normals::face_normal_weighted;
+use crate::mesh::{Mesh, NO_MATERIAL};
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::shading::{Light, Material, Shading, SpecularModel};
 use crate::shadow::settings::ShadowSettings;
-use glam::{Mat3, Mat4, Vec3};
+use crate::texture::MipChain;
+use glam::{Mat3, Mat4, Vec2, Vec3};
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A perspective camera (SPEC §3): look-at view, OpenGL perspective projection.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -67,13 +70,20 @@ pub struct World {
     pub shadows: ShadowSettings,
     /// Per light, whether it casts shadows (a light past the end of this list does).
     pub shadow_casting: Vec<bool>,
-    /// One material per object.
+    /// The materials: for each object, the one of its faces without a file material, then one
+    /// per material of its mesh file.
     pub materials: Vec<Material>,
+    /// The textures the materials refer to ([`Material::texture`]), as mip chains in this
+    /// world's encoding.
+    pub textures: Vec<Arc<MipChain>>,
     /// World-space vertex positions of all objects.
     pub positions: Vec<Vec3>,
     /// World-space unit vertex normals, one per position.
     pub normals: Vec<Vec3>,
-    /// The material (object) of each vertex.
+    /// Texture coordinates, one per position ((0, 0) where a mesh has none).
+    pub uvs: Vec<Vec2>,
+    /// The material of each vertex (a vertex shared by faces of different materials is one
+    /// vertex per material).
     pub vertex_material: Vec<u32>,
     /// Triangles (indices into `positions`), zero-area ones excluded.
     pub triangles: Vec<[u32; 3]>,
@@ -103,8 +113,10 @@ impl World {
             shadows: ShadowSettings::default(),
             shadow_casting: Vec::new(),
             materials: Vec::new(),
+            textures: Vec::new(),
             positions: Vec::new(),
             normals: Vec::new(),
+            uvs: Vec::new(),
             vertex_material: Vec::new(),
             triangles: Vec::new(),
             triangle_material: Vec::new(),
@@ -130,18 +142,38 @@ impl World {
         self.camera.clip_from_view(aspect) * self.camera.view_from_world()
     }
 
-    /// Adds `mesh` placed by `world_from_object` with `material`. Normals are transformed by the
-    /// inverse transpose; a mesh without normals gets smooth ones first (welded by position,
-    /// split at the default crease angle: `normals = "auto"` of SPEC §6); zero-area
-    /// triangles (in world space) are skipped and counted.
+    /// Adds `mesh` placed by `world_from_object` with `material` on every face (whatever
+    /// materials its file has).
     pub fn add_mesh(&mut self, mesh: &Mesh, world_from_object: Mat4, material: Material) {
-        let id = self.materials.len() as u32;
-        self.materials.push(material);
+        let materials = ObjectMaterials {
+            default: material,
+            for_file: Vec::new(),
+        };
+        self.add_object(mesh, world_from_object, &materials);
+    }
+
+    /// Adds `mesh` placed by `world_from_object`, each face with its material of `materials`.
+    /// Normals are transformed by the inverse transpose; a mesh without normals gets smooth
+    /// ones first (welded by position, split at the default crease angle: `normals = "auto"`
+    /// of SPEC §6); zero-area triangles (in world space) are skipped and counted.
+    pub fn add_object(
+        &mut self,
+        mesh: &Mesh,
+        world_from_object: Mat4,
+        materials: &ObjectMaterials,
+    ) {
+        let first_material = self.materials.len() as u32;
+        self.materials.push(materials.default);
+        self.materials.extend_from_slice(&materials.for_file);
+        let file_materials = materials.for_file.len() as u32;
         let base = self.positions.len() as u32;
         let normal_from_object = Mat3::from_mat4(world_from_object).inverse().transpose();
         // A mesh without normals gets `normals = "auto"`'s smooth ones (SPEC §6).
         let mesh = &*mesh.auto_normals(DEFAULT_CREASE_ANGLE);
-        let normals = &mesh.normals;
+        let face_material = |t: usize| match mesh.face_materials.get(t) {
+            Some(&k) if k != NO_MATERIAL && k < file_materials => first_material + 1 + k,
+            _ => first_material,
+        };
         // Triangles along a Morton curve through the mesh's bounding box, then vertices in the
         // order those triangles first use them: every stage that walks the triangles, and every
         // tile's triangle list, then reads nearby memory (meshes such as subdivided scans list
@@ -153,7 +185,7 @@ impl World {
             .iter()
             .map(|&p| world_from_object.transform_point3(p))
             .collect();
-        let kept: Vec<(u32, [u32; 3])> = mesh
+        let mut kept: Vec<(u32, [u32; 3])> = mesh
             .indices
             .iter()
             .enumerate()
@@ -161,22 +193,74 @@ impl World {
             .map(|(k, tri)| (k as u32, *tri))
             .collect();
         self.degenerate_triangles += mesh.indices.len() - kept.len();
-        let sorted = morton_order(&mesh.positions, &kept);
+        let (vertex_source, vertex_material) =
+            split_by_material(&mut kept, mesh.positions.len(), |k| {
+                face_material(k as usize)
+            });
+        let positions: Vec<Vec3> = (vertex_source.iter())
+            .map(|&v| mesh.positions[v as usize])
+            .collect();
+        let sorted = morton_order(&positions, &kept);
         let tris: Vec<[u32; 3]> = sorted.iter().map(|&k| kept[k as usize].1).collect();
-        let (order, remap) = first_use_order(&tris, mesh.positions.len());
-        for &old in &order {
-            self.positions.push(placed[old as usize]);
-            let n = normals[old as usize];
+        let (order, remap) = first_use_order(&tris, positions.len());
+        for &new in &order {
+            let old = vertex_source[new as usize] as usize;
+            self.positions.push(placed[old]);
+            let n = mesh.normals[old];
             self.normals
                 .push((normal_from_object * n).normalize_or_zero());
-            self.vertex_material.push(id);
+            self.uvs
+                .push(mesh.uvs.get(old).copied().unwrap_or(Vec2::ZERO));
+            self.vertex_material.push(vertex_material[new as usize]);
         }
         for (&k, tri) in sorted.iter().zip(&tris) {
+            let file_index = kept[k as usize].0;
             self.triangles.push(tri.map(|i| remap[i as usize] + base));
-            self.triangle_material.push(id);
-            self.triangle_rank.push(rank_base + kept[k as usize].0);
+            self.triangle_material
+                .push(face_material(file_index as usize));
+            self.triangle_rank.push(rank_base + file_index);
         }
     }
+}
+
+/// The materials of one object's faces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectMaterials {
+    /// The material of faces without a file material.
+    pub default: Material,
+    /// The material of the faces of each of the mesh file's materials (in its order); faces
+    /// whose file material has no entry here get `default`.
+    pub for_file: Vec<Material>,
+}
+
+/// Gives each vertex of `kept` (triangles with their file index) one material: a vertex used
+/// by faces of several materials is copied once per further material and those faces are
+/// pointed at the copies. Returns each vertex's source vertex and material (of `vertices`
+/// source vertices, in order, then the copies).
+fn split_by_material(
+    kept: &mut [(u32, [u32; 3])],
+    vertices: usize,
+    material_of: impl Fn(u32) -> u32,
+) -> (Vec<u32>, Vec<u32>) {
+    let mut source: Vec<u32> = (0..vertices as u32).collect();
+    let mut material = vec![u32::MAX; vertices];
+    let mut copies: HashMap<(u32, u32), u32> = HashMap::new();
+    for (file_index, tri) in kept.iter_mut() {
+        let m = material_of(*file_index);
+        for v in tri.iter_mut() {
+            let i = *v as usize;
+            if material[i] == u32::MAX {
+                material[i] = m;
+            } else if material[i] != m {
+                *v = *copies.entry((*v, m)).or_insert_with(|| {
+                    source.push(*v);
+                    material.push(m);
+                    source.len() as u32 - 1
+                });
+            }
+        }
+    }
+    (source, material)
 }
 
 /// Positions in `kept` (triangles with their file index) sorted by the Morton code of each

@@ -18,10 +18,13 @@ const BINARY: &str = "application/octet-stream";
 
 /// `GET /api/scene`: the opened scene (SPEC §5 keys) as JSON.
 pub fn scene(state: &State) -> Reply {
-    Reply::ok(
-        "application/json",
-        state.scene.to_json_string().into_bytes(),
-    )
+    // The viewer edits whole materials: each object's keys the scene leaves to the mesh file or
+    // the default are given their default values.
+    let mut scene = state.scene.clone();
+    for object in &mut scene.objects {
+        object.material = object.material.filled();
+    }
+    Reply::ok("application/json", scene.to_json_string().into_bytes())
 }
 
 /// `GET /api/primitive/<name>?resolution=N&simplify=...`: a built-in shape's vertex data.

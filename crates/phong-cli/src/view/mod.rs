@@ -72,13 +72,14 @@ fn open(input: Option<&Path>) -> Result<(Scene, PathBuf, MeshCache), String> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
+    let has_materials = !loaded.mesh.face_materials.is_empty();
+    let scene = mesh_scene(&name, info.bounds_min, info.bounds_max, has_materials);
+    for warning in &loaded.warnings {
+        eprintln!("{warning}");
+    }
     let mut cache = MeshCache::new();
     cache.insert(dir.join(&name), loaded.mesh);
-    Ok((
-        mesh_scene(&name, info.bounds_min, info.bounds_max),
-        dir,
-        cache,
-    ))
+    Ok((scene, dir, cache))
 }
 
 /// Runs the server until the process is stopped.

@@ -48,6 +48,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: Vec::new(),
             indices: vec![[0, 1, 2]],
+            ..Default::default()
         };
         let bytes = encode(&mesh);
         assert_eq!(&bytes[..4], MAGIC);

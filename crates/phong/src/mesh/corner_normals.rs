@@ -86,6 +86,9 @@ impl Mesh {
             positions: Vec::with_capacity(self.positions.len()),
             normals: Vec::with_capacity(self.positions.len()),
             indices: Vec::with_capacity(self.indices.len()),
+            uvs: Vec::with_capacity(self.uvs.len()),
+            materials: self.materials.clone(),
+            face_materials: self.face_materials.clone(),
         };
         let mut made: HashMap<(u32, [u32; 3]), u32> = HashMap::with_capacity(self.positions.len());
         for (tri, normals) in self.indices.iter().zip(corners) {
@@ -96,6 +99,9 @@ impl Mesh {
                 new[c] = *made.entry(key).or_insert_with(|| {
                     out.positions.push(self.positions[v as usize]);
                     out.normals.push(n);
+                    if let Some(&uv) = self.uvs.get(v as usize) {
+                        out.uvs.push(uv);
+                    }
                     out.positions.len() as u32 - 1
                 });
             }
@@ -216,6 +222,7 @@ mod tests {
             ],
             normals: Vec::new(),
             indices: vec![[0, 2, 1], [3, 5, 4]],
+            ..Default::default()
         };
         let smooth = mesh
             .with_normals(NormalsMode::Auto, DEFAULT_CREASE_ANGLE)

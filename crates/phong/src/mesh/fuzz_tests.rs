@@ -55,7 +55,7 @@ fn mutate(mut bytes: Vec<u8>, mutations: &[Mutation]) -> Vec<u8> {
 fn samples() -> Vec<(MeshFormat, Vec<u8>)> {
     let mesh = cube_with_normals();
     vec![
-        (MeshFormat::Obj, obj::encode(&mesh).unwrap()),
+        (MeshFormat::Obj, obj::encode(&mesh, None).unwrap()),
         (MeshFormat::Ply, ply::encode(&mesh).unwrap()),
         (MeshFormat::Ply, ply::encode_ascii(&mesh)),
         (MeshFormat::Stl, stl::encode(&mesh).unwrap()),

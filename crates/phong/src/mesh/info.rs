@@ -25,6 +25,9 @@ pub struct MeshInfo {
     pub manifold: bool,
     /// Triangles with zero area or a repeated index.
     pub degenerate_triangles: usize,
+    /// Vertices that repeat another's position (the copies along texture and normal seams):
+    /// vertices minus distinct positions.
+    pub seam_vertices: usize,
 }
 
 /// Computes [`MeshInfo`] for `mesh`.
@@ -36,6 +39,7 @@ pub struct MeshInfo {
 pub fn mesh_info(mesh: &Mesh) -> MeshInfo {
     let (bounds_min, bounds_max) = bounds(&mesh.positions);
     let (weld, welded) = weld_by_position(&mesh.positions);
+    let seam_vertices = mesh.positions.len() - welded;
     // An out-of-range index stays apart from every position.
     let by_position: Vec<[u32; 3]> = (mesh.indices.iter())
         .map(|t| {
@@ -59,6 +63,7 @@ pub fn mesh_info(mesh: &Mesh) -> MeshInfo {
             .iter()
             .filter(|t| is_degenerate(&mesh.positions, t))
             .count(),
+        seam_vertices,
     }
 }
 

@@ -13,6 +13,8 @@ mod base64;
 pub mod corner_normals;
 mod gltf_io;
 pub(crate) mod info;
+pub mod material;
+mod mtl;
 pub mod normals;
 mod obj;
 mod ply;
@@ -31,11 +33,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 pub use info::{MeshInfo, mesh_info};
+pub use material::FileMaterial;
 
-/// A triangle mesh. `normals` is either empty or has one entry per position.
+/// A triangle mesh. `normals` and `uvs` are each either empty or have one entry per position;
+/// `face_materials` is either empty (no face has a file material) or has one entry per
+/// triangle.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     /// Vertex positions.
@@ -44,35 +49,40 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Triangles as indices into `positions`, counter-clockwise when seen from the front.
     pub indices: Vec<[u32; 3]>,
+    /// Per-vertex texture coordinates, (0, 0) at the image's bottom-left (SPEC §6), or empty.
+    pub uvs: Vec<Vec2>,
+    /// The materials the file defines (MTL entries, glTF materials), in the file's order.
+    pub materials: Vec<FileMaterial>,
+    /// Each triangle's index into `materials`, [`NO_MATERIAL`] for a face without one; or
+    /// empty when no face has one.
+    pub face_materials: Vec<u32>,
 }
 
-/// Material information a file carries (MTL, glTF); every field optional.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct MaterialHint {
-    /// Diffuse (base) colour, normalised so that its largest channel is 1 for MTL.
-    pub color: Option<[f32; 3]>,
-    /// Ambient colour, normalised like `color`.
-    pub ambient_color: Option<[f32; 3]>,
-    /// Specular colour, normalised like `color`.
-    pub specular_color: Option<[f32; 3]>,
-    /// Ambient reflection coefficient.
-    pub ka: Option<f32>,
-    /// Diffuse reflection coefficient.
-    pub kd: Option<f32>,
-    /// Specular reflection coefficient.
-    pub ks: Option<f32>,
-    /// Phong shininess exponent.
-    pub shininess: Option<f32>,
-    /// Opacity in `0..=1` (1 = opaque).
-    pub opacity: Option<f32>,
+/// The entry of [`Mesh::face_materials`] of a face with no file material.
+pub const NO_MATERIAL: u32 = u32::MAX;
+
+impl Mesh {
+    /// The file material of triangle `t`, if it has one.
+    pub fn face_material(&self, t: usize) -> Option<&FileMaterial> {
+        let id = *self.face_materials.get(t)?;
+        self.materials.get(id as usize)
+    }
 }
 
-/// A mesh together with the material hint its file carried, if any.
+/// A mesh together with what its loader wants the user to know.
+#[derive(Clone)]
 pub struct LoadedMesh {
-    /// The geometry.
+    /// The geometry and its materials.
     pub mesh: Mesh,
-    /// Material of the file (first material used), if it had one.
-    pub material: Option<MaterialHint>,
+    /// Likely mistakes that still load (a missing MTL or texture file, an MTL keyword that is
+    /// ignored), one line each, each said once.
+    pub warnings: Vec<String>,
+}
+
+/// What a format module read: the mesh, and warnings (as failures that did not stop it).
+pub(crate) struct Loaded {
+    pub mesh: Mesh,
+    pub warnings: Vec<Failure>,
 }
 
 /// The mesh file formats this module reads and writes.
@@ -195,7 +205,19 @@ pub fn load_mesh(path: &Path) -> Result<LoadedMesh, MeshError> {
     let bytes = std::fs::read(path).map_err(|e| io_error(path, "cannot read", &e))?;
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     let dir = dir.unwrap_or(Path::new("."));
-    load_from(&bytes, format, Source { dir: Some(dir) }).map_err(|f| f.into_error(path))
+    let loaded =
+        load_from(&bytes, format, Source { dir: Some(dir) }).map_err(|f| f.into_error(path))?;
+    Ok(finish(loaded, path))
+}
+
+/// The loaded mesh with its warnings said against `path` (or the file they are about).
+fn finish(loaded: Loaded, path: &Path) -> LoadedMesh {
+    LoadedMesh {
+        mesh: loaded.mesh,
+        warnings: (loaded.warnings.into_iter())
+            .map(|w| format!("warning: {}", w.into_error(path)))
+            .collect(),
+    }
 }
 
 /// Loads a mesh from memory (an upload); `name` is used in error messages only.
@@ -207,24 +229,65 @@ pub fn load_mesh_bytes(
     format: MeshFormat,
     name: &Path,
 ) -> Result<LoadedMesh, MeshError> {
-    load_from(bytes, format, Source { dir: None }).map_err(|f| f.into_error(name))
+    let loaded = load_from(bytes, format, Source { dir: None }).map_err(|f| f.into_error(name))?;
+    Ok(finish(loaded, name))
 }
 
 /// Saves `mesh` in the format named by the extension, replacing `path` atomically.
 ///
-/// OBJ: `v`/`vn`/`f` lines; PLY: binary little endian, `float x y z [nx ny nz]` and
-/// `list uchar int vertex_indices`; STL: binary; glTF: one embedded base64 buffer; GLB.
+/// OBJ: `v`/`vt`/`vn`/`f` lines, and with materials an MTL library `<stem>.mtl` beside it
+/// (textures as `<stem>_<material>.png`); PLY: binary little endian, `float x y z [nx ny nz]`
+/// and `list uchar int vertex_indices`; STL: binary; glTF: one embedded base64 buffer; GLB.
+/// glTF and GLB carry the materials, their textures embedded as PNG. PLY and STL carry no
+/// materials.
 pub fn save_mesh(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {
     let format = format_of(path)?;
     check_mesh(mesh).map_err(|f| f.into_error(path))?;
+    if format == MeshFormat::Obj && !mesh.face_materials.is_empty() {
+        return save_obj_with_materials(path, mesh);
+    }
     let bytes = match format {
-        MeshFormat::Obj => obj::encode(mesh),
+        MeshFormat::Obj => obj::encode(mesh, None),
         MeshFormat::Ply => ply::encode(mesh),
         MeshFormat::Stl => stl::encode(mesh),
         MeshFormat::Gltf => gltf_io::encode_gltf(mesh),
         MeshFormat::Glb => gltf_io::encode_glb(mesh),
     }
     .map_err(|f| f.into_error(path))?;
+    write_atomic(path, &bytes)
+}
+
+/// [`save_mesh`] for an OBJ with materials: the textures, the MTL, then the OBJ (each written
+/// atomically; the OBJ last, so it never names a library that is not there yet).
+fn save_obj_with_materials(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {
+    let stem = path
+        .file_stem()
+        .map_or("mesh".into(), |s| s.to_string_lossy());
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    let dir = dir.unwrap_or(Path::new("."));
+    let mtl_name = format!("{stem}.mtl");
+    let mut textures = Vec::with_capacity(mesh.materials.len());
+    for (i, m) in mesh.materials.iter().enumerate() {
+        let Some(texture) = &m.texture else {
+            textures.push(None);
+            continue;
+        };
+        let safe: String = (m.name.chars())
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let file = format!("{stem}_{i}_{safe}.png");
+        let png = crate::texture::encode_png(&texture.image);
+        write_atomic(&dir.join(&file), &png)?;
+        textures.push(Some(file));
+    }
+    write_atomic(&dir.join(&mtl_name), &obj::encode_mtl(mesh, &textures))?;
+    let bytes = obj::encode(mesh, Some(&mtl_name)).map_err(|f| f.into_error(path))?;
     write_atomic(path, &bytes)
 }
 
@@ -245,7 +308,7 @@ fn format_of(path: &Path) -> Result<MeshFormat, MeshError> {
 }
 
 /// Parses `bytes` in `format` and checks the result.
-fn load_from(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<LoadedMesh> {
+fn load_from(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<Loaded> {
     let loaded = match format {
         MeshFormat::Obj => obj::load(bytes, source)?,
         MeshFormat::Ply => plain(ply::load(bytes)?),
@@ -256,11 +319,11 @@ fn load_from(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<Loa
     Ok(loaded)
 }
 
-/// A loaded mesh without material.
-fn plain(mesh: Mesh) -> LoadedMesh {
-    LoadedMesh {
+/// A loaded mesh with nothing to warn about.
+fn plain(mesh: Mesh) -> Loaded {
+    Loaded {
         mesh,
-        material: None,
+        warnings: Vec::new(),
     }
 }
 
@@ -279,6 +342,34 @@ pub(crate) fn check_mesh(mesh: &Mesh) -> Parsed<()> {
         return Err(Failure::msg(message));
     }
     check_finite(&mesh.normals, "normal")?;
+    if !mesh.uvs.is_empty() && mesh.uvs.len() != n {
+        let message = format!("{} texture coordinates for {n} vertices", mesh.uvs.len());
+        return Err(Failure::msg(message));
+    }
+    if let Some(i) = mesh.uvs.iter().position(|uv| !uv.is_finite()) {
+        let uv = mesh.uvs[i];
+        let message = format!(
+            "vertex {i} has non-finite texture coordinates ({}, {})",
+            uv.x, uv.y
+        );
+        return Err(Failure::msg(message));
+    }
+    let faces = mesh.indices.len();
+    if !mesh.face_materials.is_empty() && mesh.face_materials.len() != faces {
+        let message = format!(
+            "{} face materials for {faces} triangles",
+            mesh.face_materials.len()
+        );
+        return Err(Failure::msg(message));
+    }
+    let known = mesh.materials.len() as u32;
+    if let Some(t) = (mesh.face_materials.iter()).position(|&m| m != NO_MATERIAL && m >= known) {
+        let message = format!(
+            "triangle {t} has material {}, but there are only {known}",
+            mesh.face_materials[t]
+        );
+        return Err(Failure::msg(message));
+    }
     check_indices(&mesh.indices, n)
 }
 

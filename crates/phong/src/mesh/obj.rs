@@ -1,39 +1,42 @@
-//! Wavefront OBJ reading (through `tobj`) and writing, with MTL material hints.
+//! Wavefront OBJ reading (through `tobj`) and writing, with MTL materials.
 //!
 //! Before the text is handed to `tobj`, a light pass checks what `tobj` cannot report with a
 //! line number (or would trip over): numbers on `v`/`vt`/`vn` lines, finite coordinates, and
 //! face indices (zero, out of range, relative indices before the first element).
 //!
-//! # Material mapping (MTL → [`MaterialHint`])
-//!
-//! Only the first material that a face uses is read:
-//! * `Kd r g b` → `kd = max(r, g, b)` and `color = [r, g, b] / kd`; when `kd` is 0 the colour
-//!   is `None` (white is assumed) and `kd = Some(0.0)`.
-//! * `Ka` → `ka` / `ambient_color`, the same way.
-//! * `Ks` → `ks` / `specular_color`, the same way.
-//! * `Ns` → `shininess`.
-//! * `d` → `opacity`; without `d`, `Tr t` gives `opacity = 1 - t`.
-//!
-//! A missing or unreadable MTL file is not an error (the material is `None`); a malformed one
-//! is, reported against the MTL file and line.
+//! Materials: every `mtllib` is read by [`super::mtl`] (from the OBJ's folder); each face
+//! keeps the material of the `usemtl` before it (SPEC §6). A missing library, or a `usemtl`
+//! naming no material of the libraries, is a warning and those faces get no file material;
+//! a malformed library is an error against the MTL file and line. Texture coordinates are
+//! kept when every face corner has them.
 
 use std::cell::RefCell;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
+use super::mtl::{TextureCache, parse_mtl};
 use super::text::{check_utf8, shorten};
-use super::{Failure, LoadedMesh, MaterialHint, Mesh, Parsed, Source};
+use super::{Failure, FileMaterial, Loaded, Mesh, NO_MATERIAL, Parsed, Source};
 
 /// The three kinds of OBJ elements that faces refer to.
 const KINDS: [&str; 3] = ["vertex", "texture coordinate", "normal"];
 
+/// What the MTL libraries of one OBJ gave, in the order `tobj` numbers their materials.
+#[derive(Default)]
+struct Libraries {
+    materials: Vec<FileMaterial>,
+    warnings: Vec<Failure>,
+    failure: Option<Failure>,
+    textures: TextureCache,
+}
+
 /// Parses an OBJ file; MTL libraries are read from `source.dir` when there is one.
-pub(crate) fn load(bytes: &[u8], source: Source<'_>) -> Parsed<LoadedMesh> {
+pub(crate) fn load(bytes: &[u8], source: Source<'_>) -> Parsed<Loaded> {
     let text = check_utf8(bytes)?;
-    prevalidate(text)?;
-    let mtl_failure = RefCell::new(None);
+    let used = prevalidate(text)?;
+    let libraries = RefCell::new(Libraries::default());
     // The struct update covers fields that optional `tobj` features add.
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
@@ -43,23 +46,32 @@ pub(crate) fn load(bytes: &[u8], source: Source<'_>) -> Parsed<LoadedMesh> {
         ignore_lines: true,
         ..Default::default()
     };
-    let loader = |p: &Path| load_mtl(p, source.dir, &mtl_failure);
-    let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)
+    let loader = |p: &Path| load_mtl(p, source.dir, &libraries);
+    let (models, _) = tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)
         .map_err(|e| Failure::msg(format!("invalid OBJ: {e}")))?;
-    if let Some(failure) = mtl_failure.into_inner() {
+    let mut libraries = libraries.into_inner();
+    if let Some(failure) = libraries.failure.take() {
         return Err(failure);
     }
-    let mesh = merge(&models)?;
-    let used = models.iter().find_map(|m| m.mesh.material_id);
-    let material = match (used, materials) {
-        (Some(id), Ok(materials)) => materials.get(id).map(hint_from_mtl),
-        _ => None,
-    };
-    Ok(LoadedMesh { mesh, material })
+    let mut mesh = merge(&models)?;
+    mesh.materials = std::mem::take(&mut libraries.materials);
+    let mut warnings = libraries.warnings;
+    for (name, line) in used {
+        if !mesh.materials.iter().any(|m| m.name == name) {
+            let message = format!(
+                "usemtl '{}': no such material in the MTL libraries; its faces use the default material",
+                shorten(&name)
+            );
+            warnings.push(Failure::at(line, message));
+        }
+    }
+    Ok(Loaded { mesh, warnings })
 }
 
-/// Checks numbers and face indices line by line (see the module docs).
-fn prevalidate(text: &str) -> Parsed<()> {
+/// Checks numbers and face indices line by line (see the module docs); returns each
+/// material name that `usemtl` asks for, with its first line.
+fn prevalidate(text: &str) -> Parsed<Vec<(String, usize)>> {
+    let mut used: Vec<(String, usize)> = Vec::new();
     let mut counts = [0usize; 3];
     // Largest positive index per kind, with its line: checked against the final counts.
     let mut largest = [(0usize, 0usize); 3];
@@ -72,6 +84,13 @@ fn prevalidate(text: &str) -> Parsed<()> {
             Some("vn") => check_normal(words, counts[2], n).map(|()| 2)?,
             Some(kw @ ("f" | "l")) => {
                 check_face(words, kw, &counts, &mut largest, n)?;
+                continue;
+            }
+            Some("usemtl") => {
+                let name = line.trim_start()["usemtl".len()..].trim();
+                if !name.is_empty() && !used.iter().any(|(u, _)| u == name) {
+                    used.push((name.to_string(), n));
+                }
                 continue;
             }
             _ => continue,
@@ -90,7 +109,7 @@ fn prevalidate(text: &str) -> Parsed<()> {
             ));
         }
     }
-    Ok(())
+    Ok(used)
 }
 
 /// Parses `n` numbers after keyword `kw` (more may follow).
@@ -213,11 +232,16 @@ fn check_index(part: &str, k: usize, count: usize, line: usize) -> Parsed<usize>
     }
 }
 
-/// All models in one mesh, indices offset; normals kept only if every vertex has one.
+/// All models in one mesh, indices offset; normals and texture coordinates kept only if
+/// every vertex has them; each face with its model's material.
 fn merge(models: &[tobj::Model]) -> Parsed<Mesh> {
     let with_normals = models
         .iter()
         .all(|m| m.mesh.normals.len() == m.mesh.positions.len());
+    let with_uvs = models
+        .iter()
+        .all(|m| m.mesh.texcoords.len() / 2 == m.mesh.positions.len() / 3);
+    let any_material = models.iter().any(|m| m.mesh.material_id.is_some());
     let mut mesh = Mesh::default();
     for model in models {
         let base = u32::try_from(mesh.positions.len())
@@ -229,110 +253,144 @@ fn merge(models: &[tobj::Model]) -> Parsed<Mesh> {
             mesh.normals
                 .extend(model.mesh.normals.chunks_exact(3).map(to_vec3));
         }
+        if with_uvs {
+            let to_vec2 = |c: &[f32]| Vec2::new(c[0], c[1]);
+            mesh.uvs
+                .extend(model.mesh.texcoords.chunks_exact(2).map(to_vec2));
+        }
         let tri = |c: &[u32]| [c[0] + base, c[1] + base, c[2] + base];
         mesh.indices
             .extend(model.mesh.indices.chunks_exact(3).map(tri));
+        if any_material {
+            let id = model.mesh.material_id.map_or(NO_MATERIAL, |i| i as u32);
+            mesh.face_materials.resize(mesh.indices.len(), id);
+        }
     }
     Ok(mesh)
 }
 
-/// Loads MTL library `name` from `dir` for `tobj`; malformed libraries are recorded in `failure`.
+/// Reads MTL library `name` from `dir` for `tobj`, keeping our own materials in `libraries`
+/// (in the order `tobj` numbers them); `tobj` gets their names only.
 fn load_mtl(
     name: &Path,
     dir: Option<&Path>,
-    failure: &RefCell<Option<Failure>>,
+    libraries: &RefCell<Libraries>,
 ) -> tobj::MTLLoadResult {
-    let path = dir.ok_or(tobj::LoadError::OpenFileFailed)?.join(name);
-    // A missing or unreadable library only means: no material.
-    let bytes = std::fs::read(&path).map_err(|_| tobj::LoadError::OpenFileFailed)?;
-    let parsed = check_mtl(&bytes).and_then(|text| {
-        tobj::load_mtl_buf(&mut text.as_bytes())
-            .map_err(|e| Failure::msg(format!("invalid MTL: {e}")))
-    });
-    parsed.map_err(|mut f| {
-        f.path = Some(path);
-        failure.borrow_mut().get_or_insert(f);
-        tobj::LoadError::MaterialParseError
-    })
-}
-
-/// Checks the numbers of an MTL library (`tobj` panics on short colour lines).
-fn check_mtl(bytes: &[u8]) -> Parsed<&str> {
-    let text = check_utf8(bytes)?;
-    for (i, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some(kw @ ("Ka" | "Kd" | "Ks" | "Ke")) => {
-                check_numbers(words, 3, kw, i + 1).map(drop)?
+    let mut libs = libraries.borrow_mut();
+    let Some(dir) = dir else {
+        let message = format!(
+            "material library {} not read (the mesh was given as bytes)",
+            name.display()
+        );
+        libs.warnings.push(Failure::msg(message));
+        return Err(tobj::LoadError::OpenFileFailed);
+    };
+    let path = dir.join(name);
+    let Ok(bytes) = std::fs::read(&path) else {
+        let message = format!(
+            "material library {} not found; its materials are the default one",
+            path.display()
+        );
+        libs.warnings.push(Failure::msg(message));
+        return Err(tobj::LoadError::OpenFileFailed);
+    };
+    let libs = &mut *libs;
+    match parse_mtl(&bytes, &path, &mut libs.textures) {
+        Ok(lib) => {
+            let mut names = tobj::Material::default();
+            let mut list = Vec::with_capacity(lib.materials.len());
+            let mut map = std::collections::HashMap::new();
+            for (i, m) in lib.materials.iter().enumerate() {
+                names.name.clone_from(&m.name);
+                list.push(names.clone());
+                map.entry(m.name.clone()).or_insert(i);
             }
-            Some(kw @ ("Ns" | "Ni" | "d" | "Tr")) => {
-                check_numbers(words, 1, kw, i + 1).map(drop)?
-            }
-            _ => {}
+            libs.materials.extend(lib.materials);
+            libs.warnings.extend(lib.warnings);
+            Ok((list, map.into_iter().collect()))
+        }
+        Err(mut f) => {
+            f.path.get_or_insert(path);
+            libs.failure.get_or_insert(f);
+            Err(tobj::LoadError::MaterialParseError)
         }
     }
-    Ok(text)
 }
 
-/// Splits a colour into (colour / max channel, max channel); see the module docs.
-fn split_color(c: Option<[f32; 3]>) -> (Option<[f32; 3]>, Option<f32>) {
-    let Some(c) = c else { return (None, None) };
-    let k = c[0].max(c[1]).max(c[2]);
-    if k > 0.0 && k.is_finite() {
-        (Some(c.map(|x| x / k)), Some(k))
-    } else {
-        (None, Some(k))
-    }
-}
-
-/// The [`MaterialHint`] of an MTL material (see the module docs).
-fn hint_from_mtl(m: &tobj::Material) -> MaterialHint {
-    let (color, kd) = split_color(m.diffuse);
-    let (ambient_color, ka) = split_color(m.ambient);
-    let (specular_color, ks) = split_color(m.specular);
-    let transparency = m
-        .unknown_param
-        .get("Tr")
-        .and_then(|t| t.parse::<f32>().ok());
-    MaterialHint {
-        color,
-        ambient_color,
-        specular_color,
-        ka,
-        kd,
-        ks,
-        shininess: m.shininess,
-        opacity: m.dissolve.or(transparency.map(|t| 1.0 - t)),
-    }
-}
-
-/// Writes `v`, `vn` and `f` lines (1-based; `f a//a ...` when there are normals).
-pub(crate) fn encode(mesh: &Mesh) -> Parsed<Vec<u8>> {
+/// Writes `v`, `vt`, `vn` and `f` lines (1-based; `f a/a/a ...` with what the mesh has), and
+/// with materials `mtllib mtl_name` and a `usemtl` before each run of faces of one material
+/// (faces without one follow `usemtl (none)`, which names no material).
+pub(crate) fn encode(mesh: &Mesh, mtl_name: Option<&str>) -> Parsed<Vec<u8>> {
     let mut out = String::with_capacity(mesh.positions.len() * 40 + mesh.indices.len() * 24);
     // Writing into a String cannot fail.
     let _ = writeln!(out, "# written by phong");
+    let materials = mtl_name.filter(|_| !mesh.face_materials.is_empty());
+    if let Some(name) = materials {
+        let _ = writeln!(out, "mtllib {name}");
+    }
     for p in &mesh.positions {
         let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for uv in &mesh.uvs {
+        let _ = writeln!(out, "vt {} {}", uv.x, uv.y);
     }
     for n in &mesh.normals {
         let _ = writeln!(out, "vn {} {} {}", n.x, n.y, n.z);
     }
-    let with_normals = !mesh.normals.is_empty();
-    for t in &mesh.indices {
-        let [a, b, c] = t.map(|i| u64::from(i) + 1);
-        let _ = if with_normals {
-            writeln!(out, "f {a}//{a} {b}//{b} {c}//{c}")
-        } else {
-            writeln!(out, "f {a} {b} {c}")
-        };
+    let corner = match (!mesh.uvs.is_empty(), !mesh.normals.is_empty()) {
+        (false, false) => |i: u64| format!("{i}"),
+        (true, false) => |i: u64| format!("{i}/{i}"),
+        (false, true) => |i: u64| format!("{i}//{i}"),
+        (true, true) => |i: u64| format!("{i}/{i}/{i}"),
+    };
+    let mut current = None;
+    for (t, tri) in mesh.indices.iter().enumerate() {
+        if materials.is_some() {
+            let id = mesh.face_materials[t];
+            if current != Some(id) {
+                current = Some(id);
+                let name = mesh
+                    .materials
+                    .get(id as usize)
+                    .map_or("(none)", |m| m.name.as_str());
+                let _ = writeln!(out, "usemtl {name}");
+            }
+        }
+        let [a, b, c] = tri.map(|i| corner(u64::from(i) + 1));
+        let _ = writeln!(out, "f {a} {b} {c}");
     }
     Ok(out.into_bytes())
+}
+
+/// The MTL library of `mesh`'s materials; `textures[i]` is the image file written for material
+/// i's texture, if any. Products are written as SPEC §6 reads them back (`Kd = kd·Cd`, ...);
+/// a material without specular gets no `Ks`.
+pub(crate) fn encode_mtl(mesh: &Mesh, textures: &[Option<String>]) -> Vec<u8> {
+    let mut out = String::from("# written by phong\n");
+    for (m, texture) in mesh.materials.iter().zip(textures) {
+        let _ = writeln!(out, "\nnewmtl {}", m.name);
+        let kd = m.color * m.kd;
+        let _ = writeln!(out, "Kd {} {} {}", kd.x, kd.y, kd.z);
+        if let Some(ca) = m.ambient_color {
+            let ka = ca * m.ka;
+            let _ = writeln!(out, "Ka {} {} {}", ka.x, ka.y, ka.z);
+        }
+        if m.ks > 0.0 {
+            let ks = m.specular_color * m.ks;
+            let _ = writeln!(out, "Ks {} {} {}", ks.x, ks.y, ks.z);
+        }
+        let _ = writeln!(out, "Ns {}", m.shininess);
+        if let Some(file) = texture {
+            let _ = writeln!(out, "map_Kd {file}");
+        }
+    }
+    out.into_bytes()
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::{corners, cube_with_normals};
-    use super::super::{MeshFormat, load_mesh, load_mesh_bytes, save_mesh};
+    use super::super::{LoadedMesh, MeshFormat, load_mesh, load_mesh_bytes, save_mesh};
     use super::*;
 
     fn load_str(text: &str) -> Result<LoadedMesh, super::super::MeshError> {
@@ -362,8 +420,9 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(0.1, 0.2, 1e-7)],
             normals: Vec::new(),
             indices: vec![[0, 1, 2], [2, 1, 3]],
+            ..Default::default()
         };
-        let bytes = encode(&mesh).unwrap();
+        let bytes = encode(&mesh, None).unwrap();
         let back = load_mesh_bytes(&bytes, MeshFormat::Obj, Path::new("m.obj")).unwrap();
         assert_eq!(back.mesh, mesh);
     }
@@ -404,37 +463,71 @@ mod tests {
     }
 
     #[test]
-    fn mtl_maps_to_material_hint() {
+    fn each_face_keeps_the_material_of_its_usemtl() {
         let dir = tempfile::tempdir().unwrap();
-        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nusemtl red\n\
+                   f 2 4 3\nusemtl other\nf 1 2 4\nusemtl red\nf 1 4 3\n";
         let mtl = "newmtl other\nKd 0 0 1\nnewmtl red\nKa 0 0 0\nKd 0.8 0.4 0.2\n\
                    Ks 0.5 0.5 0.5\nNs 32\nd 0.75\n";
         std::fs::write(dir.path().join("a.obj"), obj).unwrap();
         std::fs::write(dir.path().join("m.mtl"), mtl).unwrap();
         let loaded = load_mesh(&dir.path().join("a.obj")).unwrap();
-        let hint = loaded.material.expect("material");
-        assert_eq!(hint.kd, Some(0.8));
-        assert_eq!(hint.color, Some([1.0, 0.5, 0.25]));
-        assert_eq!(hint.ka, Some(0.0));
-        assert_eq!(hint.ambient_color, None);
-        assert_eq!(hint.ks, Some(0.5));
-        assert_eq!(hint.specular_color, Some([1.0, 1.0, 1.0]));
-        assert_eq!(hint.shininess, Some(32.0));
-        assert_eq!(hint.opacity, Some(0.75));
-        // From memory, no MTL can be read.
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+        let mesh = &loaded.mesh;
+        let names: Vec<&str> = mesh.materials.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(names, ["other", "red"]);
+        assert_eq!(mesh.face_materials, vec![super::NO_MATERIAL, 1, 0, 1]);
+        let red = &mesh.materials[1];
+        assert_eq!(red.color, Vec3::new(0.8, 0.4, 0.2));
+        assert_eq!(red.ambient_color, Some(Vec3::ZERO));
+        assert_eq!((red.ks, red.specular_color), (1.0, Vec3::splat(0.5)));
+        // The faces are in file order.
+        assert_eq!(mesh.indices.len(), 4);
+        // From memory, no MTL can be read: one warning, no materials.
         let bytes = std::fs::read(dir.path().join("a.obj")).unwrap();
         let mem = load_mesh_bytes(&bytes, MeshFormat::Obj, Path::new("a.obj")).unwrap();
-        assert!(mem.material.is_none());
+        assert!(mem.mesh.materials.is_empty());
+        assert!(
+            mem.mesh
+                .face_materials
+                .iter()
+                .all(|&m| m == super::NO_MATERIAL)
+        );
     }
 
     #[test]
-    fn missing_mtl_is_not_an_error() {
+    fn missing_mtl_and_unknown_materials_are_warnings() {
         let dir = tempfile::tempdir().unwrap();
         let obj = "mtllib gone.mtl\nusemtl x\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         std::fs::write(dir.path().join("a.obj"), obj).unwrap();
         let loaded = load_mesh(&dir.path().join("a.obj")).unwrap();
-        assert!(loaded.material.is_none());
+        assert!(loaded.mesh.materials.is_empty());
         assert_eq!(loaded.mesh.indices.len(), 1);
+        assert_eq!(loaded.warnings.len(), 2, "{:?}", loaded.warnings);
+        assert!(
+            loaded.warnings[0].contains("gone.mtl not found"),
+            "{:?}",
+            loaded.warnings
+        );
+        assert!(loaded.warnings[1].contains("a.obj:2: usemtl 'x': no such material"));
+    }
+
+    #[test]
+    fn materials_and_texture_coordinates_round_trip_through_obj_and_mtl() {
+        let dir = tempfile::tempdir().unwrap();
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n\
+                   vt 1 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 2/2 4/4 3/3\n";
+        let mtl =
+            "newmtl a\nKd 0.5 0.5 0.5\nKs 0.2 0.2 0.2\nNs 10\nnewmtl b\nKd 1 0 0\nKa 0.1 0.1 0.1\n";
+        std::fs::write(dir.path().join("a.obj"), obj).unwrap();
+        std::fs::write(dir.path().join("m.mtl"), mtl).unwrap();
+        let first = load_mesh(&dir.path().join("a.obj")).unwrap().mesh;
+        assert_eq!(first.uvs.len(), first.positions.len());
+        let out = dir.path().join("out.obj");
+        save_mesh(&out, &first).unwrap();
+        assert!(dir.path().join("out.mtl").is_file());
+        let again = load_mesh(&out).unwrap().mesh;
+        assert_eq!(again, first);
     }
 
     #[test]
@@ -448,7 +541,7 @@ mod tests {
             .expect("must fail");
         assert_eq!(err.path, dir.path().join("m.mtl"));
         assert_eq!(err.line, Some(2));
-        assert!(err.message.contains("'Kd' needs 3 numbers"), "{err}");
+        assert!(err.message.contains("'Kd' takes 1 or 3 numbers"), "{err}");
     }
 
     #[test]

@@ -6,9 +6,17 @@
 //! Sphere and torus repeat their first column of vertices at the seam (and the sphere its pole
 //! vertices) with positions and normals bitwise equal to the first's, so welding by position
 //! closes them.
+//!
+//! Texture coordinates (SPEC §6): sphere and torus `u` around the y axis from +x towards −z,
+//! the sphere's `v` from the bottom pole (0) to the top (1), the torus's `v` around the tube
+//! from its bottom through its outer equator (¼ past) to its top (½ past); plane
+//! `u = (x+1)/2`, `v = (1−z)/2`; each cube face the whole [0, 1]². The seam columns lie
+//! where the vertices' own seam is (at +z), so sphere and torus coordinates run from −¼ to ¾
+//! (and the torus's `v` from ¼ to 1¼): equal, under the default `repeat` wrap, to the values
+//! above, and continuous across every triangle.
 
 use super::Mesh;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
 /// A UV sphere of radius 1: `segments` around the y axis (≥ 3) and `segments / 2` bands (≥ 2).
@@ -33,6 +41,9 @@ pub fn sphere(segments: u32) -> Mesh {
             };
             mesh.positions.push(n);
             mesh.normals.push(n);
+            // Column s sits at angle 2πs/seg from +z, which is ¼ turn before +x.
+            let u = s as f32 / seg as f32 - 0.25;
+            mesh.uvs.push(Vec2::new(u, 1.0 - r as f32 / rings as f32));
         }
     }
     let row = seg + 1;
@@ -61,6 +72,7 @@ pub fn plane(divisions: u32) -> Mesh {
             let z = -1.0 + 2.0 * j as f32 / div as f32;
             mesh.positions.push(Vec3::new(x, 0.0, z));
             mesh.normals.push(Vec3::Y);
+            mesh.uvs.push(Vec2::new((x + 1.0) / 2.0, (1.0 - z) / 2.0));
         }
     }
     let row = div + 1;
@@ -89,6 +101,7 @@ pub fn cube() -> Mesh {
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 mesh.positions.push(n + u * a + v * b);
                 mesh.normals.push(n);
+                mesh.uvs.push(Vec2::new((a + 1.0) / 2.0, (b + 1.0) / 2.0));
             }
             mesh.indices.push([base, base + 1, base + 2]);
             mesh.indices.push([base, base + 2, base + 3]);
@@ -120,6 +133,8 @@ pub fn torus(segments: u32) -> Mesh {
             let n = radial * cos_q + Vec3::Y * sin_q;
             mesh.positions.push(radial * major + n * minor);
             mesh.normals.push(n);
+            let u = i as f32 / seg as f32 - 0.25;
+            mesh.uvs.push(Vec2::new(u, j as f32 / tube as f32 + 0.25));
         }
     }
     let row = tube + 1;
@@ -179,6 +194,47 @@ mod tests {
             assert!(face_normal_weighted(p).length() > 1e-6);
         }
         assert_eq!(m.indices.len(), 24 * 12 * 2 - 2 * 24);
+    }
+
+    /// Each shape's coordinates are SPEC §6's (modulo 1 for the periodic ones).
+    #[test]
+    fn texture_coordinates_follow_the_spec() {
+        let frac = |x: f32| x.rem_euclid(1.0);
+        let close = |a: f32, b: f32| (a - b).abs() < 1e-5 || (a - b).abs() > 1.0 - 1e-5;
+        let m = sphere(32);
+        assert_eq!(m.uvs.len(), m.positions.len());
+        for (p, uv) in m.positions.iter().zip(&m.uvs) {
+            if p.x.abs() + p.z.abs() > 1e-3 {
+                let u = frac((-p.z).atan2(p.x) / std::f32::consts::TAU);
+                assert!(close(frac(uv.x), u), "{p} {uv}");
+            }
+            let v = 1.0 - p.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI;
+            assert!((uv.y - v).abs() < 1e-5, "{p} {uv}");
+        }
+        for (p, uv) in plane(2).positions.iter().zip(&plane(2).uvs) {
+            assert_eq!(*uv, Vec2::new((p.x + 1.0) / 2.0, (1.0 - p.z) / 2.0));
+        }
+        let t = torus(16);
+        for (p, uv) in t.positions.iter().zip(&t.uvs) {
+            let u = frac((-p.z).atan2(p.x) / std::f32::consts::TAU);
+            assert!(close(frac(uv.x), u), "{p} {uv}");
+        }
+        let c = cube();
+        assert!(
+            c.uvs
+                .iter()
+                .all(|uv| uv.x.fract() == 0.0 && uv.y.fract() == 0.0)
+        );
+        // Along every edge the coordinates differ by less than a cell: no triangle spans
+        // the wrap.
+        for m in [sphere(16), torus(16)] {
+            for tri in &m.indices {
+                for k in 0..3 {
+                    let (a, b) = (m.uvs[tri[k] as usize], m.uvs[tri[(k + 1) % 3] as usize]);
+                    assert!((a - b).abs().max_element() <= 0.13, "{a} {b}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -40,6 +40,7 @@ pub(crate) fn cube() -> Mesh {
         positions,
         normals: Vec::new(),
         indices,
+        ..Default::default()
     }
 }
 

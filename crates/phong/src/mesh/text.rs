@@ -121,6 +121,30 @@ pub(crate) fn shorten(token: &str) -> String {
     }
 }
 
+/// The finite number `word` after keyword `keyword` on line `line`.
+pub(crate) fn parse_number(word: &str, keyword: &str, line: usize) -> Parsed<f32> {
+    let value: f32 = word.parse().map_err(|_| {
+        Failure::at(
+            line,
+            format!(
+                "expected a number after '{keyword}', found '{}'",
+                shorten(word)
+            ),
+        )
+    })?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Failure::at(
+            line,
+            format!(
+                "'{keyword}' takes finite numbers, found '{}'",
+                shorten(word)
+            ),
+        ))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

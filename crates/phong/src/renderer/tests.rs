@@ -197,6 +197,7 @@ fn multisampled_edges_are_the_exact_fraction_of_samples_inside() {
                 positions: vec![corner(), corner(), corner()],
                 normals: Vec::new(),
                 indices: vec![[0, 1, 2], [0, 2, 1]],
+                ..Default::default()
             };
             world.add_mesh(&mesh, Mat4::IDENTITY, white);
             // Only the front face draws anything at a sample; the back one, at the same depth

@@ -2,24 +2,24 @@
 //! transforms applied, lights and materials resolved with their defaults.
 
 use super::SceneError;
+use super::cache::MeshCache;
 use super::format::*;
+use super::materials::{SceneTexture, TextureTable, object_materials};
 use crate::mesh::corner_normals::{DEFAULT_CREASE_ANGLE, NoFileNormals};
 use crate::mesh::{Mesh, load_mesh, shapes};
 use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
-use crate::shading::{Attenuation, Light, LightKind, Material};
+use crate::shading::{Attenuation, Light, LightKind};
 use crate::shadow::settings::ShadowSettings;
+use crate::texture::TextureRef;
 use crate::world::{Camera, World};
 use glam::{EulerRot, Mat4, Quat, Vec3};
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::borrow::Cow;
+use std::path::Path;
 
 fn v3(t: Triple) -> Vec3 {
     Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32)
 }
-
-/// Meshes already loaded, by the path they were loaded from: a file used twice is read once.
-pub type MeshCache = HashMap<PathBuf, Mesh>;
 
 impl Scene {
     /// Builds the world; relative mesh paths are resolved against `base_dir` (the scene file's
@@ -56,26 +56,43 @@ impl Scene {
             filter: self.render.shadow_filter,
         };
         world.shadow_casting = self.lights.iter().map(|l| l.shadows).collect();
+        let mut textures = TextureTable::default();
         for (index, object) in self.objects.iter().enumerate() {
-            let mesh = match (&object.mesh, object.primitive) {
-                (Some(file), _) => {
-                    let path = base_dir.join(file);
-                    if !cache.contains_key(&path) {
-                        let loaded = load_mesh(&path).map_err(|e| SceneError {
+            let key = |k: &str| format!("objects[{index}].{k}");
+            let mesh_path = object.mesh.as_ref().map(|file| base_dir.join(file));
+            if let Some(path) = &mesh_path {
+                if !cache.contains_key(path) {
+                    let loaded = load_mesh(path).map_err(|e| match &self.source.0 {
+                        Some(_) => self.key_error(base_dir, &key("mesh"), &e.to_string()),
+                        None => SceneError {
                             file: e.path.clone(),
                             line: e.line,
                             column: None,
                             message: e.message.clone(),
-                        })?;
-                        cache.insert(path.clone(), loaded.mesh);
-                    }
-                    &cache[&path]
+                        },
+                    })?;
+                    cache.warn(loaded.warnings);
+                    cache.insert(path.clone(), loaded.mesh);
                 }
-                (None, Some(shape)) => &primitive_mesh(shape, object.resolution),
+            }
+            let texture = match object.material.texture.as_deref() {
+                None => SceneTexture::Keep,
+                Some("none") => SceneTexture::Remove,
+                Some(file) => {
+                    let path = base_dir.join(file);
+                    let image = cache.texture(&path).map_err(|e| {
+                        self.key_error(base_dir, &key("material.texture"), &e.to_string())
+                    })?;
+                    SceneTexture::Use(TextureRef::repeating(image))
+                }
+            };
+            let mesh: Cow<'_, Mesh> = match (&mesh_path, object.primitive) {
+                (Some(path), _) => Cow::Borrowed(cache.get(path).expect("loaded above")),
+                (None, Some(shape)) => Cow::Owned(primitive_mesh(shape, object.resolution)),
                 (None, None) => unreachable!("validated: an object has a mesh or a primitive"),
             };
-            let reduced = object.simplify.map(|spec| simplified(mesh, spec));
-            let mesh = reduced.as_ref().unwrap_or(mesh);
+            let reduced = object.simplify.map(|spec| simplified(&mesh, spec));
+            let mesh = reduced.as_ref().unwrap_or(&mesh);
             let mode = object.normals.unwrap_or_default();
             let crease = object
                 .crease_angle
@@ -87,11 +104,9 @@ impl Scene {
                     format!("objects[{index}].normals = \"file\": {what} has no normals"),
                 )
             })?;
-            world.add_mesh(
-                mesh,
-                object.world_from_object(),
-                object.material.to_material(),
-            );
+            let materials =
+                object_materials(&object.material, mesh, &texture, &mut world, &mut textures);
+            world.add_object(mesh, object.world_from_object(), &materials);
         }
         Ok(world)
     }
@@ -200,22 +215,5 @@ impl ObjectDef {
             r.x.to_radians(),
         );
         Mat4::from_scale_rotation_translation(scale, rotation, v3(self.translate))
-    }
-}
-
-impl MaterialDef {
-    /// The material with its defaults applied (`ambient_color` = `color`, `specular_color` =
-    /// white).
-    pub fn to_material(&self) -> Material {
-        let color = v3(self.color);
-        Material {
-            color,
-            ambient_color: self.ambient_color.map_or(color, v3),
-            specular_color: self.specular_color.map_or(Vec3::ONE, v3),
-            ka: self.ka as f32,
-            kd: self.kd as f32,
-            ks: self.ks as f32,
-            shininess: self.shininess as f32,
-        }
     }
 }

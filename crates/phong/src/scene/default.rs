@@ -11,11 +11,11 @@ impl Scene {
             primitive: Some(Primitive::Sphere),
             translate: [x, 1.0, 0.0],
             material: MaterialDef {
-                color: [0.85, 0.25, 0.2],
-                ka: 0.6,
-                kd: 0.8,
-                ks: 0.7,
-                shininess,
+                color: Some([0.85, 0.25, 0.2]),
+                ka: Some(0.6),
+                kd: Some(0.8),
+                ks: Some(0.7),
+                shininess: Some(shininess),
                 ..MaterialDef::default()
             },
             ..ObjectDef::default()
@@ -25,11 +25,11 @@ impl Scene {
             resolution: Some(64),
             scale: Scale::Uniform(40.0),
             material: MaterialDef {
-                color: [0.55, 0.55, 0.5],
-                ka: 0.5,
-                kd: 0.9,
-                ks: 0.1,
-                shininess: 8.0,
+                color: Some([0.55, 0.55, 0.5]),
+                ka: Some(0.5),
+                kd: Some(0.9),
+                ks: Some(0.1),
+                shininess: Some(8.0),
                 ..MaterialDef::default()
             },
             ..ObjectDef::default()
@@ -74,6 +74,7 @@ impl Scene {
                 sphere(2.5, 50.0),
                 floor,
             ],
+            source: SourceText::default(),
         }
     }
 }

@@ -26,6 +26,21 @@ pub struct Scene {
     /// `[[objects]]`.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub objects: Vec<ObjectDef>,
+    /// The text the scene was read from, so that errors found while building it (a missing
+    /// mesh or texture) can name the line of their key. Not part of the scene's value.
+    #[serde(skip)]
+    pub source: SourceText,
+}
+
+/// The file and text a scene was parsed from (see [`Scene::source`]); every two compare
+/// equal.
+#[derive(Clone, Debug, Default)]
+pub struct SourceText(pub Option<std::sync::Arc<(std::path::PathBuf, String)>>);
+
+impl PartialEq for SourceText {
+    fn eq(&self, _: &SourceText) -> bool {
+        true
+    }
 }
 
 /// `[render]`.
@@ -297,38 +312,49 @@ pub enum SimplifyDef {
     },
 }
 
-/// `[objects.material]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// `[objects.material]`: each key given replaces that key on every face of the object (SPEC §6);
+/// a key not given keeps the mesh file's value, or the default material's (SPEC §5) on faces
+/// without one.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MaterialDef {
-    /// `Cd`, each channel in [0, 1].
-    pub color: Triple,
-    /// In [0, 1].
-    pub ka: f64,
-    /// In [0, 1].
-    pub kd: f64,
-    /// In [0, 1].
-    pub ks: f64,
-    /// ≥ 0.
-    pub shininess: f64,
-    /// `Ca`; default `color`.
+    /// `Cd`, each channel in [0, 1] (default [0.8, 0.4, 0.0]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub color: Option<Triple>,
+    /// In [0, 1] (default 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ka: Option<f64>,
+    /// In [0, 1] (default 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kd: Option<f64>,
+    /// In [0, 1] (default 0.5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ks: Option<f64>,
+    /// ≥ 0 (default 32).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f64>,
+    /// `Ca`; default: follows `color` (and the texture).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ambient_color: Option<Triple>,
     /// `Cs`; default white.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub specular_color: Option<Triple>,
+    /// A PNG or JPEG file (relative to the scene file) multiplying `Cd`, or `"none"` to remove
+    /// the mesh file's textures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub texture: Option<String>,
 }
 
-impl Default for MaterialDef {
-    fn default() -> Self {
+impl MaterialDef {
+    /// Every key of the default material (SPEC §5) given, where this one does not give it.
+    pub fn filled(&self) -> MaterialDef {
         MaterialDef {
-            color: [0.8, 0.4, 0.0],
-            ka: 1.0,
-            kd: 1.0,
-            ks: 0.5,
-            shininess: 32.0,
-            ambient_color: None,
-            specular_color: None,
+            color: self.color.or(Some([0.8, 0.4, 0.0])),
+            ka: self.ka.or(Some(1.0)),
+            kd: self.kd.or(Some(1.0)),
+            ks: self.ks.or(Some(0.5)),
+            shininess: self.shininess.or(Some(32.0)),
+            ..self.clone()
         }
     }
 }

@@ -7,8 +7,9 @@ use glam::Vec3;
 /// A scene showing the mesh file `mesh` (as written into the scene) whose bounds are
 /// `min..max`: the camera looks at the bounding sphere's centre from the front, a little above
 /// and to the right, at the distance where the sphere fills the vertical field of view; a warm
-/// key light, a cool fill light and a rim light with window attenuation.
-pub fn mesh_scene(mesh: &str, min: Vec3, max: Vec3) -> Scene {
+/// key light, a cool fill light and a rim light with window attenuation. The object takes the
+/// rig's grey material unless the file `has_materials` of its own.
+pub fn mesh_scene(mesh: &str, min: Vec3, max: Vec3, has_materials: bool) -> Scene {
     let centre = (min + max) * 0.5;
     let radius = ((max - min).length() * 0.5).max(1e-6);
     let fov_y = 40.0f32;
@@ -54,15 +55,21 @@ pub fn mesh_scene(mesh: &str, min: Vec3, max: Vec3) -> Scene {
         ],
         objects: vec![ObjectDef {
             mesh: Some(mesh.to_string()),
-            material: MaterialDef {
-                color: [0.75, 0.75, 0.72],
-                ka: 0.4,
-                kd: 0.9,
-                ks: 0.4,
-                shininess: 32.0,
-                ..MaterialDef::default()
+            // The rig's material where the file has none of its own (SPEC §6); a file's
+            // materials are drawn as they are.
+            material: match has_materials {
+                true => MaterialDef::default(),
+                false => MaterialDef {
+                    color: Some([0.75, 0.75, 0.72]),
+                    ka: Some(0.4),
+                    kd: Some(0.9),
+                    ks: Some(0.4),
+                    shininess: Some(32.0),
+                    ..MaterialDef::default()
+                },
             },
             ..ObjectDef::default()
         }],
+        source: SourceText::default(),
     }
 }

@@ -5,13 +5,16 @@
 //! `scene.toml:14:1: lights[1].attenuation.radius must be > 0, got -2`.
 
 mod build;
+mod cache;
 mod default;
 mod format;
 mod framing;
 mod locate;
+mod materials;
 mod validate;
 
-pub use build::{MeshCache, primitive_mesh, simplified};
+pub use build::{primitive_mesh, simplified};
+pub use cache::MeshCache;
 pub use format::*;
 pub use framing::mesh_scene;
 pub use validate::{Invalid, MAX_IMAGE_SIDE};
@@ -108,7 +111,43 @@ impl Scene {
                 ..SceneError::in_file(file, bad.to_string())
             }
         })?;
-        Ok(scene)
+        Ok(scene.with_source(file, text))
+    }
+
+    /// The scene remembering the file and text it was read from (for the lines of errors
+    /// found while building it).
+    fn with_source(mut self, file: &Path, text: &str) -> Scene {
+        self.source = SourceText(Some(std::sync::Arc::new((
+            file.to_path_buf(),
+            text.to_string(),
+        ))));
+        self
+    }
+
+    /// An error about `key` (a key path such as `objects[2].mesh`) found while building the
+    /// scene: against the scene file and the key's line when the scene was read from text,
+    /// else against `fallback` (the scene's folder).
+    pub(crate) fn key_error(&self, fallback: &Path, key: &str, message: &str) -> SceneError {
+        match &self.source.0 {
+            Some(source) => {
+                let (path, text) = &**source;
+                let found = if path
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+                {
+                    None
+                } else {
+                    locate::find_key(text, key)
+                };
+                let (line, column) = found.unzip();
+                SceneError {
+                    line,
+                    column,
+                    ..SceneError::in_file(path, format!("{key}: {message}"))
+                }
+            }
+            None => SceneError::in_file(fallback, format!("{key}: {message}")),
+        }
     }
 
     /// Parses and checks the JSON form; `file` is used in messages.
@@ -121,7 +160,7 @@ impl Scene {
         scene
             .validate()
             .map_err(|bad| SceneError::in_file(file, bad.to_string()))?;
-        Ok(scene)
+        Ok(scene.with_source(file, text))
     }
 
     /// The scene as TOML text (the keys of SPEC §5).

@@ -359,11 +359,23 @@ impl ObjectDef {
 impl MaterialDef {
     fn validate(&self, at: &str) -> Check {
         let key = |k: &str| format!("{at}.{k}");
-        color(&key("color"), self.color, 1.0)?;
-        within(&key("ka"), self.ka, 0.0, 1.0)?;
-        within(&key("kd"), self.kd, 0.0, 1.0)?;
-        within(&key("ks"), self.ks, 0.0, 1.0)?;
-        non_negative(&key("shininess"), self.shininess)?;
+        if let Some(c) = self.color {
+            color(&key("color"), c, 1.0)?;
+        }
+        for (name, value) in [("ka", self.ka), ("kd", self.kd), ("ks", self.ks)] {
+            if let Some(v) = value {
+                within(&key(name), v, 0.0, 1.0)?;
+            }
+        }
+        if let Some(v) = self.shininess {
+            non_negative(&key("shininess"), v)?;
+        }
+        if self.texture.as_deref().is_some_and(|t| t.trim().is_empty()) {
+            return fail(
+                &key("texture"),
+                "must name an image file or be \"none\"".into(),
+            );
+        }
         if let Some(c) = self.ambient_color {
             color(&key("ambient_color"), c, 1.0)?;
         }

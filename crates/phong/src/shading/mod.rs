@@ -8,7 +8,8 @@
 //! - `flat`: each triangle lit once at its centroid;
 //! - `pass`: the frame's shading inputs and the walk over a rasterised tile;
 //! - `multisample`: pixels whose samples show several triangles, and their resolve;
-//! - `sample`: one shaded pixel and how it is stored.
+//! - `sample`: one shaded pixel and how it is stored;
+//! - `texturing`: texture coordinates and the filtered texel at a shaded point.
 
 pub(crate) mod flat;
 pub(crate) mod gouraud;
@@ -20,10 +21,11 @@ pub(crate) mod per_pixel;
 pub mod phong;
 pub(crate) mod pow;
 pub(crate) mod sample;
+pub(crate) mod texturing;
 
 pub use phong::{
-    Attenuation, Light, LightKind, Material, ShadePoint, SpecularModel, Terms, reflect_about,
-    shade, spot_factor,
+    Attenuation, Light, LightKind, Material, MaterialTexture, ShadePoint, SpecularModel, Terms,
+    reflect_about, shade, spot_factor,
 };
 
 /// Where the reflection model is evaluated (SPEC §2).

@@ -12,6 +12,7 @@ use super::lanes::LANES;
 use super::multisample::MultisampleScratch;
 use super::per_pixel::{Packet, PhongInputs, PhongScratch, two_triangle_run};
 use super::sample::{PixelValue, Sample, store};
+use super::texturing::texel_of;
 use crate::color::{Encoding, pack_rgba, quantize};
 use crate::pipeline::TILE;
 use crate::pipeline::bin::split_id;
@@ -19,6 +20,7 @@ use crate::pipeline::front::TriStore;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles};
 use crate::pipeline::samples::{Pattern, centroid};
 use crate::pipeline::segment::{Background, Segment};
+use crate::pipeline::setup::ScreenTri;
 use crate::pipeline::tile::{Shaded, TileShader};
 use crate::shadow::Occluders;
 use crate::world::World;
@@ -91,6 +93,7 @@ impl<'a> ShadePass<'a> {
             encoding,
             shadows,
             world,
+            textured: !world.textures.is_empty(),
         };
         ShadePass {
             world,
@@ -108,6 +111,31 @@ impl<'a> ShadePass<'a> {
     /// The flat or Gouraud sample of pixel (x, y), covered by screen triangle `id`.
     #[inline(always)]
     fn prelit_sample(&self, id: u32, x: i32, y: i32) -> Sample {
+        let sample = self.untextured_prelit_sample(id, x, y);
+        match self.phong.textured {
+            true => self.with_texel(sample, self.tris.tri(id), [x, y], [0.0; 2]),
+            false => sample,
+        }
+    }
+
+    /// `sample` of screen triangle `t` at `offset` pixels from the centre of pixel `xy` with
+    /// its material's texel applied (SPEC §6: the texture multiplies `Cd`, and `Ca` where it
+    /// follows `Cd`, at every pixel; lit values interpolated or taken once keep their diffuse
+    /// and ambient sums apart from the specular one, so the product is exact).
+    #[inline(never)]
+    fn with_texel(&self, sample: Sample, t: &ScreenTri, xy: [i32; 2], offset: [f32; 2]) -> Sample {
+        let w = self.world;
+        let material = &w.materials[w.triangle_material[t.source as usize] as usize];
+        if material.texture.is_none() {
+            return sample;
+        }
+        let texel = texel_of(w, material, t, xy, offset);
+        sample.textured(texel, material.ambient_textured)
+    }
+
+    /// [`ShadePass::prelit_sample`] before any texture.
+    #[inline(always)]
+    fn untextured_prelit_sample(&self, id: u32, x: i32, y: i32) -> Sample {
         match &self.prelit {
             Prelit::Triangles(samples) => {
                 let (chunk, i) = split_id(id);
@@ -268,10 +296,18 @@ impl ShadePass<'_> {
                     results[at] = gouraud::sample_at(self.world, lit, t, xy, sub);
                 }
             }
+            if self.phong.textured && !per_pixel_mode(&self.prelit) {
+                results[at] = self.with_texel(results[at], t, xy, sub);
+            }
         }
         packet.flush_into(&self.phong, &phong.planes, results);
         shaded
     }
+}
+
+/// Whether the frame is shaded per pixel (its textures are applied in the packets).
+fn per_pixel_mode(prelit: &Prelit) -> bool {
+    matches!(prelit, Prelit::PerPixel)
 }
 
 /// One row of a tile as the shading walks it.

@@ -12,6 +12,7 @@ use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, ligh
 use super::lanes::{LANES, Lane, Lane3};
 use super::phong::Material;
 use super::sample::{Sample, store};
+use super::texturing::{UvPlanes, texel};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
 use crate::pipeline::TILE;
 use crate::pipeline::front::TriStore;
@@ -39,8 +40,10 @@ pub(crate) struct PhongInputs<'a> {
     pub encoding: Encoding,
     /// The frame's shadow casters, when it has shadows.
     pub shadows: Option<&'a Occluders>,
-    /// The world (its lights and triangles, for the shadow rays).
+    /// The world (its lights and triangles, for the shadow rays; its textures).
     pub world: &'a World,
+    /// Whether any material has a texture.
+    pub textured: bool,
 }
 
 /// A tile's per-pixel working memory.
@@ -163,6 +166,8 @@ pub(crate) struct Packet {
     visibility: Vec<Lane>,
     /// Each lane's `shadow` value (1 without shadows).
     shadow: ShadowLanes,
+    /// With textures: each lane's filtered texel (multiplying its `Cd`).
+    texel: Lane3,
 }
 
 /// The lanes' `shadow` values: no shadow (1) until a frame with shadows sets them.
@@ -183,6 +188,8 @@ pub(crate) struct PhongTri {
     material: u32,
     /// The source triangle (whose face normal shadow rays leave along).
     source: u32,
+    /// The texture coordinates' planes, where the material has a texture.
+    uv: Option<UvPlanes>,
 }
 
 impl PhongTri {
@@ -194,11 +201,14 @@ impl PhongTri {
             let n = w.normals[vi[0]] * b.x + w.normals[vi[1]] * b.y + w.normals[vi[2]] * b.z;
             [p.x, p.y, p.z, n.x, n.y, n.z]
         });
+        let material = w.triangle_material[t.source as usize];
+        let textured = w.materials[material as usize].texture.is_some();
         PhongTri {
             planes: Planes::new(t, attrs),
             sign: if t.back_facing { -1.0 } else { 1.0 },
-            material: w.triangle_material[t.source as usize],
+            material,
             source: t.source,
+            uv: textured.then(|| UvPlanes::new(w, t)),
         }
     }
 }
@@ -321,14 +331,7 @@ impl Packet {
         let lights = &inputs.world.lights;
         self.visibility.resize(lights.len(), [1.0; LANES]);
         for k in 0..LANES {
-            let (shown, slot) = match self.run {
-                Some(run) => {
-                    let second = (run.second_lanes >> k) & 1 == 1;
-                    let slot = if second { run.second } else { self.slot[0] };
-                    ((run.covered >> k) & 1 == 1, slot)
-                }
-                None => (k < self.count, self.slot[k]),
-            };
+            let (shown, slot) = self.lane_slot(k);
             if !shown {
                 for lane in self.visibility.iter_mut() {
                     lane[k] = 1.0;
@@ -349,6 +352,64 @@ impl Packet {
         true
     }
 
+    /// Whether lane `k` shows a triangle, and its plane slot.
+    #[inline(always)]
+    fn lane_slot(&self, k: usize) -> (bool, u32) {
+        match self.run {
+            Some(run) => {
+                let second = (run.second_lanes >> k) & 1 == 1;
+                let slot = if second { run.second } else { self.slot[0] };
+                ((run.covered >> k) & 1 == 1, slot)
+            }
+            None => (k < self.count, self.slot[k]),
+        }
+    }
+
+    /// With textures: each shown lane's texel at its shading point (`sub` offsets for the
+    /// fragments of multisampled pixels), multiplying its `kd·Cd` and, where `Ca` follows
+    /// `Cd`, its ambient term (SPEC §6).
+    #[inline(never)]
+    fn apply_textures(&mut self, inputs: &PhongInputs, tris: &[PhongTri], sub: bool) {
+        for k in 0..LANES {
+            let (shown, slot) = self.lane_slot(k);
+            let t = shown.then(|| &tris[slot as usize]);
+            let Some((t, Some(uv))) = t.map(|t| (t, &t.uv)) else {
+                for c in 0..3 {
+                    self.texel[c][k] = 1.0;
+                }
+                continue;
+            };
+            let xy = match self.run {
+                Some(_) => [self.xy[0][0] + k as i32, self.xy[0][1]],
+                None => self.xy[k],
+            };
+            let offset = if sub { self.sub[k] } else { [0.0; 2] };
+            let (at, d) = uv.at(xy, offset);
+            let material = &inputs.materials[t.material as usize];
+            let value = texel(inputs.world, material, at, &d);
+            for c in 0..3 {
+                self.texel[c][k] = value[c];
+                self.m.kd_cd[c][k] *= value[c];
+                if material.ambient_textured {
+                    self.ambient[c][k] *= value[c];
+                }
+            }
+        }
+    }
+
+    /// Lane `k`'s ambient term and unlit colour (its `Cd`, times its texel with textures).
+    #[inline(always)]
+    fn ambient_and_unlit(&self, inputs: &PhongInputs, k: usize) -> (Vec3, Vec3) {
+        let ambient = Vec3::new(self.ambient[0][k], self.ambient[1][k], self.ambient[2][k]);
+        let color = inputs.materials[self.material[k] as usize].color;
+        if inputs.textured {
+            let texel = Vec3::new(self.texel[0][k], self.texel[1][k], self.texel[2][k]);
+            (ambient, color * texel)
+        } else {
+            (ambient, color)
+        }
+    }
+
     /// Adds the shading point `sub` pixels from the centre of pixel (x, y), covered by plane
     /// slot `slot`, whose result goes to entry `i` of [`Packet::flush_into`]'s output.
     #[inline(always)]
@@ -367,15 +428,18 @@ impl Packet {
             let dy = (self.xy[k][1] - t.planes.origin[1]) as f32 + self.sub[k][1];
             self.set_lane(k, t, &inputs.folded[t.material as usize], dx, dy);
         }
+        if inputs.textured {
+            self.apply_textures(inputs, tris, true);
+        }
         normalize_lanes(&mut self.n, &self.sign);
         let shadowed = self.see(inputs, tris);
         let visibility = shadowed.then_some(&self.visibility[..]);
         let lit = light_lanes(&inputs.lighting, &self.p, &self.n, &self.m, visibility);
         for k in 0..self.count {
-            let material = self.material[k] as usize;
+            let (ambient, unlit) = self.ambient_and_unlit(inputs, k);
             out[self.index[k]] = Sample {
-                terms: lane_terms(&lit, k, inputs.folded[material].ambient),
-                unlit: inputs.materials[material].color,
+                terms: lane_terms(&lit, k, ambient),
+                unlit,
                 normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
                 shadow: self.shadow.0[k],
             };
@@ -390,6 +454,9 @@ impl Packet {
             return;
         }
         self.interpolate(tris, &inputs.folded);
+        if inputs.textured {
+            self.apply_textures(inputs, tris, false);
+        }
         normalize_lanes(&mut self.n, &self.sign);
         let shadowed = self.see(inputs, tris);
         let visibility = shadowed.then_some(&self.visibility[..]);
@@ -432,10 +499,10 @@ impl Packet {
                     // The background, already written.
                     continue;
                 }
-                let material = self.material[k] as usize;
+                let (ambient, unlit) = self.ambient_and_unlit(inputs, k);
                 let s = Sample {
-                    terms: lane_terms(&lit, k, inputs.folded[material].ambient),
-                    unlit: inputs.materials[material].color,
+                    terms: lane_terms(&lit, k, ambient),
+                    unlit,
                     normal: Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]),
                     shadow: self.shadow.0[k],
                 };

@@ -13,7 +13,17 @@
 //! Blinn-Phong replaces `max(V·R, 0)` by `max(n·H, 0)` with `H = normalize(L + V)`. The ambient
 //! term is never attenuated. `0^0` is 1, so shininess 0 never produces NaN.
 
+use crate::texture::Wrap;
 use glam::Vec3;
+
+/// A material's diffuse texture: which of the world's textures, and how it wraps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaterialTexture {
+    /// Index into `World::textures`.
+    pub id: u32,
+    /// Wrap of u and of v.
+    pub wrap: [Wrap; 2],
+}
 
 /// A surface's reflection coefficients and colours (linear RGB, each channel in [0, 1]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +42,26 @@ pub struct Material {
     pub ks: f32,
     /// Specular exponent ≥ 0.
     pub shininess: f32,
+    /// The diffuse texture, whose filtered value multiplies `Cd` at each shaded point (SPEC §6).
+    pub texture: Option<MaterialTexture>,
+    /// Whether `Ca` is the diffuse colour's and so multiplied by the texture too (an MTL entry
+    /// without `Ka`, a scene material without `ambient_color`).
+    pub ambient_textured: bool,
+}
+
+impl Material {
+    /// The material at a point where its texture's filtered value is `texel`: `Cd`, and `Ca`
+    /// where it follows `Cd`, multiplied by it.
+    pub fn textured(&self, texel: Vec3) -> Material {
+        Material {
+            color: self.color * texel,
+            ambient_color: match self.ambient_textured {
+                true => self.ambient_color * texel,
+                false => self.ambient_color,
+            },
+            ..*self
+        }
+    }
 }
 
 impl Default for Material {
@@ -46,6 +76,8 @@ impl Default for Material {
             kd: 1.0,
             ks: 0.5,
             shininess: 32.0,
+            texture: None,
+            ambient_textured: true,
         }
     }
 }

@@ -24,6 +24,21 @@ pub(crate) struct Sample {
     pub shadow: f32,
 }
 
+impl Sample {
+    /// The sample where the material's texel is `texel`: the diffuse term and `Cd` (the unlit
+    /// value) multiplied by it, and the ambient term where `Ca` follows `Cd`. The model is
+    /// linear in `Cd` and `Ca`, so this equals evaluating it with the textured colours.
+    #[inline]
+    pub fn textured(mut self, texel: Vec3, ambient_textured: bool) -> Sample {
+        self.terms.diffuse *= texel;
+        if ambient_textured {
+            self.terms.ambient *= texel;
+        }
+        self.unlit *= texel;
+        self
+    }
+}
+
 /// The reflection model at one point with the world's lights, each seen through `occluders`
 /// from `p_world` on a surface of unit geometric normal `face`.
 pub(crate) fn evaluate(

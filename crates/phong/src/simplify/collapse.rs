@@ -63,6 +63,8 @@ pub(crate) struct State {
     /// [`pack_direction`] (3 bytes instead of 12: this array is read for every face a check
     /// visits, and was one of its main cache misses).
     pub face_normal0: Vec<[i8; 3]>,
+    /// Each face's index in the input mesh (by default, its index here).
+    pub face_source: Vec<u32>,
     pub vertex_alive: Vec<bool>,
     /// The live vertices (increasing) as of the last [`State::compact`] with the adjacency.
     live: Vec<u32>,
@@ -117,6 +119,7 @@ impl State {
             vertex_alive,
             live_faces: faces.len(),
             face_normal0,
+            face_source: (0..faces.len() as u32).collect(),
             remap: (0..n as u32).collect(),
             mark: vec![0; n],
             stamp: 0,
@@ -158,10 +161,12 @@ impl State {
             let t = self.faces[i].map(|v| self.remap[v as usize]);
             self.faces[w] = t;
             self.face_normal0[w] = self.face_normal0[i];
+            self.face_source[w] = self.face_source[i];
             w += usize::from((t[0] != t[1]) & (t[1] != t[2]) & (t[2] != t[0]));
         }
         self.faces.truncate(w);
         self.face_normal0.truncate(w);
+        self.face_source.truncate(w);
         debug_assert_eq!(w, self.live_faces);
         if adjacency {
             // Compacted without branching on which stay (a third die in a pass, by chance).

@@ -332,6 +332,7 @@ mod tests {
             positions: vec![p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)],
             normals: Vec::new(),
             indices: vec![[0, 1, 2], [0, 2, 3]],
+            ..Default::default()
         }
     }
 

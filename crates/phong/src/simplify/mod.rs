@@ -92,7 +92,7 @@ fn simplify_here(mesh: &Mesh, opts: &SimplifyOptions) -> SimplifyResult {
     let max_error = opts.max_error.map(|e| f64::from(e) * diag);
     let outcome = passes::run(&mut state, opts.target_triangles, max_error);
     let triangles_before = mesh.indices.len();
-    let out = compact(&state);
+    let out = compact(&state, mesh);
     SimplifyResult {
         stopped_by_error: outcome.skipped_for_error && out.indices.len() > opts.target_triangles,
         triangles_before,
@@ -115,7 +115,11 @@ pub fn bbox_diagonal(points: &[Vec3]) -> f32 {
 
 /// Welds, builds the adjacency, the quadrics and the boundary flags.
 fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
-    let (pos, faces) = topology::weld_in_morton_order(mesh);
+    let topology::Welded {
+        positions: pos,
+        faces,
+        face_source,
+    } = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
     // Each face's plane, and its input normal for the flip test.
     let (planes, normal0): (Vec<Plane>, Vec<[i8; 3]>) = faces
@@ -147,7 +151,9 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
             (q, on_boundary)
         })
         .unzip();
-    State::new(pos, quad, boundary, faces, normal0, adj, lock_boundary)
+    let mut state = State::new(pos, quad, boundary, faces, normal0, adj, lock_boundary);
+    state.face_source = face_source;
+    state
 }
 
 /// A face's unit normal `n` and its weight (its area), in `f32`: 16 bytes a face instead of 40
@@ -253,8 +259,9 @@ fn closed_fan_n<const N: usize>(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool 
 }
 
 /// The live vertices (in input order) and faces (in input order; [`State::compact`]ed) as a
-/// mesh.
-fn compact(state: &State) -> Mesh {
+/// mesh, each face with the material of the `input` face it comes from. (Texture coordinates
+/// are not carried: the welded vertices have one position and many.)
+fn compact(state: &State, input: &Mesh) -> Mesh {
     let mut new_id = vec![u32::MAX; state.pos.len()];
     let mut positions = Vec::with_capacity(state.live_vertices);
     for (v, id) in new_id.iter_mut().enumerate() {
@@ -268,9 +275,17 @@ fn compact(state: &State) -> Mesh {
         .iter()
         .map(|t| t.map(|i| new_id[i as usize]))
         .collect();
+    let face_materials = match input.face_materials.is_empty() {
+        true => Vec::new(),
+        false => (state.face_source.iter())
+            .map(|&f| input.face_materials[f as usize])
+            .collect(),
+    };
     Mesh {
         positions,
-        normals: Vec::new(),
         indices,
+        materials: input.materials.clone(),
+        face_materials,
+        ..Mesh::default()
     }
 }

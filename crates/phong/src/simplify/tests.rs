@@ -27,6 +27,7 @@ fn welded(mesh: &Mesh) -> Mesh {
         positions,
         normals: Vec::new(),
         indices,
+        ..Default::default()
     }
 }
 

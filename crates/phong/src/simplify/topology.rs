@@ -64,7 +64,7 @@ pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
 /// positions share a code: each run of equal codes is split into groups of equal positions
 /// (represented by their lowest index, as `weld` does) and numbered in order. The result is
 /// the same as `weld` followed by ordering the welded vertices by (code, index).
-pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> Welded {
     let n = mesh.positions.len();
     // Adding +0.0 turns −0.0 into +0.0, so the two zeros weld.
     let bits = |i: usize| {
@@ -115,35 +115,51 @@ pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>) {
             }
         }
     }
-    let triangles = mesh.indices.iter().filter_map(|t| {
+    let triangles = mesh.indices.iter().enumerate().filter_map(|(f, t)| {
         let t = t.map(|i| new_id[i as usize]);
-        (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]).then_some(t)
+        (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]).then_some((t, f as u32))
     });
-    let sorted = sort_by_lowest_vertex(triangles, positions.len());
-    (positions, sorted)
+    let (faces, face_source) = sort_by_lowest_vertex(triangles, positions.len());
+    Welded {
+        positions,
+        faces,
+        face_source,
+    }
 }
 
-/// `triangles` (iterated twice, so that no list of them is stored) sorted stably by their
-/// lowest vertex (a counting sort).
+/// A mesh welded by position (see [`weld_in_morton_order`]).
+pub(crate) struct Welded {
+    /// The distinct positions.
+    pub positions: Vec<Vec3>,
+    /// The faces that are not degenerate after welding.
+    pub faces: Vec<[u32; 3]>,
+    /// Each face's index in the input mesh (its material comes from there).
+    pub face_source: Vec<u32>,
+}
+
+/// `triangles` with their input index (iterated twice, so that no list of them is stored)
+/// sorted stably by their lowest vertex (a counting sort).
 fn sort_by_lowest_vertex(
-    triangles: impl Iterator<Item = [u32; 3]> + Clone,
+    triangles: impl Iterator<Item = ([u32; 3], u32)> + Clone,
     vertex_count: usize,
-) -> Vec<[u32; 3]> {
+) -> (Vec<[u32; 3]>, Vec<u32>) {
     let lowest = |t: &[u32; 3]| t[0].min(t[1]).min(t[2]) as usize;
     let mut start = vec![0u32; vertex_count + 1];
-    for t in triangles.clone() {
+    for (t, _) in triangles.clone() {
         start[lowest(&t) + 1] += 1;
     }
     for v in 0..vertex_count {
         start[v + 1] += start[v];
     }
     let mut out = vec![[0u32; 3]; start[vertex_count] as usize];
-    for t in triangles {
+    let mut source = vec![0u32; out.len()];
+    for (t, f) in triangles {
         let slot = &mut start[lowest(&t)];
         out[*slot as usize] = t;
+        source[*slot as usize] = f;
         *slot += 1;
     }
-    out
+    (out, source)
 }
 
 /// Interleaves the low 10 bits of `x`, `y`, `z` into a 30-bit Morton code.
@@ -278,6 +294,7 @@ mod tests {
             positions,
             normals: Vec::new(),
             indices: triangles,
+            ..Default::default()
         };
         assert_eq!(manifold_report(&welded), ManifoldReport::default());
     }
@@ -286,7 +303,8 @@ mod tests {
     fn morton_order_welds_like_weld() {
         let m = shapes::cube();
         let (p0, t0, _) = weld(&m);
-        let (p1, t1) = weld_in_morton_order(&m);
+        let welded = weld_in_morton_order(&m);
+        let (p1, t1) = (welded.positions, welded.faces);
         assert_eq!((p0.len(), t0.len()), (p1.len(), t1.len()));
         let corners = |p: &[Vec3], t: &[[u32; 3]]| {
             let mut c: Vec<[[u32; 3]; 3]> = t

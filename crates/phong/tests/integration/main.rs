@@ -9,3 +9,4 @@ mod reference;
 mod scenes;
 mod shading_modes;
 mod shadows;
+mod textures;

@@ -191,7 +191,7 @@ fn ray_shadows_match_the_reference() {
 #[test]
 fn test_scenes_match_the_reference() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
-    for name in ["lights", "inside"] {
+    for name in ["lights", "inside", "textured"] {
         let scene =
             Scene::load(&dir.join(format!("{name}.toml"))).unwrap_or_else(|e| panic!("{e}"));
         assert_scene_equivalent(scene, &dir, name, &[1, 4]);
@@ -287,6 +287,7 @@ fn random_material(r: &mut Rng) -> Material {
         kd: r.unit(),
         ks: r.unit(),
         shininess: r.pick(&[0.0, 1.0, 5.0, 32.0, 7.3, 100.0, 64.0, 65.0]),
+        ..Material::default()
     }
 }
 
@@ -338,6 +339,7 @@ fn random_soup(r: &mut Rng) -> Mesh {
         positions,
         normals,
         indices,
+        ..Default::default()
     }
 }
 

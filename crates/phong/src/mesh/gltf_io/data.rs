@@ -4,7 +4,7 @@
 
 use std::borrow::Cow;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use gltf::accessor::{DataType, Dimensions};
 
 use crate::mesh::text::shorten;
@@ -177,6 +177,9 @@ fn view_bytes<'b>(
     })
 }
 
+/// Most elements of an accessor without a buffer view (all zeros) accepted.
+const MAX_ZERO_ELEMENTS: usize = 50_000_000;
+
 /// The bytes of every element of `acc` (each `size` long), after all bounds checks.
 fn elements<'b>(
     acc: &gltf::Accessor<'_>,
@@ -189,7 +192,15 @@ fn elements<'b>(
         return Err(fail("sparse accessors are not supported".into()));
     }
     let Some(view) = acc.view() else {
-        return Err(fail("has no buffer view".into()));
+        // glTF 2.0 §3.6.2.4: an accessor without a buffer view holds zeros.
+        static ZEROS: [u8; 16] = [0; 16];
+        if acc.count() > MAX_ZERO_ELEMENTS || size > ZEROS.len() {
+            return Err(fail(format!(
+                "{} elements without a buffer view",
+                acc.count()
+            )));
+        }
+        return Ok(vec![&ZEROS[..size]; acc.count()]);
     };
     let count = acc.count();
     let stride = view.stride().unwrap_or(size);
@@ -240,6 +251,75 @@ pub(super) fn read_vec3(
         .iter()
         .map(|e| Vec3::new(float(&e[0..4]), float(&e[4..8]), float(&e[8..12])))
         .collect())
+}
+
+/// A `TEXCOORD_n` accessor (`VEC2` of float, or of normalised unsigned byte or short), with v
+/// turned to SPEC §6's bottom-left origin (`v = 1 − v_glTF`).
+pub(super) fn read_texcoords(
+    acc: &gltf::Accessor<'_>,
+    buffers: &[Cow<'_, [u8]>],
+) -> Parsed<Vec<Vec2>> {
+    let size = match (acc.dimensions(), acc.data_type(), acc.normalized()) {
+        (Dimensions::Vec2, DataType::F32, _) => 8,
+        (Dimensions::Vec2, DataType::U16, true) => 4,
+        (Dimensions::Vec2, DataType::U8, true) => 2,
+        (d, t, _) => {
+            return Err(Failure::msg(format!(
+                "accessor {} (TEXCOORD) must be VEC2 of FLOAT or of normalised UNSIGNED_BYTE or \
+                 UNSIGNED_SHORT, found {d:?} of {t:?}",
+                acc.index()
+            )));
+        }
+    };
+    let items = elements(acc, size, buffers)?;
+    let uv = |e: &[u8]| -> [f32; 2] {
+        match size {
+            8 => [
+                f32::from_le_bytes([e[0], e[1], e[2], e[3]]),
+                f32::from_le_bytes([e[4], e[5], e[6], e[7]]),
+            ],
+            4 => [0, 2].map(|k| f32::from(u16::from_le_bytes([e[k], e[k + 1]])) / 65535.0),
+            _ => [0, 1].map(|k| f32::from(e[k]) / 255.0),
+        }
+    };
+    Ok(items
+        .iter()
+        .map(|e| {
+            let [u, v] = uv(e);
+            Vec2::new(u, 1.0 - v)
+        })
+        .collect())
+}
+
+/// The encoded bytes of an image: its buffer view, a data URI, or a file beside the glTF
+/// file; `Ok(None)` when it cannot be had (an external file that is missing, or a load from
+/// memory), which is a warning, not an error.
+pub(super) fn image_bytes(
+    image: &gltf::Image<'_>,
+    buffers: &[Cow<'_, [u8]>],
+    source: Source<'_>,
+) -> Parsed<Option<Vec<u8>>> {
+    let i = image.index();
+    match image.source() {
+        gltf::image::Source::View { view, .. } => view_bytes(&view, buffers)
+            .map(|b| Some(b.to_vec()))
+            .map_err(|e| Failure::msg(format!("image {i}: {e}"))),
+        gltf::image::Source::Uri { uri, .. } => {
+            if uri.starts_with("data:") {
+                return load_uri(uri, i, source).map(Some).map_err(|mut f| {
+                    f.message = f.message.replacen("buffer", "image", 1);
+                    f
+                });
+            }
+            if uri.contains("://") {
+                return Ok(None);
+            }
+            let Some(dir) = source.dir else {
+                return Ok(None);
+            };
+            Ok(std::fs::read(dir.join(percent_decode(uri))).ok())
+        }
+    }
 }
 
 /// A `SCALAR` index accessor of unsigned byte, short or int.

@@ -7,18 +7,27 @@
 //! (else the first scene; else all root nodes; else, without nodes, every mesh), with node
 //! transforms applied: positions by the world matrix, normals by its inverse transpose, and
 //! the winding flipped where the matrix mirrors. Normals are kept only if every primitive
-//! has them. The base colour factor of the first primitive with a material becomes
-//! [`MaterialHint::color`] (its alpha the opacity).
+//! has them; `TEXCOORD_0` where any primitive has it (zeros for those without).
+//!
+//! Materials (SPEC §6): every material of the document, in index order, with its base colour
+//! factor and its `baseColorTexture` (PNG or JPEG, from a buffer view, a data URI or a file
+//! beside the glTF file, with its sampler's wrap); each face keeps its primitive's material.
+//! A texture whose image is missing or given only through an extension is a warning, as are
+//! `TEXCOORD_n` sets other than 0; animations, skins and extensions we do not draw are
+//! ignored. Only an `extensionsRequired` entry is an error.
 
 mod data;
 mod write;
 
 use std::borrow::Cow;
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3};
+use std::collections::HashMap;
+use std::sync::Arc;
 
 use super::text::check_utf8;
-use super::{Failure, LoadedMesh, MaterialHint, Mesh, MeshFormat, Parsed, Source};
+use super::{Failure, FileMaterial, Loaded, Mesh, MeshFormat, NO_MATERIAL, Parsed, Source};
+use crate::texture::{TextureImage, TextureRef, Wrap, decode_texture};
 pub(crate) use write::{encode_glb, encode_gltf};
 
 /// Deepest node nesting accepted (deeper means a cycle, most likely).
@@ -31,7 +40,7 @@ const MAX_TRIANGLES: usize = 50_000_000;
 const MAX_VERTICES: usize = 50_000_000;
 
 /// Parses a glTF or GLB file.
-pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<LoadedMesh> {
+pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Parsed<Loaded> {
     let glb = bytes.starts_with(b"glTF");
     if format == MeshFormat::Glb && !glb {
         return Err(Failure::msg(
@@ -45,11 +54,13 @@ pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Pars
     };
     let doc = parse_document(json, !glb)?;
     let buffers = data::load_buffers(&doc, blob, source)?;
+    let mut warnings = Vec::new();
     let mut out = Collector {
         mesh: Mesh::default(),
         normals_complete: true,
-        material: None,
+        any_uvs: false,
     };
+    out.mesh.materials = materials(&doc, &buffers, source, &mut warnings)?;
     if doc.nodes().len() == 0 {
         for mesh in doc.meshes() {
             out.add_mesh(&mesh, Mat4::IDENTITY, &buffers)?;
@@ -60,10 +71,93 @@ pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Pars
             out.add_mesh(&mesh, world, &buffers)?;
         }
     }
-    Ok(LoadedMesh {
-        mesh: out.mesh,
-        material: out.material,
-    })
+    let mut mesh = out.mesh;
+    if mesh.face_materials.iter().all(|&m| m == NO_MATERIAL) {
+        mesh.face_materials.clear();
+    }
+    if !out.any_uvs {
+        mesh.uvs.clear();
+    }
+    Ok(Loaded { mesh, warnings })
+}
+
+/// Every material of `doc` (see the module docs).
+fn materials(
+    doc: &gltf::Document,
+    buffers: &[Cow<'_, [u8]>],
+    source: Source<'_>,
+    warnings: &mut Vec<Failure>,
+) -> Parsed<Vec<FileMaterial>> {
+    let mut decoded: HashMap<usize, Option<Arc<TextureImage>>> = HashMap::new();
+    let mut out = Vec::new();
+    for material in doc.materials() {
+        let i = material.index().unwrap_or(0);
+        let name = material
+            .name()
+            .map_or_else(|| format!("material{i}"), str::to_string);
+        let pbr = material.pbr_metallic_roughness();
+        let [r, g, b, _] = pbr.base_color_factor();
+        let mut m = FileMaterial::gltf(&name, Vec3::new(r, g, b));
+        if let Some(info) = pbr.base_color_texture() {
+            if info.tex_coord() != 0 {
+                warnings.push(Failure::msg(format!(
+                    "material '{name}': its texture uses TEXCOORD_{}; only TEXCOORD_0 is read",
+                    info.tex_coord()
+                )));
+            }
+            let texture = info.texture();
+            let image = match texture.source() {
+                None => {
+                    warnings.push(Failure::msg(format!(
+                        "material '{name}': texture {} has no image we can read (an extension's \
+                         only?); the material keeps its colour",
+                        texture.index()
+                    )));
+                    None
+                }
+                Some(image) => {
+                    let k = image.index();
+                    if let Some(done) = decoded.get(&k) {
+                        done.clone()
+                    } else {
+                        let bytes = data::image_bytes(&image, buffers, source)?;
+                        let what = match image.source() {
+                            gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+                                format!("image {k} ({})", super::text::shorten(uri))
+                            }
+                            _ => format!("image {k}"),
+                        };
+                        let value = match bytes {
+                            None => {
+                                warnings.push(Failure::msg(format!(
+                                    "material '{name}': {what} not found; the material keeps its colour"
+                                )));
+                                None
+                            }
+                            Some(bytes) => Some(Arc::new(
+                                decode_texture(&bytes, &what)
+                                    .map_err(|e| Failure::msg(e.to_string()))?,
+                            )),
+                        };
+                        decoded.insert(k, value.clone());
+                        value
+                    }
+                }
+            };
+            let sampler = texture.sampler();
+            let wrap = |mode| match mode {
+                gltf::texture::WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+                gltf::texture::WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+                gltf::texture::WrappingMode::Repeat => Wrap::Repeat,
+            };
+            m.texture = image.map(|image| TextureRef {
+                image,
+                wrap: [wrap(sampler.wrap_s()), wrap(sampler.wrap_t())],
+            });
+        }
+        out.push(m);
+    }
+    Ok(out)
 }
 
 /// Parses and validates the JSON document; `text_file` gives errors a line.
@@ -80,6 +174,12 @@ fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
         }
     })?;
     check_position_accessors(&root)?;
+    if let Some(ext) = root.extensions_required.first() {
+        return Err(Failure::msg(format!(
+            "the file requires extension {}, which phong cannot honour",
+            super::text::shorten(ext)
+        )));
+    }
     gltf::Document::from_json(root).map_err(|e| {
         let mut message = e.to_string();
         if message.len() > 300 {
@@ -155,6 +255,10 @@ struct Part {
     positions: Vec<Vec3>,
     /// Normals, one per position, if the primitive has them.
     normals: Option<Vec<Vec3>>,
+    /// `TEXCOORD_0`, one per position, if the primitive has it.
+    uvs: Option<Vec<Vec2>>,
+    /// The primitive's material, if it has one.
+    material: u32,
     /// Triangle list indices (a multiple of 3, all in range).
     indices: Vec<u32>,
 }
@@ -169,9 +273,18 @@ fn read_primitive(prim: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Pars
         Some(acc) => Some(data::read_vec3(&acc, buffers, "NORMAL")?),
         None => None,
     };
+    let uvs = match prim.get(&gltf::Semantic::TexCoords(0)) {
+        Some(acc) => Some(data::read_texcoords(&acc, buffers)?),
+        None => None,
+    };
     let n = positions.len();
     if let Some(len) = normals.as_ref().map(Vec::len).filter(|&len| len != n) {
         return Err(Failure::msg(format!("{len} normals for {n} positions")));
+    }
+    if let Some(len) = uvs.as_ref().map(Vec::len).filter(|&len| len != n) {
+        return Err(Failure::msg(format!(
+            "{len} texture coordinates for {n} positions"
+        )));
     }
     let indices = match prim.indices() {
         Some(acc) => data::read_indices(&acc, buffers)?,
@@ -186,9 +299,12 @@ fn read_primitive(prim: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Pars
             "index {bad} is out of range: the primitive has {n} vertices"
         )));
     }
+    let material = prim.material().index().map_or(NO_MATERIAL, |i| i as u32);
     Ok(Part {
         positions,
         normals,
+        uvs,
+        material,
         indices,
     })
 }
@@ -199,8 +315,8 @@ struct Collector {
     mesh: Mesh,
     /// Whether every primitive so far had normals.
     normals_complete: bool,
-    /// Material of the first primitive that has one.
-    material: Option<MaterialHint>,
+    /// Whether any primitive so far had texture coordinates.
+    any_uvs: bool,
 }
 
 impl Collector {
@@ -224,15 +340,6 @@ impl Collector {
                 );
                 f
             })?;
-            let material = prim.material();
-            if self.material.is_none() && material.index().is_some() {
-                let [r, g, b, a] = material.pbr_metallic_roughness().base_color_factor();
-                self.material = Some(MaterialHint {
-                    color: Some([r, g, b]),
-                    opacity: Some(a),
-                    ..MaterialHint::default()
-                });
-            }
             self.append(part, world)?;
         }
         Ok(())
@@ -277,9 +384,22 @@ impl Collector {
         base: u32,
         position: impl Fn(Vec3) -> Vec3,
     ) -> Parsed<()> {
+        let count = part.positions.len();
         self.mesh
             .positions
             .extend(part.positions.into_iter().map(position));
+        match part.uvs {
+            Some(uvs) => {
+                self.any_uvs = true;
+                self.mesh.uvs.extend(uvs);
+            }
+            None => self
+                .mesh
+                .uvs
+                .resize(self.mesh.uvs.len() + count, Vec2::ZERO),
+        }
+        let triangles = self.mesh.indices.len() + part.indices.len() / 3;
+        self.mesh.face_materials.resize(triangles, part.material);
         match part.normals {
             Some(normals) if self.normals_complete => {
                 let identity = normal_matrix == Mat3::IDENTITY;

@@ -22,6 +22,7 @@ fn triangle() -> Mesh {
         positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
         normals: vec![Vec3::new(1.0, 1.0, 0.0).normalize(); 3],
         indices: vec![[0, 1, 2]],
+        ..Mesh::default()
     }
 }
 
@@ -31,6 +32,7 @@ fn quad() -> Mesh {
         positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
         normals: Vec::new(),
         indices: vec![[0, 1, 2], [0, 2, 3]],
+        ..Mesh::default()
     }
 }
 
@@ -56,7 +58,7 @@ fn gltf_and_glb_round_trips_are_exact() {
             save_mesh(&path, &mesh).unwrap();
             let loaded = load_mesh(&path).unwrap();
             assert_eq!(loaded.mesh, mesh, "{name}");
-            assert!(loaded.material.is_none());
+            assert!(loaded.mesh.materials.is_empty() && loaded.warnings.is_empty());
         }
     }
 }
@@ -135,9 +137,13 @@ fn non_indexed_primitives_material_and_other_modes() {
     );
     let loaded = load_text(&text).unwrap();
     assert_eq!(loaded.mesh.indices, vec![[0, 1, 2]]);
-    let hint = loaded.material.unwrap();
-    assert_eq!(hint.color, Some([0.5, 0.25, 1.0]));
-    assert_eq!(hint.opacity, Some(0.8));
+    let m = &loaded.mesh.materials[0];
+    assert_eq!(
+        (m.name.as_str(), m.color),
+        ("material0", Vec3::new(0.5, 0.25, 1.0))
+    );
+    assert_eq!((m.ka, m.kd, m.ks, m.shininess), (1.0, 1.0, 0.5, 32.0));
+    assert_eq!(loaded.mesh.face_materials, vec![0]);
 }
 
 #[test]
