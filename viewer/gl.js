@@ -1,7 +1,9 @@
 // gl.js: WebGL2 drawing. Programs from phong.vert / phong.frag (the vertex shader's
 // `#include "phong.frag" model` line is replaced by the fragment shader's model region), mesh
 // buffers (indexed for Gouraud and Phong; expanded per triangle with its world centroid and face
-// normal for flat), a wireframe overlay, one or three viewports, and multisampling (SPEC §8).
+// normal for flat), each run of faces with its material (the mesh file's, with the object's
+// keys over it: SPEC §6) and texture (mipmapped, trilinear), a wireframe overlay, one or three
+// viewports, and multisampling (SPEC §8).
 
 import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
   perspective } from './mat.js';
@@ -11,6 +13,30 @@ export const SHADINGS = ['flat', 'gouraud', 'phong'];
 export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth'];
 export const SAMPLE_COUNTS = [1, 4, 8, 16];
 const LIGHT_KINDS = { point: 0, directional: 1, spot: 2 };
+/** SPEC §5's default material (scene/format.rs). */
+const DEFAULT_MATERIAL = { color: [0.8, 0.4, 0.0], ka: 1, kd: 1, ks: 0.5, shininess: 32, specular_color: [1, 1, 1] };
+
+/** The material of faces whose file material is `file` (null: none) under the object's
+ * `[objects.material]` keys `over`, key by key, as scene/materials.rs resolves it:
+ * {color, ambient_color, specular_color, ka, kd, ks, shininess, ambientTextured, texture} with
+ * texture {mesh: index, wrap} (the file's), {scene: name} (the object's `texture`) or null. */
+export function resolveMaterial(over = {}, file = null) {
+  const m = file
+    ? { color: file.color, ambient: file.ambient_color, specular_color: file.specular_color, ka: file.ka,
+      kd: file.kd, ks: file.ks, shininess: file.shininess,
+      texture: file.texture === null ? null : { mesh: file.texture, wrap: file.wrap } }
+    : { ...DEFAULT_MATERIAL, ambient: null, texture: null };
+  for (const k of ['color', 'specular_color', 'ka', 'kd', 'ks', 'shininess']) {
+    if (over[k] !== undefined && over[k] !== null) m[k] = over[k];
+  }
+  if (over.ambient_color) m.ambient = over.ambient_color;
+  if (over.texture === 'none') m.texture = null;
+  else if (typeof over.texture === 'string') m.texture = { scene: over.texture, wrap: ['repeat', 'repeat'] };
+  return {
+    color: m.color, ambient_color: m.ambient || m.color, specular_color: m.specular_color, ka: m.ka, kd: m.kd,
+    ks: m.ks, shininess: m.shininess, ambientTextured: !m.ambient, texture: m.texture,
+  };
+}
 const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
 
 /** The fragment shader's model region (the GLSL port of shading/phong.rs). */
@@ -36,6 +62,7 @@ export class Renderer {
     this.program = null;
     this.wire = this.link(WIRE_VERT, WIRE_FRAG);
     this.meshes = new Map();
+    this.sceneTextures = new Map();
     this.maxSamples = gl.getParameter(gl.MAX_SAMPLES);
     this.msaa = null;
     this.samples = { asked: 1, drawn: 1, max: this.maxSamples };
@@ -74,6 +101,7 @@ export class Renderer {
     gl.bindAttribLocation(program, 1, 'a_normal');
     gl.bindAttribLocation(program, 2, 'a_centroid');
     gl.bindAttribLocation(program, 3, 'a_face_normal');
+    gl.bindAttribLocation(program, 4, 'a_uv');
     gl.linkProgram(program);
     if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
       throw new Error(`link: ${gl.getProgramInfoLog(program)}`);
@@ -104,7 +132,35 @@ export class Renderer {
     return b;
   }
 
-  /** Uploads a mesh ({positions, normals, indices} typed arrays) under `key`. */
+  /** Keeps the texture `data` ({width, height, texels}) that the scene names `name`. */
+  addSceneTexture(name, data) {
+    this.sceneTextures.set(name, { data, gl: new Map() });
+  }
+
+  /** The GL texture of `entry` ({data, gl}) for the frame's encoding and `wrap`: RGBA8, or
+   * SRGB8_ALPHA8 when the output is sRGB (texels decoded before filtering, SPEC §6), mip levels
+   * generated, trilinear filtering. Made once per encoding and wrap. */
+  texture(entry, srgb, wrap) {
+    const id = `${srgb}|${wrap.join(',')}`;
+    if (entry.gl.has(id)) return entry.gl.get(id);
+    const gl = this.gl;
+    const WRAPS = { repeat: gl.REPEAT, clamp_to_edge: gl.CLAMP_TO_EDGE, mirrored_repeat: gl.MIRRORED_REPEAT };
+    const t = gl.createTexture();
+    const { width, height, texels } = entry.data;
+    gl.bindTexture(gl.TEXTURE_2D, t);
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+    gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, width, height, 0, gl.RGBA, gl.UNSIGNED_BYTE, texels);
+    gl.generateMipmap(gl.TEXTURE_2D);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, WRAPS[wrap[0]] ?? gl.REPEAT);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, WRAPS[wrap[1]] ?? gl.REPEAT);
+    entry.gl.set(id, t);
+    return t;
+  }
+
+  /** Uploads a mesh ({positions, normals, uvs, indices, groups, materials, textures}) under
+   * `key`. */
   addMesh(key, mesh) {
     const gl = this.gl;
     const edges = new Uint32Array(mesh.indices.length * 2);
@@ -118,7 +174,11 @@ export class Renderer {
       source: mesh,
       positions: this.buffer(gl.ARRAY_BUFFER, mesh.positions),
       normals: this.buffer(gl.ARRAY_BUFFER, mesh.normals),
+      uvs: this.buffer(gl.ARRAY_BUFFER, mesh.uvs),
       indices: this.buffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices),
+      groups: mesh.groups,
+      materials: mesh.materials,
+      textures: mesh.textures.map((data) => ({ data, gl: new Map() })),
       edges: this.buffer(gl.ELEMENT_ARRAY_BUFFER, edges),
       count: mesh.indices.length,
       flat: new Map(),
@@ -132,9 +192,10 @@ export class Renderer {
     const mesh = this.meshes.get(key);
     const id = Array.from(m).join(',');
     if (mesh.flat.has(id)) return mesh.flat.get(id);
-    const { positions, indices } = mesh.source;
+    const { positions, indices, uvs } = mesh.source;
     const n = indices.length;
     const pos = new Float32Array(n * 3);
+    const uv = new Float32Array(n * 2);
     const cen = new Float32Array(n * 3);
     const face = new Float32Array(n * 3);
     const at = (i) => [positions[i * 3], positions[i * 3 + 1], positions[i * 3 + 2]];
@@ -144,6 +205,7 @@ export class Renderer {
       const c = [0, 1, 2].map((a) => (w[0][a] + w[1][a] + w[2][a]) / 3);
       const f = normalize(cross(sub(w[1], w[0]), sub(w[2], w[0])));
       for (let k = 0; k < 3; k++) {
+        uv.set(uvs.subarray(indices[t + k] * 2, indices[t + k] * 2 + 2), (t + k) * 2);
         pos.set(p[k], (t + k) * 3);
         cen.set(c, (t + k) * 3);
         face.set(f, (t + k) * 3);
@@ -152,6 +214,7 @@ export class Renderer {
     const gl = this.gl;
     const bufs = {
       positions: this.buffer(gl.ARRAY_BUFFER, pos),
+      uvs: this.buffer(gl.ARRAY_BUFFER, uv),
       centroids: this.buffer(gl.ARRAY_BUFFER, cen),
       faces: this.buffer(gl.ARRAY_BUFFER, face),
     };
@@ -159,7 +222,7 @@ export class Renderer {
     return bufs;
   }
 
-  attrib(index, buffer) {
+  attrib(index, buffer, size = 3) {
     const gl = this.gl;
     if (!buffer) {
       gl.disableVertexAttribArray(index);
@@ -168,7 +231,7 @@ export class Renderer {
     }
     gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
     gl.enableVertexAttribArray(index);
-    gl.vertexAttribPointer(index, 3, gl.FLOAT, false, 0, 0);
+    gl.vertexAttribPointer(index, size, gl.FLOAT, false, 0, 0);
   }
 }
 
@@ -291,19 +354,35 @@ export function meshKey(o) {
   return `primitive:${o.primitive}:${res}${reduced}`;
 }
 
-function setMaterial(r, mat) {
+/** Sets a resolved material (see resolveMaterial) and binds its texture, if it has one that
+ * is loaded, to unit 0. */
+function setMaterial(r, mesh, mat, srgb) {
   const gl = r.gl;
   gl.uniform3fv(r.loc('u_material.color'), mat.color);
-  gl.uniform3fv(r.loc('u_material.ambient_color'), mat.ambient_color || mat.color);
+  gl.uniform3fv(r.loc('u_material.ambient_color'), mat.ambient_color);
   gl.uniform3fv(r.loc('u_material.specular_color'), mat.specular_color || [1, 1, 1]);
   gl.uniform1f(r.loc('u_material.ka'), mat.ka);
   gl.uniform1f(r.loc('u_material.kd'), mat.kd);
   gl.uniform1f(r.loc('u_material.ks'), mat.ks);
   gl.uniform1f(r.loc('u_material.shininess'), mat.shininess);
+  const t = mat.texture;
+  const entry = t && (t.scene !== undefined ? r.sceneTextures.get(t.scene) : mesh.textures[t.mesh]);
+  gl.uniform1i(r.loc('u_textured'), entry ? 1 : 0);
+  gl.uniform1i(r.loc('u_ambient_textured'), mat.ambientTextured ? 1 : 0);
+  gl.uniform1i(r.loc('u_texture'), 0);
+  gl.activeTexture(gl.TEXTURE0);
+  gl.bindTexture(gl.TEXTURE_2D, entry ? r.texture(entry, srgb, t.wrap) : null);
 }
 
-/** Draws one object with the Phong program. */
-function drawObject(r, o, shading) {
+/** The material object `o` shows its first faces with (what the panel displays). */
+export function objectMaterial(r, o) {
+  const mesh = r.meshes.get(meshKey(o));
+  const first = mesh && mesh.groups.length > 0 ? mesh.groups[0].material : null;
+  return resolveMaterial(o.material, first === null ? null : mesh.materials[first]);
+}
+
+/** Draws one object with the Phong program, each run of faces with its material. */
+function drawObject(r, o, shading, srgb) {
   const gl = r.gl;
   const key = meshKey(o);
   const mesh = r.meshes.get(key);
@@ -311,22 +390,28 @@ function drawObject(r, o, shading) {
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
   gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
-  setMaterial(r, o.material);
-  if (shading === 'flat') {
+  const flat = shading === 'flat';
+  if (flat) {
     const b = r.flatBuffers(key, m);
     r.attrib(0, b.positions);
     r.attrib(1, null);
     r.attrib(2, b.centroids);
     r.attrib(3, b.faces);
-    gl.drawArrays(gl.TRIANGLES, 0, mesh.count);
-    return;
+    r.attrib(4, b.uvs, 2);
+  } else {
+    r.attrib(0, mesh.positions);
+    r.attrib(1, mesh.normals);
+    r.attrib(2, null);
+    r.attrib(3, null);
+    r.attrib(4, mesh.uvs, 2);
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices);
   }
-  r.attrib(0, mesh.positions);
-  r.attrib(1, mesh.normals);
-  r.attrib(2, null);
-  r.attrib(3, null);
-  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices);
-  gl.drawElements(gl.TRIANGLES, mesh.count, gl.UNSIGNED_INT, 0);
+  for (const g of mesh.groups) {
+    const file = g.material === null ? null : mesh.materials[g.material];
+    setMaterial(r, mesh, resolveMaterial(o.material, file), srgb);
+    if (flat) gl.drawArrays(gl.TRIANGLES, g.first * 3, g.count * 3);
+    else gl.drawElements(gl.TRIANGLES, g.count * 3, gl.UNSIGNED_INT, g.first * 12);
+  }
 }
 
 /** Draws every object's edges over the image. */
@@ -366,7 +451,8 @@ function drawView(r, scene, rect, { view, shading, wire, flip }) {
   setSceneUniforms(r, scene, view, shading);
   gl.enable(gl.POLYGON_OFFSET_FILL);
   gl.polygonOffset(wire ? 1 : 0, wire ? 1 : 0);
-  for (const o of scene.objects) drawObject(r, o, shading);
+  const srgb = scene.render.encoding === 'srgb';
+  for (const o of scene.objects) drawObject(r, o, shading, srgb);
   gl.disable(gl.POLYGON_OFFSET_FILL);
   if (wire) drawWire(r, scene, clipFromWorld, view);
 }

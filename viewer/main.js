@@ -2,7 +2,7 @@
 // shaders; builds the panels; draws on demand (when something changes, or while auto-rotating);
 // keeps the hash current; CPU reference, PNG save, TOML export, mesh upload.
 
-import { fetchObjectMesh, fetchScene, toToml, uploadMesh } from './api.js';
+import { fetchObjectMesh, fetchScene, fetchTexture, toToml, uploadMesh } from './api.js';
 import { attachControls, orbit } from './camera.js';
 import { Renderer, SAMPLE_COUNTS, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
 import { buildLights } from './lights.js';
@@ -27,11 +27,24 @@ function status(text) {
   document.getElementById('status').textContent = text;
 }
 
-/** Loads the vertex data of every object whose mesh the renderer lacks. */
+/** Loads the vertex data of every object whose mesh the renderer lacks, and the textures the
+ * objects' materials name. */
 async function loadMeshes() {
   const todo = app.scene.objects.filter((o) => !app.renderer.meshes.has(meshKey(o)));
   const keys = [...new Set(todo.map(meshKey))];
-  await Promise.all(keys.map(async (key) => {
+  const textures = [...new Set(app.scene.objects.map((o) => o.material && o.material.texture)
+    .filter((t) => typeof t === 'string' && t !== 'none' && !app.renderer.sceneTextures.has(t)))];
+  const loadTextures = textures.map(async (name) => {
+    app.pending++;
+    try {
+      app.renderer.addSceneTexture(name, await fetchTexture(name));
+    } catch (e) {
+      status(`cannot load texture ${name}: ${e.message}`);
+    } finally {
+      app.pending--;
+    }
+  });
+  await Promise.all([...loadTextures, ...keys.map(async (key) => {
     const o = todo.find((x) => meshKey(x) === key);
     app.pending++;
     try {
@@ -41,7 +54,7 @@ async function loadMeshes() {
     } finally {
       app.pending--;
     }
-  }));
+  })]);
   requestFrame();
 }
 

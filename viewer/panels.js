@@ -4,6 +4,7 @@
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
 import { length, sub, transformPoint, worldFromObject } from './mat.js';
+import { objectMaterial } from './gl.js';
 
 const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
 const names = (list) => list.map((v) => [v, v]);
@@ -52,7 +53,10 @@ function setModel(o, value) {
 
 function materialPanel(app, p, changed) {
   const o = () => app.scene.objects[Math.min(app.ui.object, app.scene.objects.length - 1)];
+  // The object's own keys (what a slider sets: a key given replaces it on every face, SPEC §6),
+  // shown over the material of its first faces where the object does not give a key.
   const m = () => o().material;
+  const shown = (k) => objectMaterial(app.renderer, o())[k];
   select(p, { id: 'object', label: 'object', get: () => String(app.ui.object),
     options: () => app.scene.objects.map((x, i) => [String(i), `${i + 1}: ${x.mesh || x.primitive}`]),
     set: (v) => (app.ui.object = Number(v)), changed: () => { refreshAll(); changed(); } });
@@ -67,12 +71,12 @@ function materialPanel(app, p, changed) {
     get: () => (typeof o().simplify === 'number' ? Math.round(o().simplify * 100) : 100),
     set: (v) => { if (v >= 100) delete o().simplify; else o().simplify = v / 100; }, changed });
   for (const k of ['ka', 'kd', 'ks']) {
-    slider(p, { id: k, label: k, min: 0, max: 1, step: 0.01, get: () => m()[k], set: (v) => (m()[k] = v), changed });
+    slider(p, { id: k, label: k, min: 0, max: 1, step: 0.01, get: () => shown(k), set: (v) => (m()[k] = v), changed });
   }
-  slider(p, { id: 'shininess', label: 'shininess', min: 0, max: 256, step: 1, get: () => m().shininess, set: (v) => (m().shininess = v), changed });
-  color(p, { id: 'ambient-color', label: 'ambient Ca', get: () => m().ambient_color || m().color, set: (v) => (m().ambient_color = v), changed });
-  color(p, { id: 'diffuse-color', label: 'diffuse Cd', get: () => m().color, set: (v) => (m().color = v), changed });
-  color(p, { id: 'specular-color', label: 'specular Cs', get: () => m().specular_color || [1, 1, 1], set: (v) => (m().specular_color = v), changed });
+  slider(p, { id: 'shininess', label: 'shininess', min: 0, max: 256, step: 1, get: () => shown('shininess'), set: (v) => (m().shininess = v), changed });
+  color(p, { id: 'ambient-color', label: 'ambient Ca', get: () => shown('ambient_color'), set: (v) => (m().ambient_color = v), changed });
+  color(p, { id: 'diffuse-color', label: 'diffuse Cd', get: () => shown('color'), set: (v) => (m().color = v), changed });
+  color(p, { id: 'specular-color', label: 'specular Cs', get: () => shown('specular_color'), set: (v) => (m().specular_color = v), changed });
 }
 
 function ambientPanel(app, p, changed) {

@@ -80,6 +80,7 @@ uniform int u_specular;   // SpecularModel
 uniform vec3 u_eye;       // world-space eye (a local viewer)
 uniform int u_view;
 uniform int u_shading;
+uniform bool u_ambient_textured;  // Ca follows Cd, so the texture multiplies it too
 
 /// glam's normalize_or_zero: v·(1/|v|), or 0 when that is not finite.
 vec3 normalize_or_zero(vec3 v) {
@@ -174,14 +175,32 @@ vec3 select_term(Terms t) {
   if (u_view == VIEW_SPECULAR) return t.specular;
   return total(t);
 }
+
+/// The term the view shows split into the part a texture multiplies (diffuse, and ambient
+/// where Ca follows Cd: SPEC §6) and the rest; `textured · texel + rest` is the term of the
+/// textured material, the model being linear in Cd and Ca.
+void split_term(Terms t, out vec3 textured, out vec3 rest) {
+  vec3 a_tex = u_ambient_textured ? t.ambient : vec3(0.0);
+  vec3 a_rest = u_ambient_textured ? vec3(0.0) : t.ambient;
+  if (u_view == VIEW_AMBIENT) { textured = a_tex; rest = a_rest; return; }
+  if (u_view == VIEW_DIFFUSE) { textured = t.diffuse; rest = vec3(0.0); return; }
+  if (u_view == VIEW_SPECULAR) { textured = vec3(0.0); rest = t.specular; return; }
+  textured = a_tex + t.diffuse;
+  rest = a_rest + t.specular;
+}
 // #endregion model
 
 uniform bool u_srgb;
+uniform bool u_textured;
+uniform sampler2D u_texture;  // the diffuse texture, mipmapped, trilinear (SPEC §6)
 
 in vec3 v_p_world;
 in vec3 v_normal;
-in vec3 v_front;              // Gouraud: the vertex colours lit with n ...
+in vec2 v_uv;
+in vec3 v_front;              // Gouraud: the vertex colours lit with n (textured part, rest) ...
+in vec3 v_front_rest;
 in vec3 v_back;               // ... and with −n
+in vec3 v_back_rest;
 flat in vec3 v_centroid;      // flat: the triangle's centroid ...
 flat in vec3 v_face_normal;   // ... and geometric face normal (world space)
 out vec4 frag_color;
@@ -199,17 +218,20 @@ void main() {
   // Two-sided lighting: a back-facing fragment uses −n.
   float side = gl_FrontFacing ? 1.0 : -1.0;
   vec3 normal = u_shading == FLAT ? v_face_normal * side : normalize_or_zero(v_normal) * side;
+  // Sampled here, outside any branch, so its derivatives (the mip level) are defined.
+  vec3 texel = u_textured ? texture(u_texture, v_uv).rgb : vec3(1.0);
   vec3 c;
+  vec3 textured;
+  vec3 rest;
   if (u_view == VIEW_NORMAL) {
     c = normal * 0.5 + 0.5;
   } else if (u_view == VIEW_UNLIT) {
-    c = u_material.color;
-  } else if (u_shading == FLAT) {
-    c = select_term(shade(v_centroid, normal, u_eye));
+    c = u_material.color * texel;
   } else if (u_shading == GOURAUD) {
-    c = gl_FrontFacing ? v_front : v_back;
+    c = gl_FrontFacing ? v_front * texel + v_front_rest : v_back * texel + v_back_rest;
   } else {
-    c = select_term(shade(v_p_world, normal, u_eye));
+    split_term(shade(u_shading == FLAT ? v_centroid : v_p_world, normal, u_eye), textured, rest);
+    c = textured * texel + rest;
   }
   c = clamp(c, 0.0, 1.0);
   if (u_srgb) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));

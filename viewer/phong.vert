@@ -16,11 +16,15 @@ in vec3 a_position;      // object space
 in vec3 a_normal;        // object space
 in vec3 a_centroid;      // flat: world-space centroid of the triangle
 in vec3 a_face_normal;   // flat: world-space unit face normal
+in vec2 a_uv;            // texture coordinates
 
 out vec3 v_p_world;
 out vec3 v_normal;
-out vec3 v_front;
+out vec2 v_uv;
+out vec3 v_front;        // Gouraud: the part of the lit colour the texture multiplies ...
+out vec3 v_front_rest;   // ... and the rest (SPEC §6), lit with n
 out vec3 v_back;
+out vec3 v_back_rest;    // the same lit with −n
 flat out vec3 v_centroid;
 flat out vec3 v_face_normal;
 
@@ -31,11 +35,14 @@ void main() {
   v_normal = normal;
   v_centroid = a_centroid;
   v_face_normal = a_face_normal;
+  v_uv = a_uv;
   v_front = vec3(0.0);
+  v_front_rest = vec3(0.0);
   v_back = vec3(0.0);
+  v_back_rest = vec3(0.0);
   if (u_shading == GOURAUD) {
-    v_front = select_term(shade(p_world, normal, u_eye));
-    v_back = select_term(shade(p_world, -normal, u_eye));
+    split_term(shade(p_world, normal, u_eye), v_front, v_front_rest);
+    split_term(shade(p_world, -normal, u_eye), v_back, v_back_rest);
   }
   gl_Position = u_clip_from_world * vec4(p_world, 1.0);
 }

@@ -1,7 +1,8 @@
-// WebGL (SwiftShader) against the CPU renderer: the default scene, and bunny.ply through
-// `phong view` on the mesh (the automatic camera of scene::mesh_scene), for every shading and
-// every term, with 1 sample per pixel and with 4 (SPEC §8; WebGL draws multisampled then);
-// each pair must reach PSNR >= 35 dB. Prints the table.
+// WebGL (SwiftShader) against the CPU renderer: the default scene, Spot (its MTL material and
+// 1024² texture: mipmapped trilinear filtering in both) and bunny.ply through `phong view` on
+// the mesh (the automatic camera of scene::mesh_scene), for every shading and every term, with
+// 1 sample per pixel and with 4 (SPEC §8; WebGL draws multisampled then); each pair must reach
+// PSNR >= 35 dB. Prints the table.
 
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -92,6 +93,11 @@ function assertAll(name) {
 test('default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
   await parity('default', []);
   assertAll('default');
+});
+
+test('Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
+  await parity('spot (textured)', [join(ROOT, 'assets/meshes/spot/spot_triangulated.obj')]);
+  assertAll('spot');
 });
 
 test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples',

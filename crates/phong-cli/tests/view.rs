@@ -105,7 +105,7 @@ fn serves_page_scene_and_vertex_data() {
     assert!(String::from_utf8_lossy(&scene).contains("\"objects\""));
     let (status, sphere) = get(&server, "/api/primitive/sphere?resolution=8");
     assert_eq!(status, 200);
-    assert_eq!(&sphere[..4], b"PHM1");
+    assert_eq!(&sphere[..4], b"PHM2");
     let triangles = |data: &[u8]| u32::from_le_bytes(data[8..12].try_into().unwrap());
     let (status, reduced) = get(&server, "/api/primitive/sphere?resolution=8&simplify=0.5");
     assert_eq!(status, 200);
@@ -134,12 +134,25 @@ fn traversal_in_every_encoding_and_symlinks_out_get_404() {
         dir.path().join("link.obj"),
     )
     .unwrap();
-    let scene = "[[objects]]\nmesh = \"teapot.obj\"\n[[objects]]\nmesh = \"link.obj\"\n";
+    let texture = assets().join("spot/spot_texture.png");
+    std::fs::copy(&texture, dir.path().join("tex.png")).unwrap();
+    std::fs::copy(&texture, outside.path().join("secret.png")).unwrap();
+    std::os::unix::fs::symlink(
+        outside.path().join("secret.png"),
+        dir.path().join("link.png"),
+    )
+    .unwrap();
+    let scene = "[[objects]]\nmesh = \"teapot.obj\"\n[objects.material]\ntexture = \"tex.png\"\n\
+                 [[objects]]\nmesh = \"link.obj\"\n[objects.material]\ntexture = \"link.png\"\n";
     std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
     let server = start(dir.path(), &["scene.toml"]);
     let (status, mesh) = get(&server, "/api/mesh/teapot.obj");
     assert_eq!(status, 200);
-    assert_eq!(&mesh[..4], b"PHM1");
+    assert_eq!(&mesh[..4], b"PHM2");
+    // A texture the scene names: width, height, RGBA8 texels.
+    let (status, tex) = get(&server, "/api/texture/tex.png");
+    assert_eq!(status, 200);
+    assert_eq!(tex.len(), 8 + 1024 * 1024 * 4);
     let bad = [
         "/../Cargo.toml",
         "/%2e%2e/Cargo.toml",
@@ -163,6 +176,11 @@ fn traversal_in_every_encoding_and_symlinks_out_get_404() {
         "/api/mesh/./teapot.obj",
         "/api/mesh/scene.toml",
         "/api/primitive/../../Cargo.toml",
+        "/api/texture/link.png",
+        "/api/texture/secret.png",
+        "/api/texture/..%2ftex.png",
+        "/api/texture/none",
+        "/api/texture/teapot.obj",
     ];
     for target in bad {
         assert_eq!(get(&server, target).0, 404, "{target}");
@@ -208,7 +226,7 @@ fn uploads_are_drawn_and_rendered() {
     let bytes = std::fs::read(assets().join("teapot.ply")).unwrap();
     let (status, mesh) = post(&server, "/api/upload/teapot.ply", &bytes);
     assert_eq!(status, 200);
-    assert_eq!(&mesh[..4], b"PHM1");
+    assert_eq!(&mesh[..4], b"PHM2");
     assert_eq!(get(&server, "/api/mesh/teapot.ply").0, 200);
     let scene = "{\"render\": {\"width\": 64, \"height\": 48}, \"objects\": [{\"mesh\": \"teapot.ply\", \"scale\": 0.1}]}";
     let (status, png) = post(&server, "/api/render?aov=diffuse", scene.as_bytes());

@@ -18,13 +18,22 @@ const BINARY: &str = "application/octet-stream";
 
 /// `GET /api/scene`: the opened scene (SPEC §5 keys) as JSON.
 pub fn scene(state: &State) -> Reply {
-    // The viewer edits whole materials: each object's keys the scene leaves to the mesh file or
-    // the default are given their default values.
-    let mut scene = state.scene.clone();
-    for object in &mut scene.objects {
-        object.material = object.material.filled();
+    Reply::ok(
+        "application/json",
+        state.scene.to_json_string().into_bytes(),
+    )
+}
+
+/// `GET /api/texture/<name>`: a texture the scene names in an object's `material.texture`
+/// (`u32 width, u32 height, RGBA8 texels`, row 0 at v = 0); 404 for anything else.
+pub fn texture(state: &State, name: &str) -> Reply {
+    let Some(path) = state.scene_texture_path(name) else {
+        return Reply::not_found();
+    };
+    match lock(&state.cache).texture(&path) {
+        Ok(image) => Reply::ok(BINARY, vertex::encode_texture(&image)),
+        Err(e) => Reply::text(400, format!("error: {e}")),
     }
-    Reply::ok("application/json", scene.to_json_string().into_bytes())
 }
 
 /// `GET /api/primitive/<name>?resolution=N&simplify=...`: a built-in shape's vertex data.

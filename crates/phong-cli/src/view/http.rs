@@ -63,6 +63,9 @@ fn route(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Rep
         ("GET", p) if p.starts_with("/api/mesh/") => {
             api::mesh(state, &p["/api/mesh/".len()..], query)
         }
+        ("GET", p) if p.starts_with("/api/texture/") => {
+            api::texture(state, &p["/api/texture/".len()..])
+        }
         ("POST", p) if p.starts_with("/api/upload/") => {
             let name = &p["/api/upload/".len()..];
             post(UPLOAD_LIMIT, &|body| api::upload(state, name, &body))

@@ -90,6 +90,22 @@ impl State {
         if !self.is_scene_mesh(name) {
             return None;
         }
+        self.servable(name)
+    }
+
+    /// The file of texture `name`, if it may be served: as [`State::scene_mesh_path`], for the
+    /// textures the scene's materials name.
+    pub fn scene_texture_path(&self, name: &str) -> Option<PathBuf> {
+        let named = (self.scene.objects.iter())
+            .any(|o| o.material.texture.as_deref() == Some(name) && name != "none");
+        if !named {
+            return None;
+        }
+        self.servable(name)
+    }
+
+    /// `name` inside the scene's folder, unless it leaves it (see [`State::scene_mesh_path`]).
+    fn servable(&self, name: &str) -> Option<PathBuf> {
         let path = self.base_dir.join(name);
         let real = path.canonicalize().ok()?;
         let leaves = Path::new(name)
