@@ -11,6 +11,8 @@ mkdir -p "$out"
 for s in flat gouraud phong; do
   "$phong" render -o "$out/shading-$s.png" --width 480 --height 270 --shading "$s"
 done
+# Materials and textures from mesh files (Spot, a six-material cube) and from the scene.
+"$phong" render docs/scenes/materials.toml -o "$out/materials.png"
 
 # Anti-aliasing: a crop of the default scene at 1 and 4 samples, each pixel drawn 4×4 (pillow,
 # from the venv tests/llvmpipe/run.sh makes).
