@@ -150,12 +150,30 @@ impl Scene {
         }
     }
 
-    /// Parses and checks the JSON form; `file` is used in messages.
+    /// Parses and checks the JSON form; `file` is used in messages, which name the line, the
+    /// column and the key path as TOML ones do.
     pub fn from_json_str(text: &str, file: &Path) -> Result<Scene, SceneError> {
-        let scene: Scene = serde_json::from_str(text).map_err(|e| SceneError {
-            line: Some(e.line()),
-            column: Some(e.column()),
-            ..SceneError::in_file(file, e.to_string())
+        let mut reader = serde_json::Deserializer::from_str(text);
+        let scene: Scene = serde_path_to_error::deserialize(&mut reader).map_err(|e| {
+            // A path into a value that is not there yet (an early end) ends in `?`.
+            let key = e.path().to_string();
+            let key = key.trim_end_matches(".?").trim_end_matches('?').to_string();
+            let inner = e.into_inner();
+            // serde_json appends " at line L column C"; the position is said once, in front.
+            let message = inner.to_string();
+            let message = match message.rfind(" at line ") {
+                Some(cut) => message[..cut].to_string(),
+                None => message,
+            };
+            let message = match key.as_str() {
+                "" | "." => message,
+                key => format!("{key}: {message}"),
+            };
+            SceneError {
+                line: Some(inner.line()),
+                column: Some(inner.column()),
+                ..SceneError::in_file(file, message)
+            }
         })?;
         scene
             .validate()

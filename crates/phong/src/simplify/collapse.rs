@@ -65,6 +65,8 @@ pub(crate) struct State {
     pub face_normal0: Vec<[i8; 3]>,
     /// Each face's index in the input mesh (by default, its index here).
     pub face_source: Vec<u32>,
+    /// Each input vertex's vertex here (by default, none: set by the caller).
+    pub vertex_of: Vec<u32>,
     pub vertex_alive: Vec<bool>,
     /// The live vertices (increasing) as of the last [`State::compact`] with the adjacency.
     live: Vec<u32>,
@@ -120,6 +122,7 @@ impl State {
             live_faces: faces.len(),
             face_normal0,
             face_source: (0..faces.len() as u32).collect(),
+            vertex_of: Vec::new(),
             remap: (0..n as u32).collect(),
             mark: vec![0; n],
             stamp: 0,

@@ -119,6 +119,7 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
         positions: pos,
         faces,
         face_source,
+        vertex_of,
     } = topology::weld_in_morton_order(mesh);
     let adj = Adjacency::build(pos.len(), &faces);
     // Each face's plane, and its input normal for the flip test.
@@ -153,6 +154,7 @@ fn prepare(mesh: &Mesh, lock_boundary: bool) -> State {
         .unzip();
     let mut state = State::new(pos, quad, boundary, faces, normal0, adj, lock_boundary);
     state.face_source = face_source;
+    state.vertex_of = vertex_of;
     state
 }
 
@@ -259,9 +261,12 @@ fn closed_fan_n<const N: usize>(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool 
 }
 
 /// The live vertices (in input order) and faces (in input order; [`State::compact`]ed) as a
-/// mesh, each face with the material of the `input` face it comes from. (Texture coordinates
-/// are not carried: the welded vertices have one position and many.)
+/// mesh, each face with the material of the `input` face it comes from, and with texture
+/// coordinates when the input has them (see [`corner_uvs`]).
 fn compact(state: &State, input: &Mesh) -> Mesh {
+    if !input.uvs.is_empty() {
+        return corner_uvs(state, input);
+    }
     let mut new_id = vec![u32::MAX; state.pos.len()];
     let mut positions = Vec::with_capacity(state.live_vertices);
     for (v, id) in new_id.iter_mut().enumerate() {
@@ -275,17 +280,78 @@ fn compact(state: &State, input: &Mesh) -> Mesh {
         .iter()
         .map(|t| t.map(|i| new_id[i as usize]))
         .collect();
-    let face_materials = match input.face_materials.is_empty() {
-        true => Vec::new(),
-        false => (state.face_source.iter())
-            .map(|&f| input.face_materials[f as usize])
-            .collect(),
-    };
     Mesh {
         positions,
         indices,
         materials: input.materials.clone(),
-        face_materials,
+        face_materials: face_materials_of(state, input),
         ..Mesh::default()
     }
+}
+
+/// Each surviving face's material: its input face's.
+fn face_materials_of(state: &State, input: &Mesh) -> Vec<u32> {
+    match input.face_materials.is_empty() {
+        true => Vec::new(),
+        false => (state.face_source.iter())
+            .map(|&f| input.face_materials[f as usize])
+            .collect(),
+    }
+}
+
+/// [`compact`] for a mesh with texture coordinates: the welded vertices have one position but
+/// as many coordinates as the seams through them give, so each face corner takes its own. A
+/// corner whose vertex is still the one its input face had keeps that input vertex's
+/// coordinates; a corner that a collapse moved to another vertex takes, of the input vertices
+/// welded into that one, the coordinates nearest its own (the copy on its side of a seam).
+/// Output vertices are the distinct (vertex, coordinates) pairs, in order of first use, so a
+/// seam stays a seam in the coordinates and closed in the positions.
+fn corner_uvs(state: &State, input: &Mesh) -> Mesh {
+    // The input vertices welded into each vertex (counting sort by welded id).
+    let n = state.pos.len();
+    let mut start = vec![0u32; n + 1];
+    for &w in &state.vertex_of {
+        start[w as usize + 1] += 1;
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut members = vec![0u32; state.vertex_of.len()];
+    for (i, &w) in state.vertex_of.iter().enumerate() {
+        members[fill[w as usize] as usize] = i as u32;
+        fill[w as usize] += 1;
+    }
+    let mut out = Mesh {
+        materials: input.materials.clone(),
+        face_materials: face_materials_of(state, input),
+        ..Mesh::default()
+    };
+    let mut made: std::collections::HashMap<(u32, [u32; 2]), u32> = Default::default();
+    for (t, &source) in state.faces.iter().zip(&state.face_source) {
+        let corners = input.indices[source as usize];
+        let mut face = [0u32; 3];
+        for k in 0..3 {
+            let (w, original) = (t[k], corners[k]);
+            let own = input.uvs[original as usize];
+            let uv = if state.vertex_of[original as usize] == w {
+                own
+            } else {
+                let group = &members[start[w as usize] as usize..start[w as usize + 1] as usize];
+                (group.iter())
+                    .map(|&i| input.uvs[i as usize])
+                    .min_by(|a, b| a.distance_squared(own).total_cmp(&b.distance_squared(own)))
+                    .unwrap_or(own)
+            };
+            face[k] = *made
+                .entry((w, uv.to_array().map(f32::to_bits)))
+                .or_insert_with(|| {
+                    out.positions.push(state.pos[w as usize]);
+                    out.uvs.push(uv);
+                    out.positions.len() as u32 - 1
+                });
+        }
+        out.indices.push(face);
+    }
+    out
 }

@@ -124,6 +124,7 @@ pub(crate) fn weld_in_morton_order(mesh: &Mesh) -> Welded {
         positions,
         faces,
         face_source,
+        vertex_of: new_id,
     }
 }
 
@@ -135,6 +136,8 @@ pub(crate) struct Welded {
     pub faces: Vec<[u32; 3]>,
     /// Each face's index in the input mesh (its material comes from there).
     pub face_source: Vec<u32>,
+    /// Each input vertex's welded vertex.
+    pub vertex_of: Vec<u32>,
 }
 
 /// `triangles` with their input index (iterated twice, so that no list of them is stored)

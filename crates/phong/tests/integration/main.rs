@@ -4,9 +4,11 @@
 mod analytic;
 mod common;
 mod golden;
+mod normals;
 mod raster_rules;
 mod reference;
 mod scenes;
 mod shading_modes;
 mod shadows;
+mod simplify_seams;
 mod textures;

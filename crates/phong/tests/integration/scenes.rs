@@ -187,6 +187,21 @@ fn json_errors_name_line_and_column() {
         (err.line, err.file.as_path()),
         (Some(2), Path::new("s.json"))
     );
+    // The key path, like TOML's, and the position said once.
+    assert_eq!(
+        err.to_string(),
+        "s.json:2:25: render.width: invalid value: integer `-1`, expected u32"
+    );
+    let typo = "{\"objects\": [{\"primitive\": \"sphere\", \"material\": {\"colr\": [1, 0, 0]}}]}";
+    let err = Scene::from_json_str(typo, Path::new("s.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("s.json:1:"), "{err}");
+    assert!(
+        err.contains(": objects[0].material.colr: unknown field `colr`"),
+        "{err}"
+    );
+    assert!(!err.contains("at line"), "{err}");
     let err = Scene::from_json_str("{\"camera\": {\"near\": 0}}", Path::new("s.json")).unwrap_err();
     assert!(err.to_string().contains("camera.near must be > 0"), "{err}");
 }
