@@ -100,6 +100,11 @@ test('Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) for every s
   assertAll('spot');
 });
 
+test('a scene texturing primitives by its texture key: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
+  await parity('textured scene', [join(ROOT, 'crates/phong/tests/scenes/textured.toml')]);
+  assertAll('textured scene');
+});
+
 test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples',
   { skip: MESHES ? false : 'needs the shared meshes (PHONG_MESHES)' }, async () => {
   await parity('bunny.ply', [join(MESHES, 'bunny.ply')]);
