@@ -180,18 +180,32 @@ fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
             super::text::shorten(ext)
         )));
     }
-    gltf::Document::from_json(root).map_err(|e| {
-        let mut message = e.to_string();
-        if message.len() > 300 {
-            let cut = (0..=300)
-                .rev()
-                .find(|&i| message.is_char_boundary(i))
-                .unwrap_or(0);
-            message.truncate(cut);
-            message += "...";
+    // The crate's validation, less one rule the glTF 2.0 specification does not make: an
+    // accessor without a buffer view is valid and holds zeros (§3.6.2.4; `data` reads it so).
+    use gltf::json::validation::{Error, Validate};
+    let mut errors = Vec::new();
+    root.validate(&root, gltf::json::Path::new, &mut |path, error| {
+        let path = path().to_string();
+        let zeros = matches!(error, Error::Missing)
+            && path.starts_with("accessors[")
+            && path.ends_with("].bufferView");
+        if !zeros {
+            errors.push(format!("{path}: {error}"));
         }
-        Failure::msg(message)
-    })
+    });
+    if errors.is_empty() {
+        return Ok(gltf::Document::from_json_without_validation(root));
+    }
+    let mut message = format!("invalid glTF: {}", errors.join("; "));
+    if message.len() > 300 {
+        let cut = (0..=300)
+            .rev()
+            .find(|&i| message.is_char_boundary(i))
+            .unwrap_or(0);
+        message.truncate(cut);
+        message += "...";
+    }
+    Err(Failure::msg(message))
 }
 
 /// Checks the `POSITION` accessor indices, which `gltf` validation indexes unchecked.

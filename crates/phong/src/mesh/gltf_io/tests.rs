@@ -318,3 +318,102 @@ fn regression_position_naming_a_missing_accessor_is_an_error() {
         "{err}"
     );
 }
+
+/// A triangle whose primitive uses material 0, with `materials`, `textures` and `images`
+/// spliced into the document (and more top-level keys in `extra`).
+fn with_material(materials: &str, textures: &str, images: &str, extra: &str) -> String {
+    let text = text_of(&triangle());
+    let prim = r#""indices":2,"mode":4}"#;
+    assert!(text.contains(prim));
+    text.replace(prim, r#""indices":2,"mode":4,"material":0}"#).replace(
+        r#""buffers""#,
+        &format!(
+            r#""materials":{materials},"textures":{textures},"images":{images},{extra}"buffers""#
+        ),
+    )
+}
+
+#[test]
+fn textures_we_cannot_read_are_warnings_and_required_extensions_errors() {
+    let material = r#"[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}]"#;
+    // A texture whose image comes only through an extension: no `source` at all.
+    let text = with_material(
+        material,
+        r#"[{"extensions":{"EXT_texture_webp":{"source":0}}}]"#,
+        r#"[{"uri":"tex.webp"}]"#,
+        r#""extensionsUsed":["EXT_texture_webp"],"animations":[],"#,
+    );
+    let loaded = load_text(&text).unwrap();
+    assert_eq!(loaded.mesh.materials.len(), 1);
+    assert!(loaded.mesh.materials[0].texture.is_none());
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].contains("no image we can read"),
+        "{:?}",
+        loaded.warnings
+    );
+    // An external image that is not there (and, from memory, none can be read).
+    let text = with_material(
+        material,
+        r#"[{"source":0}]"#,
+        r#"[{"uri":"missing.png"}]"#,
+        "",
+    );
+    let loaded = load_text(&text).unwrap();
+    assert!(loaded.mesh.materials[0].texture.is_none());
+    assert!(
+        loaded.warnings[0].contains("image 0 (missing.png) not found"),
+        "{:?}",
+        loaded.warnings
+    );
+    // A required extension we cannot honour refuses the file.
+    let text = with_material(
+        "[{}]",
+        "[]",
+        "[]",
+        r#""extensionsRequired":["KHR_draco_mesh_compression"],"#,
+    );
+    let err = load_err(&text);
+    assert!(
+        err.message
+            .contains("requires extension KHR_draco_mesh_compression"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_embedded_texture_and_its_sampler_are_read() {
+    use crate::texture::{TextureImage, Wrap, encode_png};
+    let image = TextureImage {
+        source: "t".into(),
+        width: 2,
+        height: 1,
+        texels: vec![[255, 0, 0], [0, 0, 255]],
+    };
+    let png = crate::mesh::base64::encode(&encode_png(&image));
+    let text = with_material(
+        r#"[{"name":"red","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.5,0.5,1],"baseColorTexture":{"index":0}}}]"#,
+        r#"[{"source":0,"sampler":0}]"#,
+        &format!(r#"[{{"uri":"data:image/png;base64,{png}"}}]"#),
+        r#""samplers":[{"wrapS":33071,"wrapT":33648}],"#,
+    );
+    let loaded = load_text(&text).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let m = &loaded.mesh.materials[0];
+    assert_eq!((m.name.as_str(), m.color), ("red", Vec3::splat(0.5)));
+    let t = m.texture.as_ref().unwrap();
+    assert_eq!(t.image.texels, image.texels);
+    assert_eq!(t.wrap, [Wrap::ClampToEdge, Wrap::MirroredRepeat]);
+    // An accessor without a buffer view holds zeros (glTF 2.0): TEXCOORD_0 given so loads.
+    let text = text.replace(
+        r#""attributes":{"POSITION":0,"NORMAL":1}"#,
+        r#""attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":3}"#,
+    );
+    let text = text.replace(r#""accessors":["#, "\"accessors\":[");
+    let accessor = r#"{"componentType":5126,"count":3,"type":"VEC2"}"#;
+    let end = text.rfind("]}").unwrap();
+    let text = format!("{},{accessor}{}", &text[..end], &text[end..]);
+    let loaded = load_text(&text).unwrap();
+    // v = 1 − 0 in our bottom-left convention.
+    assert_eq!(loaded.mesh.uvs, vec![glam::Vec2::new(0.0, 1.0); 3]);
+}
