@@ -409,7 +409,6 @@ fn an_embedded_texture_and_its_sampler_are_read() {
         r#""attributes":{"POSITION":0,"NORMAL":1}"#,
         r#""attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":3}"#,
     );
-    let text = text.replace(r#""accessors":["#, "\"accessors\":[");
     let accessor = r#"{"componentType":5126,"count":3,"type":"VEC2"}"#;
     let end = text.rfind("]}").unwrap();
     let text = format!("{},{accessor}{}", &text[..end], &text[end..]);
