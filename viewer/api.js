@@ -65,6 +65,8 @@ export async function fetchObjectMesh(o) {
   const q = new URLSearchParams();
   if (o.resolution && !o.mesh) q.set('resolution', o.resolution);
   if (o.simplify !== undefined) q.set('simplify', simplifyParam(o.simplify));
+  if (o.normals) q.set('normals', o.normals);
+  if (o.crease_angle !== undefined && o.crease_angle !== null) q.set('crease_angle', o.crease_angle);
   const query = q.toString() ? `?${q}` : '';
   const url = o.mesh
     ? `/api/mesh/${encodeURIComponent(o.mesh)}${query}`

@@ -346,9 +346,10 @@ function setLight(r, name, l) {
 }
 
 /** The key of an object's mesh in the renderer (`primitive:sphere:64`, `mesh:NAME`, with
- * `|simplify` when the object is reduced). */
+ * `|simplify` when the object is reduced and `|normals@crease` when it chooses its normals). */
 export function meshKey(o) {
-  const reduced = o.simplify === undefined ? '' : `|${JSON.stringify(o.simplify)}`;
+  const normals = o.normals || o.crease_angle !== undefined ? `|${o.normals || 'auto'}@${o.crease_angle ?? 60}` : '';
+  const reduced = (o.simplify === undefined ? '' : `|${JSON.stringify(o.simplify)}`) + normals;
   if (o.mesh) return `mesh:${o.mesh}${reduced}`;
   const res = o.primitive === 'cube' ? '' : o.resolution ?? (o.primitive === 'plane' ? 1 : 64);
   return `primitive:${o.primitive}:${res}${reduced}`;

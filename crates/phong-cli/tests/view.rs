@@ -114,6 +114,25 @@ fn serves_page_scene_and_vertex_data() {
     assert_eq!(status, 200);
     assert!(triangles(&reduced) <= 100);
     assert_eq!(get(&server, "/api/primitive/sphere?simplify=2").0, 400);
+    // The object's normals keys (SPEC §6): faceted corners split every vertex.
+    let vertices = |data: &[u8]| u32::from_le_bytes(data[4..8].try_into().unwrap());
+    let (status, faceted) = get(
+        &server,
+        "/api/primitive/sphere?resolution=8&normals=faceted",
+    );
+    assert_eq!(status, 200);
+    assert!(vertices(&faceted) > 2 * vertices(&sphere));
+    let (status, creased) = get(
+        &server,
+        "/api/primitive/sphere?resolution=8&normals=smooth&crease_angle=0",
+    );
+    assert_eq!(status, 200);
+    assert!(vertices(&creased) > vertices(&sphere));
+    assert_eq!(get(&server, "/api/primitive/sphere?normals=round").0, 400);
+    assert_eq!(
+        get(&server, "/api/primitive/sphere?crease_angle=200").0,
+        400
+    );
     let (status, toml) = post(&server, "/api/toml", &scene);
     assert_eq!(status, 200);
     assert!(String::from_utf8_lossy(&toml).contains("[render]"));

@@ -5,6 +5,7 @@
 use super::reply::{Reply, query_value};
 use super::state::{State, lock};
 use super::vertex;
+use phong::mesh::corner_normals::{DEFAULT_CREASE_ANGLE, NoFileNormals, NormalsMode};
 use phong::mesh::{Mesh, MeshFormat, load_mesh_bytes};
 use phong::scene::{Primitive, Scene, SimplifyDef, primitive_mesh, simplified};
 use phong::{Aov, RenderOptions};
@@ -83,12 +84,43 @@ fn simplify_spec(query: &str) -> Result<Option<SimplifyDef>, String> {
     })
 }
 
-/// The vertex data of `mesh`, reduced first when the query asks for it.
+/// The `normals` and `crease_angle` query parameters (an object's keys, SPEC §6).
+fn normals_spec(query: &str) -> Result<(NormalsMode, f32), String> {
+    let mode = match query_value(query, "normals").as_deref() {
+        None | Some("auto") => NormalsMode::Auto,
+        Some("file") => NormalsMode::File,
+        Some("smooth") => NormalsMode::Smooth,
+        Some("faceted") => NormalsMode::Faceted,
+        Some(other) => {
+            return Err(format!(
+                "error: normals must be auto, file, smooth or faceted, got {other}"
+            ));
+        }
+    };
+    let crease = match query_value(query, "crease_angle") {
+        None => DEFAULT_CREASE_ANGLE,
+        Some(a) => match a.parse::<f32>() {
+            Ok(a) if (0.0..=180.0).contains(&a) => a,
+            _ => return Err(format!("error: crease_angle must be in [0, 180], got {a}")),
+        },
+    };
+    Ok((mode, crease))
+}
+
+/// The vertex data of `mesh`, reduced first when the query asks for it, with the normals the
+/// query's `normals` and `crease_angle` give it (as the object's keys do on the CPU).
 fn vertex_reply(mesh: &Mesh, query: &str) -> Reply {
-    match simplify_spec(query) {
-        Ok(None) => Reply::ok(BINARY, vertex::encode(mesh)),
-        Ok(Some(spec)) => Reply::ok(BINARY, vertex::encode(&simplified(mesh, spec))),
-        Err(message) => Reply::text(400, message),
+    let (spec, (mode, crease)) = match (simplify_spec(query), normals_spec(query)) {
+        (Ok(spec), Ok(normals)) => (spec, normals),
+        (Err(message), _) | (_, Err(message)) => return Reply::text(400, message),
+    };
+    let reduced = spec.map(|spec| simplified(mesh, spec));
+    let mesh = reduced.as_ref().unwrap_or(mesh);
+    match mesh.with_normals(mode, crease) {
+        Ok(mesh) => Reply::ok(BINARY, vertex::encode(&mesh)),
+        Err(NoFileNormals) => {
+            Reply::text(400, "error: normals = \"file\": the mesh has no normals")
+        }
     }
 }
 
