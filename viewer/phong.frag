@@ -176,6 +176,12 @@ vec3 select_term(Terms t) {
   return total(t);
 }
 
+/// The terms with the texture's filtered value `texel` applied: it multiplies Cd, and Ca where
+/// Ca follows Cd (SPEC §6), so the diffuse term and maybe the ambient one.
+Terms textured_terms(Terms t, vec3 texel) {
+  return Terms(u_ambient_textured ? t.ambient * texel : t.ambient, t.diffuse * texel, t.specular);
+}
+
 /// The term the view shows split into the part a texture multiplies (diffuse, and ambient
 /// where Ca follows Cd: SPEC §6) and the rest; `textured · texel + rest` is the term of the
 /// textured material, the model being linear in Cd and Ca.
@@ -185,8 +191,8 @@ void split_term(Terms t, out vec3 textured, out vec3 rest) {
   if (u_view == VIEW_AMBIENT) { textured = a_tex; rest = a_rest; return; }
   if (u_view == VIEW_DIFFUSE) { textured = t.diffuse; rest = vec3(0.0); return; }
   if (u_view == VIEW_SPECULAR) { textured = vec3(0.0); rest = t.specular; return; }
-  textured = a_tex + t.diffuse;
-  rest = a_rest + t.specular;
+  textured = total(Terms(a_tex, t.diffuse, vec3(0.0)));
+  rest = total(Terms(a_rest, vec3(0.0), t.specular));
 }
 // #endregion model
 
@@ -221,8 +227,6 @@ void main() {
   // Sampled here, outside any branch, so its derivatives (the mip level) are defined.
   vec3 texel = u_textured ? texture(u_texture, v_uv).rgb : vec3(1.0);
   vec3 c;
-  vec3 textured;
-  vec3 rest;
   if (u_view == VIEW_NORMAL) {
     c = normal * 0.5 + 0.5;
   } else if (u_view == VIEW_UNLIT) {
@@ -230,8 +234,7 @@ void main() {
   } else if (u_shading == GOURAUD) {
     c = gl_FrontFacing ? v_front * texel + v_front_rest : v_back * texel + v_back_rest;
   } else {
-    split_term(shade(u_shading == FLAT ? v_centroid : v_p_world, normal, u_eye), textured, rest);
-    c = textured * texel + rest;
+    c = select_term(textured_terms(shade(u_shading == FLAT ? v_centroid : v_p_world, normal, u_eye), texel));
   }
   c = clamp(c, 0.0, 1.0);
   if (u_srgb) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
