@@ -145,3 +145,113 @@ proptest! {
         check(&mutate(samples().swap_remove(6).1, &m), MeshFormat::Glb);
     }
 }
+
+/// Feeds `bytes` to what the fuzz target `target` (fuzz/fuzz_targets/) calls.
+fn run_fuzz_target(target: &str, bytes: &[u8]) {
+    match target {
+        "obj" => check(bytes, MeshFormat::Obj),
+        "ply" => check(bytes, MeshFormat::Ply),
+        "stl" => check(bytes, MeshFormat::Stl),
+        "gltf" => {
+            if let Some((&pick, rest)) = bytes.split_first() {
+                check(
+                    rest,
+                    [MeshFormat::Gltf, MeshFormat::Glb][usize::from(pick & 1)],
+                );
+            }
+        }
+        "mtl" => drop(super::parse_mtl_bytes(bytes, Path::new("fuzz.mtl"))),
+        "texture" => {
+            if let Ok(image) = crate::texture::decode_texture(bytes, "fuzz.png") {
+                assert_eq!(
+                    image.texels.len(),
+                    image.width as usize * image.height as usize
+                );
+            }
+        }
+        "scene" => run_scene(bytes),
+        other => panic!("no fuzz target '{other}'"),
+    }
+}
+
+/// The scene target: parse both forms; build and render (at most 64 × 64) what has no mesh.
+fn run_scene(bytes: &[u8]) {
+    use crate::scene::Scene;
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return;
+    };
+    let scenes = [
+        Scene::from_toml_str(text, Path::new("fuzz.toml")),
+        Scene::from_json_str(text, Path::new("fuzz.json")),
+    ];
+    for mut scene in scenes.into_iter().flatten() {
+        if scene.objects.iter().any(|o| o.mesh.is_some()) {
+            continue;
+        }
+        scene.render.width = scene.render.width.min(64);
+        scene.render.height = scene.render.height.min(64);
+        for o in &mut scene.objects {
+            o.resolution = o.resolution.map(|r| r.min(64));
+        }
+        if let Ok(world) = scene.to_world(Path::new(".")) {
+            let _ = crate::render(&world, &crate::RenderOptions::default());
+        }
+    }
+}
+
+/// Every input the fuzzers once failed on (tests/fuzz_regressions/<target>/) runs clean.
+#[test]
+fn fuzz_regressions_never_panic() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_regressions");
+    let mut ran = 0;
+    for dir in std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().path()) {
+        if !dir.is_dir() {
+            continue;
+        }
+        let target = dir.file_name().unwrap().to_str().unwrap().to_string();
+        for file in std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()) {
+            let bytes = std::fs::read(&file).unwrap();
+            let started = std::time::Instant::now();
+            run_fuzz_target(&target, &bytes);
+            let took = started.elapsed();
+            assert!(took.as_secs() < 10, "{}: took {took:?}", file.display());
+            ran += 1;
+        }
+    }
+    // The fuzz seeds run too (when the crate sits in its repository).
+    let seeds = root.join("../../../../fuzz/seeds");
+    let seed_dirs = std::fs::read_dir(&seeds).into_iter().flatten();
+    for dir in seed_dirs.map(|e| e.unwrap().path()) {
+        let target = dir.file_name().unwrap().to_str().unwrap().to_string();
+        for file in std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()) {
+            let bytes = std::fs::read(&file).unwrap();
+            run_fuzz_target(&target, &bytes);
+            assert!(seed_is_valid(&target, &bytes), "{}", file.display());
+            ran += 1;
+        }
+    }
+    assert!(ran > 0);
+}
+
+/// Whether a seed of `target` is accepted (so that the fuzzer starts from valid files).
+fn seed_is_valid(target: &str, bytes: &[u8]) -> bool {
+    let mesh = |bytes: &[u8], format| load_mesh_bytes(bytes, format, Path::new("s")).is_ok();
+    match target {
+        "obj" => mesh(bytes, MeshFormat::Obj),
+        "ply" => mesh(bytes, MeshFormat::Ply),
+        "stl" => mesh(bytes, MeshFormat::Stl),
+        "gltf" => {
+            let format = [MeshFormat::Gltf, MeshFormat::Glb][usize::from(bytes[0] & 1)];
+            let loaded = load_mesh_bytes(&bytes[1..], format, Path::new("s"));
+            loaded.is_ok_and(|l| l.mesh.materials[0].texture.is_some())
+        }
+        "mtl" => super::parse_mtl_bytes(bytes, Path::new("s.mtl")).is_ok_and(|n| n > 0),
+        "texture" => crate::texture::decode_texture(bytes, "s").is_ok(),
+        "scene" => {
+            let text = std::str::from_utf8(bytes).unwrap();
+            let toml = crate::scene::Scene::from_toml_str(text, Path::new("s.toml"));
+            toml.is_ok() || crate::scene::Scene::from_json_str(text, Path::new("s.json")).is_ok()
+        }
+        _ => false,
+    }
+}

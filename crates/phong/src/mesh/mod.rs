@@ -233,6 +233,13 @@ pub fn load_mesh_bytes(
     Ok(finish(loaded, name))
 }
 
+/// Parses an MTL material library from memory, textures not read (each `map_Kd` is a
+/// warning); returns how many materials it defines. `name` is used in error messages only.
+pub fn parse_mtl_bytes(bytes: &[u8], name: &Path) -> Result<usize, MeshError> {
+    let library = mtl::parse_mtl(bytes, name, None).map_err(|f| f.into_error(name))?;
+    Ok(library.materials.len())
+}
+
 /// Saves `mesh` in the format named by the extension, replacing `path` atomically.
 ///
 /// OBJ: `v`/`vt`/`vn`/`f` lines, and with materials an MTL library `<stem>.mtl` beside it

@@ -13,7 +13,7 @@ use super::text::{check_utf8, parse_number};
 use super::{Failure, Parsed};
 use crate::texture::{TextureImage, TextureRef, load_texture};
 use glam::Vec3;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -44,17 +44,18 @@ const MAP_OPTIONS: [(&str, usize); 12] = [
     ("-texres", 1),
 ];
 
-/// Parses the library `bytes` read from `path`; textures are read relative to its folder.
+/// Parses the library `bytes` read from `path`; textures are read relative to its folder, or
+/// with `textures` `None` not at all (each `map_Kd` is then a warning).
 pub(crate) fn parse_mtl(
     bytes: &[u8],
     path: &Path,
-    textures: &mut TextureCache,
+    mut textures: Option<&mut TextureCache>,
 ) -> Parsed<MtlLibrary> {
     let text = check_utf8(bytes)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut materials: Vec<FileMaterial> = Vec::new();
     let mut warnings = Vec::new();
-    let mut ignored: Vec<String> = Vec::new();
+    let mut ignored: HashSet<&str> = HashSet::new();
     // `illum 0 | 1` and `Ks` decide `ks` together, whatever their order.
     let mut lit_specular: Vec<(bool, bool)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
@@ -94,6 +95,13 @@ pub(crate) fn parse_mtl(
                 let file =
                     map_file(rest).ok_or_else(|| Failure::at(n, "'map_Kd' without a file"))?;
                 let image_path = dir.join(file);
+                let Some(textures) = textures.as_deref_mut() else {
+                    warnings.push(Failure {
+                        path: Some(path.to_path_buf()),
+                        ..Failure::at(n, format!("texture {} not read", image_path.display()))
+                    });
+                    continue;
+                };
                 match cached_texture(&image_path, textures) {
                     Ok(Some(image)) => m.texture = Some(TextureRef::repeating(image)),
                     Ok(None) => warnings.push(Failure {
@@ -118,8 +126,7 @@ pub(crate) fn parse_mtl(
             }
             "Ni" | "Ke" | "d" | "Tr" | "Tf" => {}
             other => {
-                if !ignored.iter().any(|k| k == other) {
-                    ignored.push(other.to_string());
+                if ignored.insert(other) {
                     warnings.push(Failure {
                         path: Some(path.to_path_buf()),
                         ..Failure::at(n, format!("MTL keyword '{other}' is ignored"))
@@ -224,7 +231,7 @@ mod tests {
         parse_mtl(
             text.as_bytes(),
             Path::new("/nonexistent/lib.mtl"),
-            &mut TextureCache::new(),
+            Some(&mut TextureCache::new()),
         )
         .unwrap()
     }
@@ -280,7 +287,7 @@ mod tests {
             parse_mtl(
                 text.as_bytes(),
                 Path::new("l.mtl"),
-                &mut TextureCache::new(),
+                Some(&mut TextureCache::new()),
             )
             .err()
             .expect("an error")

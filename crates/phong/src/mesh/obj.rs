@@ -11,6 +11,7 @@
 //! kept when every face corner has them.
 
 use std::cell::RefCell;
+use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -56,8 +57,9 @@ pub(crate) fn load(bytes: &[u8], source: Source<'_>) -> Parsed<Loaded> {
     let mut mesh = merge(&models)?;
     mesh.materials = std::mem::take(&mut libraries.materials);
     let mut warnings = libraries.warnings;
+    let known: HashSet<&str> = mesh.materials.iter().map(|m| m.name.as_str()).collect();
     for (name, line) in used {
-        if !mesh.materials.iter().any(|m| m.name == name) {
+        if !known.contains(name.as_str()) {
             let message = format!(
                 "usemtl '{}': no such material in the MTL libraries; its faces use the default material",
                 shorten(&name)
@@ -72,6 +74,8 @@ pub(crate) fn load(bytes: &[u8], source: Source<'_>) -> Parsed<Loaded> {
 /// material name that `usemtl` asks for, with its first line.
 fn prevalidate(text: &str) -> Parsed<Vec<(String, usize)>> {
     let mut used: Vec<(String, usize)> = Vec::new();
+    // The names in `used`: a linear search per `usemtl` made thousands of names quadratic.
+    let mut seen: HashSet<&str> = HashSet::new();
     let mut counts = [0usize; 3];
     // Largest positive index per kind, with its line: checked against the final counts.
     let mut largest = [(0usize, 0usize); 3];
@@ -88,7 +92,7 @@ fn prevalidate(text: &str) -> Parsed<Vec<(String, usize)>> {
             }
             Some("usemtl") => {
                 let name = line.trim_start()["usemtl".len()..].trim();
-                if !name.is_empty() && !used.iter().any(|(u, _)| u == name) {
+                if !name.is_empty() && seen.insert(name) {
                     used.push((name.to_string(), n));
                 }
                 continue;
@@ -295,7 +299,7 @@ fn load_mtl(
         return Err(tobj::LoadError::OpenFileFailed);
     };
     let libs = &mut *libs;
-    match parse_mtl(&bytes, &path, &mut libs.textures) {
+    match parse_mtl(&bytes, &path, Some(&mut libs.textures)) {
         Ok(lib) => {
             let mut names = tobj::Material::default();
             let mut list = Vec::with_capacity(lib.materials.len());

@@ -161,6 +161,20 @@ fn materials(
 }
 
 /// Parses and validates the JSON document; `text_file` gives errors a line.
+/// What the crate's validation leaves to `Image::source`, which panics on it (found by
+/// fuzzing): an image needs a `uri` or a `bufferView`, and one in a `bufferView` a `mimeType`.
+fn check_images(root: &gltf::json::Root) -> Parsed<()> {
+    for (i, image) in root.images.iter().enumerate() {
+        let problem = match (&image.buffer_view, &image.uri, &image.mime_type) {
+            (Some(_), _, None) => "has a bufferView but no mimeType",
+            (None, None, _) => "has neither a uri nor a bufferView",
+            _ => continue,
+        };
+        return Err(Failure::msg(format!("invalid glTF: image {i} {problem}")));
+    }
+    Ok(())
+}
+
 fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
     let text = check_utf8(json).map_err(|f| match text_file {
         true => f,
@@ -174,6 +188,7 @@ fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
         }
     })?;
     check_position_accessors(&root)?;
+    check_images(&root)?;
     if let Some(ext) = root.extensions_required.first() {
         return Err(Failure::msg(format!(
             "the file requires extension {}, which phong cannot honour",
