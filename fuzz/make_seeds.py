@@ -2,8 +2,9 @@
 """Writes the small fuzz seeds (a few hundred bytes each) into fuzz/seeds/<target>/.
 
 Small seeds keep every execution cheap (the 32-49 KB teapot seeds held the OBJ target near
-330 exec/s). The JPEG seeds are CPython's Lib/test/imghdrdata/python*.jpg (PSF licence),
-copied by hand; everything else is made here.
+330 exec/s). The JPEG seeds (a 16 x 8 gradient: baseline,
+progressive, grey) are made here too, with Pillow when it is installed (`pip install pillow`);
+without it the checked-in ones are kept.
 """
 import base64, json, os, struct, zlib
 
@@ -28,6 +29,18 @@ put("texture", "rgb2x2.png", rgb)
 put("texture", "gray_alpha16.png", png(2, 1, 4, 16, [bytes(range(8))]))
 put("texture", "palette1.png", png(3, 2, 3, 1, [b"\xa0", b"\x40"], plte=b"\x00\x00\x00\xff\xff\xff", trns=b"\x80"))
 put("texture", "rgba3x1.png", png(3, 1, 6, 8, [bytes(range(12))]))
+try:
+    from PIL import Image
+    gradient = Image.new("RGB", (16, 8))
+    for y in range(8):
+        for x in range(16):
+            gradient.putpixel((x, y), (x * 16, y * 32, 128))
+    os.makedirs(os.path.join(ROOT, "texture"), exist_ok=True)
+    gradient.save(os.path.join(ROOT, "texture", "gradient16x8.jpg"), quality=90)
+    gradient.save(os.path.join(ROOT, "texture", "gradient16x8_progressive.jpg"), quality=75, progressive=True)
+    gradient.convert("L").save(os.path.join(ROOT, "texture", "gray16x8.jpg"), quality=80)
+except ImportError:
+    pass
 
 V = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
 put("obj", "cube.obj",

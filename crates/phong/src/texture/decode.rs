@@ -94,6 +94,19 @@ struct Decoded {
     texels: Vec<[u8; 3]>,
 }
 
+/// Checks that `len` bytes can hold a `width × height` image whose format needs at least
+/// `bits_per_pixel` bits of data per texel: a header claiming more texels than its data can
+/// describe is refused before the texels are allocated (a 148-byte JPEG claiming 4096 × 5632).
+fn check_data(len: usize, width: u64, height: u64, bits_per_pixel: f64) -> Result<(), String> {
+    let least = (width as f64 * height as f64 * bits_per_pixel / 8.0).floor();
+    if (len as f64) < least {
+        return Err(format!(
+            "the file is too short for its {width} x {height} texels ({len} bytes)"
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a size a header claims (see [`MAX_TEXTURE_SIDE`], [`MAX_TEXTURE_PIXELS`]).
 fn check_size(width: u64, height: u64) -> Result<(), String> {
     if width == 0 || height == 0 {
@@ -116,7 +129,10 @@ fn decode_png(bytes: &[u8]) -> Result<Decoded, String> {
     let header = decoder
         .read_header_info()
         .map_err(|e| format!("invalid PNG: {e}"))?;
-    check_size(u64::from(header.width), u64::from(header.height))?;
+    let (w, h) = (u64::from(header.width), u64::from(header.height));
+    check_size(w, h)?;
+    // Deflate compresses at most 1032 : 1, and every row holds at least one bit a texel.
+    check_data(bytes.len(), w, h, 1.0 / 1032.0)?;
     let mut reader = decoder
         .read_info()
         .map_err(|e| format!("invalid PNG: {e}"))?;
@@ -164,7 +180,10 @@ fn decode_jpeg(bytes: &[u8]) -> Result<Decoded, String> {
     let info = decoder
         .info()
         .ok_or_else(|| "invalid JPEG: no frame header".to_string())?;
-    check_size(u64::from(info.width), u64::from(info.height))?;
+    let (w, h) = (u64::from(info.width), u64::from(info.height));
+    check_size(w, h)?;
+    // Every 8 × 8 block takes at least one bit of entropy-coded data.
+    check_data(bytes.len(), w, h, 1.0 / 64.0)?;
     let rgb = decoder
         .decode()
         .map_err(|e| format!("invalid JPEG: {e:?}"))?;
@@ -259,6 +278,46 @@ mod tests {
             }
         }
         !crc
+    }
+
+    /// A baseline, a progressive and a grey JPEG (made by fuzz/make_seeds.py with Pillow) of a
+    /// gradient: decoded to their size, close to the colours encoded (JPEG is lossy).
+    #[test]
+    fn jpegs_decode() {
+        let files: [&[u8]; 3] = [
+            include_bytes!("../../../../fuzz/seeds/texture/gradient16x8.jpg"),
+            include_bytes!("../../../../fuzz/seeds/texture/gradient16x8_progressive.jpg"),
+            include_bytes!("../../../../fuzz/seeds/texture/gray16x8.jpg"),
+        ];
+        for (k, bytes) in files.iter().enumerate() {
+            let image = decode_texture(bytes, "g.jpg").unwrap();
+            assert_eq!((image.width, image.height), (16, 8));
+            // Texel (x, y) from the top was (16x, 32y, 128); row 0 here is the bottom.
+            let top_right = image.texels[7 * 16 + 15];
+            let bottom_left = image.texels[0];
+            if k < 2 {
+                assert!(top_right[0] > 200 && top_right[1] < 40, "{top_right:?}");
+                assert!(
+                    bottom_left[0] < 40 && bottom_left[1] > 190,
+                    "{bottom_left:?}"
+                );
+            } else {
+                assert_eq!(top_right[0], top_right[1]);
+            }
+        }
+        // Cut short, or claiming far more texels than its bytes can carry: refused.
+        let base = files[0];
+        assert!(decode_texture(&base[..base.len() / 2], "g.jpg").is_err());
+        let mut big = base.to_vec();
+        let sof = (0..big.len() - 1)
+            .find(|&i| big[i] == 0xff && big[i + 1] == 0xc0)
+            .unwrap();
+        big[sof + 5..sof + 9].copy_from_slice(&[0x10, 0x00, 0x10, 0x00]);
+        let err = decode_texture(&big, "g.jpg").unwrap_err();
+        assert!(
+            err.message.contains("too short for its 4096 x 4096"),
+            "{err}"
+        );
     }
 
     #[test]

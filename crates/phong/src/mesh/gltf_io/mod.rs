@@ -160,7 +160,6 @@ fn materials(
     Ok(out)
 }
 
-/// Parses and validates the JSON document; `text_file` gives errors a line.
 /// What the crate's validation leaves to `Image::source`, which panics on it (found by
 /// fuzzing): an image needs a `uri` or a `bufferView`, and one in a `bufferView` a `mimeType`.
 fn check_images(root: &gltf::json::Root) -> Parsed<()> {
@@ -175,6 +174,7 @@ fn check_images(root: &gltf::json::Root) -> Parsed<()> {
     Ok(())
 }
 
+/// Parses and validates the JSON document; `text_file` gives errors a line.
 fn parse_document(json: &[u8], text_file: bool) -> Parsed<gltf::Document> {
     let text = check_utf8(json).map_err(|f| match text_file {
         true => f,
