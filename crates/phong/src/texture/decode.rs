@@ -165,18 +165,10 @@ fn decode_png(bytes: &[u8]) -> Result<Decoded, String> {
 }
 
 fn decode_jpeg(bytes: &[u8]) -> Result<Decoded, String> {
-    use zune_jpeg::zune_core::bytestream::ZCursor;
-    use zune_jpeg::zune_core::colorspace::ColorSpace;
-    use zune_jpeg::zune_core::options::DecoderOptions;
-    let side = MAX_TEXTURE_SIDE as usize;
-    let options = DecoderOptions::default()
-        .set_max_width(side)
-        .set_max_height(side)
-        .jpeg_set_out_colorspace(ColorSpace::RGB);
-    let mut decoder = zune_jpeg::JpegDecoder::new_with_options(ZCursor::new(bytes), options);
+    let mut decoder = jpeg_decoder::Decoder::new(std::io::Cursor::new(bytes));
     decoder
-        .decode_headers()
-        .map_err(|e| format!("invalid JPEG: {e:?}"))?;
+        .read_info()
+        .map_err(|e| format!("invalid JPEG: {e}"))?;
     let info = decoder
         .info()
         .ok_or_else(|| "invalid JPEG: no frame header".to_string())?;
@@ -184,21 +176,30 @@ fn decode_jpeg(bytes: &[u8]) -> Result<Decoded, String> {
     check_size(w, h)?;
     // Every 8 × 8 block takes at least one bit of entropy-coded data.
     check_data(bytes.len(), w, h, 1.0 / 64.0)?;
-    let rgb = decoder
-        .decode()
-        .map_err(|e| format!("invalid JPEG: {e:?}"))?;
+    decoder.set_max_decoding_buffer_size((MAX_TEXTURE_PIXELS * 4) as usize);
+    let data = decoder.decode().map_err(|e| format!("invalid JPEG: {e}"))?;
     let (w, h) = (info.width as usize, info.height as usize);
-    if rgb.len() < w * h * 3 {
+    let texels: Vec<[u8; 3]> = match info.pixel_format {
+        jpeg_decoder::PixelFormat::L8 => data.iter().map(|&g| [g; 3]).collect(),
+        jpeg_decoder::PixelFormat::L16 => data.chunks_exact(2).map(|g| [g[0]; 3]).collect(),
+        jpeg_decoder::PixelFormat::RGB24 => {
+            (data.chunks_exact(3)).map(|c| [c[0], c[1], c[2]]).collect()
+        }
+        // Adobe CMYK as the decoder gives it (inverted): RGB = (255 − C)(255 − K) / 255.
+        jpeg_decoder::PixelFormat::CMYK32 => (data.chunks_exact(4))
+            .map(|c| {
+                let k = 255 - u16::from(c[3]);
+                [0, 1, 2].map(|i| ((255 - u16::from(c[i])) * k / 255) as u8)
+            })
+            .collect(),
+    };
+    if texels.len() < w * h {
         return Err("invalid JPEG: fewer texels than its size".to_string());
     }
-    let texels = rgb[..w * h * 3]
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
     Ok(Decoded {
         width: u32::from(info.width),
         height: u32::from(info.height),
-        texels,
+        texels: texels[..w * h].to_vec(),
     })
 }
 
