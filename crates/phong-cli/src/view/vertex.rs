@@ -88,9 +88,7 @@ pub fn encode(mesh: &Mesh) -> Vec<u8> {
     }
     out.extend_from_slice(&json);
     for image in images {
-        out.extend_from_slice(&image.width.to_le_bytes());
-        out.extend_from_slice(&image.height.to_le_bytes());
-        out.extend(image.texels.iter().flat_map(|t| [t[0], t[1], t[2], 255]));
+        out.extend(encode_texture(image));
     }
     out
 }

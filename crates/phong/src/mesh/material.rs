@@ -52,15 +52,9 @@ impl FileMaterial {
     /// A glTF material with base colour factor `color` (rgb).
     pub fn gltf(name: &str, color: Vec3) -> Self {
         FileMaterial {
-            name: name.to_string(),
             color,
-            ambient_color: None,
-            specular_color: Vec3::ONE,
-            ka: 1.0,
-            kd: 1.0,
             ks: 0.5,
-            shininess: 32.0,
-            texture: None,
+            ..FileMaterial::mtl_default(name)
         }
     }
 }

@@ -61,14 +61,6 @@ pub struct Mesh {
 /// The entry of [`Mesh::face_materials`] of a face with no file material.
 pub const NO_MATERIAL: u32 = u32::MAX;
 
-impl Mesh {
-    /// The file material of triangle `t`, if it has one.
-    pub fn face_material(&self, t: usize) -> Option<&FileMaterial> {
-        let id = *self.face_materials.get(t)?;
-        self.materials.get(id as usize)
-    }
-}
-
 /// A mesh together with what its loader wants the user to know.
 #[derive(Clone)]
 pub struct LoadedMesh {

@@ -344,17 +344,3 @@ pub struct MaterialDef {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub texture: Option<String>,
 }
-
-impl MaterialDef {
-    /// Every key of the default material (SPEC §5) given, where this one does not give it.
-    pub fn filled(&self) -> MaterialDef {
-        MaterialDef {
-            color: self.color.or(Some([0.8, 0.4, 0.0])),
-            ka: self.ka.or(Some(1.0)),
-            kd: self.kd.or(Some(1.0)),
-            ks: self.ks.or(Some(0.5)),
-            shininess: self.shininess.or(Some(32.0)),
-            ..self.clone()
-        }
-    }
-}

@@ -280,34 +280,30 @@ impl ShadePass<'_> {
                 centroid(&P::OFFSETS[..P::N], f.mask)
             };
             shaded += 1;
-            match &self.prelit {
+            let sample = match &self.prelit {
                 Prelit::PerPixel => {
                     let slot = phong.slot(self.world, &self.tris, list, f.entry);
                     packet.push_at(slot, at, xy, sub);
                     if packet.count == LANES {
                         packet.flush_into(&self.phong, &phong.planes, results);
                     }
+                    // Textures are applied in the packet.
+                    continue;
                 }
                 Prelit::Triangles(samples) => {
                     let (chunk, i) = split_id(id);
-                    results[at] = samples[chunk][i];
+                    samples[chunk][i]
                 }
-                Prelit::Vertices(lit) => {
-                    results[at] = gouraud::sample_at(self.world, lit, t, xy, sub);
-                }
-            }
-            if self.phong.textured && !per_pixel_mode(&self.prelit) {
-                results[at] = self.with_texel(results[at], t, xy, sub);
-            }
+                Prelit::Vertices(lit) => gouraud::sample_at(self.world, lit, t, xy, sub),
+            };
+            results[at] = match self.phong.textured {
+                true => self.with_texel(sample, t, xy, sub),
+                false => sample,
+            };
         }
         packet.flush_into(&self.phong, &phong.planes, results);
         shaded
     }
-}
-
-/// Whether the frame is shaded per pixel (its textures are applied in the packets).
-fn per_pixel_mode(prelit: &Prelit) -> bool {
-    matches!(prelit, Prelit::PerPixel)
 }
 
 /// One row of a tile as the shading walks it.

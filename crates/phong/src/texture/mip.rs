@@ -112,16 +112,7 @@ mod tests {
     use super::*;
 
     fn image(w: u32, h: u32, f: impl Fn(u32, u32) -> u8) -> TextureImage {
-        let texels = (0..h)
-            .flat_map(|j| (0..w).map(move |i| (i, j)))
-            .map(|(i, j)| [f(i, j); 3])
-            .collect();
-        TextureImage {
-            source: "test".into(),
-            width: w,
-            height: h,
-            texels,
-        }
+        TextureImage::from_fn("test", w, h, |i, j| [f(i, j); 3])
     }
 
     #[test]

@@ -32,6 +32,28 @@ pub struct TextureImage {
     pub texels: Vec<[u8; 3]>,
 }
 
+impl TextureImage {
+    /// A `width × height` image whose texel (i, j) (j = 0 the bottom row) is `texel(i, j)`;
+    /// `source` names it in messages.
+    pub fn from_fn(
+        source: &str,
+        width: u32,
+        height: u32,
+        texel: impl Fn(u32, u32) -> [u8; 3],
+    ) -> TextureImage {
+        let texels = (0..height)
+            .flat_map(|j| (0..width).map(move |i| (i, j)))
+            .map(|(i, j)| texel(i, j))
+            .collect();
+        TextureImage {
+            source: source.to_string(),
+            width,
+            height,
+            texels,
+        }
+    }
+}
+
 /// A texture as a material uses it: the image and how coordinates outside [0, 1] wrap.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TextureRef {

@@ -114,16 +114,7 @@ mod tests {
     use crate::texture::TextureImage;
 
     fn chain(w: u32, h: u32, f: impl Fn(u32, u32) -> u8) -> MipChain {
-        let texels = (0..h)
-            .flat_map(|j| (0..w).map(move |i| (i, j)))
-            .map(|(i, j)| [f(i, j); 3])
-            .collect();
-        let image = TextureImage {
-            source: "test".into(),
-            width: w,
-            height: h,
-            texels,
-        };
+        let image = TextureImage::from_fn("test", w, h, |i, j| [f(i, j); 3]);
         MipChain::new(&image, Encoding::Linear)
     }
 

@@ -9,20 +9,6 @@ use phong::texture::{TextureImage, encode_png};
 use phong::{Aov, Encoding, RenderOptions, Renderer};
 use std::path::Path;
 
-/// A `w × h` texture whose texel (i, j) (j = 0 the bottom row) is `f(i, j)`.
-fn texture(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) -> TextureImage {
-    let texels = (0..h)
-        .flat_map(|j| (0..w).map(move |i| (i, j)))
-        .map(|(i, j)| f(i, j))
-        .collect();
-    TextureImage {
-        source: "test".into(),
-        width: w,
-        height: h,
-        texels,
-    }
-}
-
 /// A scene showing the plane, turned to face the camera, exactly filling a `side × side` image
 /// (90° field of view at distance 1), white and unlit but for its texture.
 fn facing_plane(side: u32, texture_file: &str, encoding: &str) -> String {
@@ -41,7 +27,7 @@ fn facing_plane(side: u32, texture_file: &str, encoding: &str) -> String {
 fn the_unlit_image_reproduces_the_texture() {
     let dir = tempfile::tempdir().unwrap();
     let side = 64;
-    let image = texture(side, side, |i, j| {
+    let image = TextureImage::from_fn("test", side, side, |i, j| {
         [(i * 4) as u8, (j * 4) as u8, ((i ^ j) * 3) as u8]
     });
     std::fs::write(dir.path().join("t.png"), encode_png(&image)).unwrap();
