@@ -1,0 +1,244 @@
+//! `phong.render`: a scene (with the CLI's `--width`, `--height`, `--samples` and `--threads`
+//! overrides) drawn with the GIL released, handed back as NumPy arrays, or as the PNG bytes
+//! `phong render` writes.
+
+use crate::arrays::{image_array, plane_array};
+use crate::errors::value_error;
+use crate::scene::SceneCore;
+use numpy::PyReadonlyArray3;
+use phong::scene::{MAX_IMAGE_SIDE, Scene};
+use phong::{Aov, Encoding, Frame, RenderOptions, Renderer};
+use pyo3::exceptions::PyUserWarning;
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+use std::ffi::CString;
+use std::sync::Mutex;
+
+/// Renderers not in use, by thread count (`None`: rayon's global pool): a call takes one (or
+/// makes one) and gives it back, so frames after the first reuse its threads and memory, and
+/// calls from several Python threads each have their own.
+static IDLE_RENDERERS: Mutex<Vec<(Option<usize>, Renderer)>> = Mutex::new(Vec::new());
+
+/// What a call changes of the scene's `[render]` table, as the CLI's flags do.
+#[derive(Clone, Copy, Default)]
+pub struct Overrides {
+    pub width: Option<i64>,
+    pub height: Option<i64>,
+    pub samples: Option<i64>,
+}
+
+/// The names `aovs=` accepts (and `all`).
+pub fn aov_names() -> Vec<&'static str> {
+    Aov::TERMS.iter().map(|a| a.name()).collect()
+}
+
+/// `aovs=` as the per-term images to render: names or `all`; `final` is always rendered.
+fn parse_aovs(names: &[String]) -> PyResult<Vec<Aov>> {
+    let mut out = Vec::new();
+    for name in names.iter().map(|s| s.trim()) {
+        let items: Vec<Aov> = match name {
+            "all" => Aov::TERMS.to_vec(),
+            "final" => Vec::new(),
+            _ => vec![name.parse::<Aov>().map_err(value_error)?],
+        };
+        for aov in items {
+            if !out.contains(&aov) {
+                out.push(aov);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The scene with the overrides applied, checked like a scene file (the messages name the
+/// argument: `width must be in [1, 16384], got 0`).
+fn overridden(scene: &Scene, overrides: Overrides) -> PyResult<Scene> {
+    let side = format!("must be in [1, {MAX_IMAGE_SIDE}]");
+    let as_u32 = |name: &str, v: i64, range: &str| {
+        u32::try_from(v).map_err(|_| value_error(format!("{name} {range}, got {v}")))
+    };
+    let mut scene = scene.clone();
+    if let Some(w) = overrides.width {
+        scene.render.width = as_u32("width", w, &side)?;
+    }
+    if let Some(h) = overrides.height {
+        scene.render.height = as_u32("height", h, &side)?;
+    }
+    if let Some(n) = overrides.samples {
+        scene.render.samples = as_u32("samples", n, "must be 1, 4, 8 or 16")?;
+    }
+    scene.validate().map_err(|bad| {
+        let key = bad.key.strip_prefix("render.").unwrap_or(&bad.key);
+        value_error(format!("{key} {}", bad.problem))
+    })?;
+    Ok(scene)
+}
+
+/// Says each of `warnings` as a Python `UserWarning` (what the CLI prints to standard error).
+pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    let category = py.get_type::<PyUserWarning>();
+    for warning in warnings {
+        let text = warning.strip_prefix("warning: ").unwrap_or(warning);
+        let message = CString::new(text.replace('\0', " ")).expect("NULs replaced");
+        PyErr::warn(py, &category, &message, 2)?;
+    }
+    Ok(())
+}
+
+/// Renders `core`'s scene with `overrides` and the per-term `layers`, without the GIL.
+fn render_frame(
+    py: Python<'_>,
+    core: &SceneCore,
+    overrides: Overrides,
+    layers: &[Aov],
+    threads: Option<usize>,
+) -> PyResult<(Frame, Encoding)> {
+    if threads == Some(0) {
+        return Err(value_error("threads must be at least 1"));
+    }
+    let scene = overridden(&core.scene, overrides)?;
+    let (frame, encoding, warnings) = py.detach(|| -> PyResult<_> {
+        let (world, warnings) = core.world(&scene)?;
+        let mut renderer = take_renderer(threads)?;
+        let options = RenderOptions {
+            layers,
+            progress: None,
+        };
+        let (frame, _stats) = renderer.render(&world, &options);
+        give_back(threads, renderer);
+        Ok((frame, world.encoding, warnings))
+    })?;
+    warn_all(py, &warnings)?;
+    Ok((frame, encoding))
+}
+
+fn take_renderer(threads: Option<usize>) -> PyResult<Renderer> {
+    let mut idle = IDLE_RENDERERS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    match idle.iter().position(|(t, _)| *t == threads) {
+        Some(i) => Ok(idle.swap_remove(i).1),
+        None => Renderer::new(threads).map_err(|e| value_error(e.to_string())),
+    }
+}
+
+fn give_back(threads: Option<usize>, renderer: Renderer) {
+    let mut idle = IDLE_RENDERERS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    idle.push((threads, renderer));
+}
+
+/// Renders a scene; returns a dict of NumPy arrays: `final` and each term asked for (see
+/// `phong.render`, which wraps this).
+#[pyfunction]
+#[pyo3(signature = (scene, width=None, height=None, samples=None, aovs=Vec::new(), threads=None))]
+pub fn render<'py>(
+    py: Python<'py>,
+    scene: &SceneCore,
+    width: Option<i64>,
+    height: Option<i64>,
+    samples: Option<i64>,
+    aovs: Vec<String>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let layers = parse_aovs(&aovs)?;
+    let overrides = Overrides {
+        width,
+        height,
+        samples,
+    };
+    let (mut frame, encoding) = render_frame(py, scene, overrides, &layers, threads)?;
+    let (h, w) = (frame.height as usize, frame.width as usize);
+    let images = PyDict::new(py);
+    let rgb = |frame: &Frame, aov: Aov| {
+        frame
+            .rgb8(aov, encoding)
+            .map_err(|e| value_error(e.to_string()))
+    };
+    images.set_item("final", image_array(py, rgb(&frame, Aov::Final)?, h, w, 3))?;
+    for &aov in &layers {
+        match aov {
+            Aov::Depth => {
+                let depth = std::mem::take(&mut frame.depth);
+                images.set_item(aov.name(), plane_array(py, depth, h, w))?;
+            }
+            Aov::Shadow => {
+                let layer = frame.layer(Aov::Shadow).unwrap_or_default();
+                let visibility: Vec<f32> = layer.iter().map(|v| v.x).collect();
+                images.set_item(aov.name(), plane_array(py, visibility, h, w))?;
+            }
+            _ => images.set_item(aov.name(), image_array(py, rgb(&frame, aov)?, h, w, 3))?,
+        }
+    }
+    Ok(images)
+}
+
+/// Renders a scene and returns the final image's PNG file bytes: the bytes `phong render`
+/// writes for the same scene and overrides.
+#[pyfunction]
+#[pyo3(signature = (scene, width=None, height=None, samples=None, threads=None))]
+pub fn render_png<'py>(
+    py: Python<'py>,
+    scene: &SceneCore,
+    width: Option<i64>,
+    height: Option<i64>,
+    samples: Option<i64>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let overrides = Overrides {
+        width,
+        height,
+        samples,
+    };
+    let (frame, encoding) = render_frame(py, scene, overrides, &[], threads)?;
+    let png = py
+        .detach(|| frame.png(Aov::Final, encoding))
+        .map_err(|e| value_error(e.to_string()))?;
+    Ok(PyBytes::new(py, &png))
+}
+
+/// PNG file bytes of an `(H, W, 3)` uint8 image by the library's encoder (what `phong render`
+/// writes for a final image of these pixels; `srgb` marks the file sRGB-encoded).
+#[pyfunction]
+pub fn encode_png<'py>(
+    py: Python<'py>,
+    pixels: PyReadonlyArray3<'py, u8>,
+    srgb: bool,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let view = pixels.as_array();
+    let (h, w, channels) = view.dim();
+    if channels != 3 {
+        return Err(value_error(format!(
+            "the image must have shape (H, W, 3), got ({h}, {w}, {channels})"
+        )));
+    }
+    let side = |v: usize| {
+        u32::try_from(v)
+            .ok()
+            .filter(|&v| v > 0 && v <= MAX_IMAGE_SIDE)
+    };
+    let (Some(width), Some(height)) = (side(w), side(h)) else {
+        return Err(value_error(format!(
+            "the image must be 1 to {MAX_IMAGE_SIDE} pixels a side, got {w}x{h}"
+        )));
+    };
+    let rgba: Vec<u32> = (view.rows().into_iter())
+        .map(|p| phong::color::pack_rgba(p[0].into(), p[1].into(), p[2].into()))
+        .collect();
+    let encoding = match srgb {
+        true => Encoding::Srgb,
+        false => Encoding::Linear,
+    };
+    let frame = Frame {
+        width,
+        height,
+        rgba,
+        encoding,
+        ..Frame::default()
+    };
+    let png = py
+        .detach(|| frame.png(Aov::Final, encoding))
+        .map_err(|e| value_error(e.to_string()))?;
+    Ok(PyBytes::new(py, &png))
+}
