@@ -26,6 +26,8 @@ else
   count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
   echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"
 fi
+# The Python package: API, errors, same bytes as the CLI, batches on a local Ray cluster.
+bash scripts/python_test.sh
 # Multisampling against Mesa's llvmpipe (installs Mesa's EGL and a venv when missing).
 bash tests/llvmpipe/run.sh
 # The viewer in headless Chromium (installs chromium and the npm packages when missing).

@@ -14,7 +14,7 @@ Meshes render to NumPy arrays with no GL context, no GPU and no display::
 
 from __future__ import annotations
 
-from . import _phong
+from . import _phong, batch
 from ._image import Image
 from ._phong import AOV_NAMES, Mesh, __version__, simplify
 from ._render import render, render_png
@@ -33,14 +33,4 @@ __all__ = [
     "render_png",
     "simplify",
 ]
-
-
-def __getattr__(name: str) -> object:
-    # `phong.batch` imports its engines' packages only when it is used.
-    if name == "batch":
-        from . import batch
-
-        return batch
-    raise AttributeError(f"module 'phong' has no attribute {name!r}")
-
 

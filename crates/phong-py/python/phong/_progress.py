@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import TextIO
+from typing import Optional, TextIO
 
 
 class Progress:
@@ -13,12 +13,15 @@ class Progress:
 
     WIDTH = 30
 
-    def __init__(self, total: int, skipped: int, enabled: bool, stream: TextIO = sys.stderr):
+    def __init__(
+        self, total: int, skipped: int, enabled: bool, stream: Optional[TextIO] = None
+    ) -> None:
         self.total = total
         self.skipped = skipped
         self.done = 0
         self.enabled = enabled
-        self.stream = stream
+        self.stream = stream if stream is not None else sys.stderr
+        self.drawn = -1  # the count last drawn
         self.start = time.monotonic()
         self.last_draw = 0.0
         self._draw(force=True)
@@ -30,9 +33,10 @@ class Progress:
 
     def _draw(self, force: bool) -> None:
         now = time.monotonic()
-        if not self.enabled or (not force and now - self.last_draw < 0.1):
+        if not self.enabled or (not force and now - self.last_draw < 0.1) or self.drawn == self.done:
             return
         self.last_draw = now
+        self.drawn = self.done
         fraction = self.done / self.total if self.total else 1.0
         filled = int(fraction * self.WIDTH)
         bar = "=" * filled + (">" if filled < self.WIDTH else "") + " " * (self.WIDTH - filled - 1)

@@ -1,0 +1,122 @@
+"""phong.Mesh: from files and arrays, the checks on arrays, trimesh, simplify, pickling."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+import trimesh
+
+import phong
+from conftest import run_cli
+
+QUAD_VERTICES = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], dtype=np.float32)
+QUAD_FACES = np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int32)
+
+
+def test_mesh_from_arrays_keeps_them():
+    normals = np.tile(np.array([0, 0, 1], np.float32), (4, 1))
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float32)
+    mesh = phong.Mesh(QUAD_VERTICES, QUAD_FACES, normals=normals, uvs=uvs)
+    assert mesh.vertex_count == 4 and mesh.triangle_count == 2
+    assert mesh.vertices.dtype == np.float32 and np.array_equal(mesh.vertices, QUAD_VERTICES)
+    assert mesh.faces.dtype == np.int32 and np.array_equal(mesh.faces, QUAD_FACES)
+    assert np.array_equal(mesh.normals, normals) and np.array_equal(mesh.uvs, uvs)
+    bare = phong.Mesh(QUAD_VERTICES, QUAD_FACES)
+    assert bare.normals is None and bare.uvs is None and bare.source is None
+
+
+def test_other_float_and_integer_dtypes_are_converted():
+    mesh = phong.Mesh(QUAD_VERTICES.astype(np.float64), QUAD_FACES.astype(np.uint64))
+    assert np.array_equal(mesh.vertices, QUAD_VERTICES) and np.array_equal(mesh.faces, QUAD_FACES)
+
+
+@pytest.mark.parametrize(
+    ("vertices", "faces", "kwargs", "message"),
+    [
+        (np.zeros((4, 2), np.float32), QUAD_FACES, {}, r"vertices must have shape \(N, 3\), got \(4, 2\)"),
+        (np.zeros(12, np.float32), QUAD_FACES, {}, r"vertices must have shape \(N, 3\), got \(12,\)"),
+        (QUAD_VERTICES, QUAD_FACES[:, :2], {}, r"faces must have shape \(N, 3\), got \(2, 2\)"),
+        (QUAD_VERTICES.astype(np.int32), QUAD_FACES, {}, "vertices must be a floating-point array.*got dtype int32"),
+        (QUAD_VERTICES, QUAD_FACES.astype(np.float32), {}, "faces must be an integer array.*got dtype float32"),
+        (np.where(np.arange(12).reshape(4, 3) == 7, np.nan, QUAD_VERTICES), QUAD_FACES, {}, r"vertices\[2\] must be finite, got NaN"),
+        (QUAD_VERTICES, np.array([[0, 1, 4]]), {}, r"faces\[0\] has index 4, outside \[0, 4\)"),
+        (QUAD_VERTICES, np.array([[0, -1, 2]]), {}, r"faces\[0\] has index -1"),
+        (QUAD_VERTICES, QUAD_FACES, {"normals": np.zeros((3, 3), np.float32)}, r"normals must have one row per vertex \(4\), got 3"),
+        (QUAD_VERTICES, QUAD_FACES, {"uvs": np.zeros((4, 3), np.float32)}, r"uvs must have shape \(N, 2\)"),
+        (QUAD_VERTICES, QUAD_FACES, {"normals": np.full((4, 3), np.inf, np.float32)}, r"normals\[0\] must be finite, got inf"),
+    ],
+)
+def test_bad_arrays_are_value_errors_naming_the_argument(vertices, faces, kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        phong.Mesh(vertices, faces, **kwargs)
+
+
+def test_load_reads_files_with_their_materials(assets):
+    teapot = phong.Mesh.load(assets / "teapot.obj")
+    assert (teapot.vertex_count, teapot.triangle_count) == (792, 992)
+    assert str(teapot.source).endswith("teapot.obj")
+    cube = phong.Mesh.load(assets / "six_materials.obj")
+    assert len(cube.materials) == 6
+
+
+def test_info_is_what_phong_info_says(assets, cli):
+    info = phong.Mesh.load(assets / "bunny_lowres.ply").info()
+    printed = run_cli(cli, "info", assets / "bunny_lowres.ply").stdout
+    said = dict(line.split(":", 1) for line in printed.splitlines())
+    assert int(said["vertices"]) == info["vertices"] == 1839
+    assert int(said["triangles"]) == info["triangles"] == 3674
+    assert int(said["degenerate"]) == info["degenerate_triangles"]
+    assert said["closed"].split()[0] == ("yes" if info["closed"] else "no")
+    assert said["manifold"].split()[0] == ("yes" if info["manifold"] else "no")
+
+
+def test_load_errors_are_the_cli_messages(tmp_path, cli):
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nv 1 0 0\nf 1 2 9\n")
+    with pytest.raises(ValueError) as raised:
+        phong.Mesh.load(broken)
+    assert run_cli(cli, "info", broken).stderr.strip() == f"error: {raised.value}"
+    with pytest.raises(FileNotFoundError, match="missing.ply"):
+        phong.Mesh.load(tmp_path / "missing.ply")
+
+
+def test_from_trimesh_takes_vertices_faces_and_uvs():
+    box = trimesh.creation.box()
+    mesh = phong.Mesh.from_trimesh(box)
+    assert np.array_equal(mesh.vertices, box.vertices.astype(np.float32))
+    assert np.array_equal(mesh.faces, box.faces.astype(np.int32))
+    with pytest.raises(TypeError, match="takes a trimesh.Trimesh"):
+        phong.Mesh.from_trimesh(trimesh.Scene())
+
+
+def test_simplify_reaches_the_target_and_checks_arguments(assets):
+    bunny = phong.Mesh.load(assets / "bunny_lowres.ply")
+    half = phong.simplify(bunny, 0.5)
+    assert abs(half.triangle_count - bunny.triangle_count // 2) <= 2
+    assert phong.simplify(bunny, triangles=500).triangle_count <= 500
+    assert np.array_equal(phong.simplify(bunny, 0.5).vertices, half.vertices)  # deterministic
+    with pytest.raises(ValueError, match=r"ratio must be in \(0, 1\], got 1.5"):
+        phong.simplify(bunny, 1.5)
+    with pytest.raises(ValueError, match="give ratio or triangles"):
+        phong.simplify(bunny)
+
+
+def test_mesh_save_writes_what_load_reads(tmp_path, assets):
+    teapot = phong.Mesh.load(assets / "teapot.obj")
+    teapot.save(tmp_path / "teapot.ply")
+    again = phong.Mesh.load(tmp_path / "teapot.ply")
+    assert np.array_equal(again.vertices, teapot.vertices) and np.array_equal(again.faces, teapot.faces)
+    with pytest.raises(FileNotFoundError):
+        teapot.save(tmp_path / "no" / "such" / "folder.ply")
+
+
+def test_pickled_mesh_is_equal(assets):
+    mesh = phong.Mesh(QUAD_VERTICES, QUAD_FACES)
+    copy = pickle.loads(pickle.dumps(mesh))
+    assert np.array_equal(copy.vertices, mesh.vertices) and np.array_equal(copy.faces, mesh.faces)
+    cube = pickle.loads(pickle.dumps(phong.Mesh.load(assets / "six_materials.obj")))
+    assert len(cube.materials) == 6
+    with pytest.raises(TypeError, match="cannot be pickled"):
+        pickle.dumps(phong.simplify(phong.Mesh.load(assets / "six_materials.obj"), 0.9))
