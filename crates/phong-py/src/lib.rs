@@ -12,6 +12,7 @@ mod mesh;
 mod render;
 mod scene;
 mod simplify;
+mod world_cache;
 
 use pyo3::prelude::*;
 
@@ -26,5 +27,12 @@ fn _phong(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(simplify::simplify, module)?)?;
     module.add("AOV_NAMES", render::aov_names())?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // What the benchmark checks before it times anything.
+    let profile = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        "release"
+    };
+    module.add("BUILD_PROFILE", profile)?;
     Ok(())
 }

@@ -1,12 +1,13 @@
 //! `phong._phong.SceneCore`: a checked scene (SPEC §5), the folder its relative paths start
 //! from, and what building it into a world loads once: mesh files, the meshes handed over from
-//! Python, and the last world built (rendered again while the scene is unchanged).
+//! Python, and the last world built (see `world_cache`).
 //!
 //! The Python `phong.Scene` wraps one and edits it by replacing it: every edit is checked as a
 //! scene file is, and the new core shares the old one's meshes.
 
 use crate::errors::{input_error, scene_load_error, value_error};
 use crate::mesh::PyMesh;
+use crate::world_cache::BuiltWorld;
 use phong::scene::{MeshCache, Scene, mesh_scene};
 use phong::{Mesh, SceneError, World};
 use pyo3::prelude::*;
@@ -14,20 +15,17 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-/// The meshes a family of scenes (one scene and its edits) draws from.
+/// What a family of scenes (one scene and the scenes made from it by edits, which share its
+/// folder) loads once and draws from.
 #[derive(Default)]
-pub struct MeshStore {
+pub struct SceneFamily {
     /// Meshes handed over from Python, by the name their object's `mesh` key holds.
     in_memory: HashMap<String, Arc<Mesh>>,
     /// Mesh files and textures read so far, each once, by path (in-memory meshes are put here
     /// too, under their name joined to the scene's folder, as the world builder looks for them).
     files: MeshCache,
-}
-
-/// A world built from a scene, kept with the scene (overrides applied) that built it.
-struct BuiltWorld {
-    scene: Scene,
-    world: Arc<World>,
+    /// The last world built.
+    last_world: Option<BuiltWorld>,
 }
 
 /// A checked scene ready to render (see the module docs).
@@ -35,8 +33,7 @@ struct BuiltWorld {
 pub struct SceneCore {
     pub scene: Scene,
     pub base_dir: PathBuf,
-    meshes: Arc<Mutex<MeshStore>>,
-    last_world: Mutex<Option<BuiltWorld>>,
+    family: Arc<Mutex<SceneFamily>>,
 }
 
 /// Locks `mutex`, also when a thread panicked while holding it (the data are caches, whole
@@ -48,25 +45,27 @@ fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
 }
 
 impl SceneCore {
-    fn new(scene: Scene, base_dir: PathBuf, meshes: Arc<Mutex<MeshStore>>) -> SceneCore {
+    fn new(scene: Scene, base_dir: PathBuf, family: Arc<Mutex<SceneFamily>>) -> SceneCore {
         SceneCore {
             scene,
             base_dir,
-            meshes,
-            last_world: Mutex::new(None),
+            family,
         }
     }
 
-    /// The world of `scene` (this scene with render overrides): the last one built when the
-    /// scene is the same, else built now (each mesh file read once per family), with the
-    /// loaders' warnings. Runs without the GIL.
+    /// The world of `scene` (this scene with render overrides): the family's last one where
+    /// it serves, else built now (each mesh file read once per family), with the loaders'
+    /// warnings. Runs without the GIL.
     pub fn world(&self, scene: &Scene) -> Result<(Arc<World>, Vec<String>), PyErr> {
-        let mut last = lock(&self.last_world);
-        if let Some(built) = last.as_ref().filter(|b| b.scene == *scene) {
-            return Ok((built.world.clone(), Vec::new()));
+        let mut family = lock(&self.family);
+        let SceneFamily {
+            in_memory,
+            files,
+            last_world,
+        } = &mut *family;
+        if let Some(world) = last_world.as_mut().and_then(|built| built.reuse(scene)) {
+            return Ok((world, Vec::new()));
         }
-        let mut store = lock(&self.meshes);
-        let MeshStore { in_memory, files } = &mut *store;
         for (name, mesh) in in_memory.iter() {
             let path = self.base_dir.join(name);
             if !files.contains_key(&path) {
@@ -85,10 +84,7 @@ impl SceneCore {
             warnings
                 .push("warning: the scene has no objects: the image is the background only".into());
         }
-        *last = Some(BuiltWorld {
-            scene: scene.clone(),
-            world: world.clone(),
-        });
+        *last_world = Some(BuiltWorld::new(scene, world.clone()));
         Ok((world, warnings))
     }
 
@@ -139,9 +135,9 @@ impl SceneCore {
         let has_materials = !mesh.mesh.face_materials.is_empty();
         let name = mesh.scene_name();
         let scene = mesh_scene(&name, info.bounds_min, info.bounds_max, has_materials);
-        let mut store = MeshStore::default();
-        store.in_memory.insert(name, mesh.mesh.clone());
-        SceneCore::new(scene, PathBuf::from("."), Arc::new(Mutex::new(store)))
+        let mut family = SceneFamily::default();
+        family.in_memory.insert(name, mesh.mesh.clone());
+        SceneCore::new(scene, PathBuf::from("."), Arc::new(Mutex::new(family)))
     }
 
     /// A scene from the JSON text of a dictionary with the keys of a scene file; relative
@@ -162,7 +158,7 @@ impl SceneCore {
         Ok(SceneCore::new(
             scene,
             self.base_dir.clone(),
-            self.meshes.clone(),
+            self.family.clone(),
         ))
     }
 
@@ -170,7 +166,7 @@ impl SceneCore {
     /// draw it.
     fn attach_mesh(&self, mesh: &PyMesh) -> String {
         let name = mesh.scene_name();
-        lock(&self.meshes)
+        lock(&self.family)
             .in_memory
             .entry(name.clone())
             .or_insert_with(|| mesh.mesh.clone());
@@ -179,11 +175,11 @@ impl SceneCore {
 
     /// The in-memory meshes the scene's objects name, by name (for pickling).
     fn attached_meshes(&self) -> Vec<(String, PyMesh)> {
-        let store = lock(&self.meshes);
+        let family = lock(&self.family);
         let named: Vec<&str> = (self.scene.objects.iter())
             .filter_map(|o| o.mesh.as_deref())
             .collect();
-        (store.in_memory.iter())
+        (family.in_memory.iter())
             .filter(|(name, _)| named.contains(&name.as_str()))
             .map(|(name, mesh)| (name.clone(), PyMesh::new_from(mesh.clone(), None)))
             .collect()
@@ -191,7 +187,7 @@ impl SceneCore {
 
     /// Puts `mesh` under `name` (a name it had when pickled).
     fn attach_mesh_as(&self, name: String, mesh: &PyMesh) {
-        lock(&self.meshes).in_memory.insert(name, mesh.mesh.clone());
+        lock(&self.family).in_memory.insert(name, mesh.mesh.clone());
     }
 
     /// The folder relative mesh and texture paths start from.

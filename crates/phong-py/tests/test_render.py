@@ -3,6 +3,7 @@ released while drawing, Image."""
 
 from __future__ import annotations
 
+import pickle
 import threading
 import time
 
@@ -121,3 +122,26 @@ def test_srgb_scene_images_are_marked_srgb(small_scene):
     image = phong.render(small_scene)
     assert image.srgb and b"sRGB" in image.png()
     assert not phong.render(phong.Scene.default(), width=8, height=8).srgb
+
+
+def test_a_changed_view_draws_what_a_fresh_scene_draws(assets):
+    # Scenes made from one another share their last world, reused with another camera, image
+    # size or sample count; a fresh family (through pickle) builds its world from scratch.
+    scene = phong.Scene.default()
+    scene.render.width, scene.render.height = 64, 48
+    scene.add_object(phong.Mesh.load(assets / "teapot.obj"), scale=0.4, translate=(0, 1.5, 0))
+    phong.render(scene)
+    changes = [
+        {"camera.position": (3.0, 2.0, 5.0)},
+        {"camera.fov_y": 25, "render.samples": 4},
+        {"render.width": 50, "render.height": 70},
+        {"lights[0].intensity": 0.3},
+        {"objects[4].translate": (0.5, 1.0, 0.0)},
+    ]
+    for change in changes:
+        changed = scene.with_overrides(change)
+        fresh = pickle.loads(pickle.dumps(changed))
+        assert np.array_equal(phong.render(changed), phong.render(fresh)), change
+        assert not np.array_equal(phong.render(changed), phong.render(scene)), change
+    moved = scene.with_overrides({"camera.position": (3.0, 2.0, 5.0)})
+    assert np.array_equal(phong.render(moved, width=40, samples=8), phong.render(pickle.loads(pickle.dumps(moved)), width=40, samples=8))

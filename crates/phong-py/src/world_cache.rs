@@ -1,0 +1,75 @@
+//! The last world a family of scenes built, and the frames that can reuse it.
+//!
+//! Building a world is most of a frame's cost for a large mesh (every object's vertices
+//! transformed, its normals smoothed: 32 ms for the 75K-triangle bunny, against 16 ms to draw
+//! it at 512²), and a turntable or a sweep of the image size changes nothing of it but the view.
+//! So the family keeps its last world with the scene that built it: the same scene reuses it,
+//! and a scene that differs only in the camera, the image size or the sample count reuses it
+//! with those three set as the world builder sets them (`Scene::to_world`: `World::new`'s
+//! viewport and camera, `Samples::standard`).
+
+use phong::scene::{CameraSettings, Scene};
+use phong::{Camera, Samples, Viewport, World};
+use std::sync::Arc;
+
+/// A world and the scene that it is the world of.
+pub struct BuiltWorld {
+    scene: Scene,
+    world: Arc<World>,
+}
+
+/// The camera the world builder makes of a scene's `[camera]` (its own conversion is private
+/// to the library).
+fn camera_of(settings: &CameraSettings) -> Camera {
+    let v3 = |t: [f64; 3]| phong::glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
+    Camera {
+        position: v3(settings.position),
+        target: v3(settings.target),
+        up: v3(settings.up),
+        fov_y: settings.fov_y as f32,
+        near: settings.near as f32,
+        far: settings.far as f32,
+    }
+}
+
+/// `scene` with the keys a view change may change set to those of `like`.
+fn with_view_of(scene: &Scene, like: &Scene) -> Scene {
+    let mut out = scene.clone();
+    out.camera = like.camera.clone();
+    out.render.width = like.render.width;
+    out.render.height = like.render.height;
+    out.render.samples = like.render.samples;
+    out
+}
+
+impl BuiltWorld {
+    /// Keeps `world`, built from `scene`.
+    pub fn new(scene: &Scene, world: Arc<World>) -> BuiltWorld {
+        BuiltWorld {
+            scene: scene.clone(),
+            world,
+        }
+    }
+
+    /// The world of `scene` if it is this one's, or this one's with another view; `None` when
+    /// anything else differs. (`scene` is checked: its sample count is a standard one.)
+    pub fn reuse(&mut self, scene: &Scene) -> Option<Arc<World>> {
+        if self.scene == *scene {
+            return Some(self.world.clone());
+        }
+        if with_view_of(&self.scene, scene) != *scene {
+            return None;
+        }
+        let samples = Samples::standard(scene.render.samples)?;
+        // Copied only while an earlier frame still draws the old one.
+        let world = Arc::make_mut(&mut self.world);
+        world.camera = camera_of(&scene.camera);
+        world.viewport = Viewport {
+            width: scene.render.width,
+            height: scene.render.height,
+        };
+        world.samples = samples;
+        self.scene = scene.clone();
+        Some(self.world.clone())
+    }
+}
