@@ -23,6 +23,7 @@ fn _phong(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<scene::SceneCore>()?;
     module.add_function(wrap_pyfunction!(render::render, module)?)?;
     module.add_function(wrap_pyfunction!(render::render_png, module)?)?;
+    module.add_function(wrap_pyfunction!(render::render_stats, module)?)?;
     module.add_function(wrap_pyfunction!(render::encode_png, module)?)?;
     module.add_function(wrap_pyfunction!(simplify::simplify, module)?)?;
     module.add("AOV_NAMES", render::aov_names())?;

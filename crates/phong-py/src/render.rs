@@ -7,17 +7,31 @@ use crate::errors::value_error;
 use crate::scene::SceneCore;
 use numpy::PyReadonlyArray3;
 use phong::scene::{MAX_IMAGE_SIDE, Scene};
-use phong::{Aov, Encoding, Frame, RenderOptions, Renderer};
+use phong::{Aov, Encoding, Frame, RenderOptions, RenderStats, Renderer};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use std::ffi::CString;
 use std::sync::Mutex;
 
-/// Renderers not in use, by thread count (`None`: rayon's global pool): a call takes one (or
-/// makes one) and gives it back, so frames after the first reuse its threads and memory, and
-/// calls from several Python threads each have their own.
-static IDLE_RENDERERS: Mutex<Vec<(Option<usize>, Renderer)>> = Mutex::new(Vec::new());
+/// A renderer and the frame it last drew into (whose buffers the next frame reuses).
+struct Drawer {
+    /// `None`: rayon's global pool.
+    threads: Option<usize>,
+    renderer: Renderer,
+    frame: Frame,
+}
+
+/// Drawers not in use: a call takes one for its thread count (or makes one) and gives it
+/// back, so frames after the first reuse its threads and memory, and calls from several
+/// Python threads each have their own.
+static IDLE_DRAWERS: Mutex<Vec<Drawer>> = Mutex::new(Vec::new());
+
+/// What a frame cost, as `phong render --stats` and `phong bench` report it.
+#[derive(Clone, Copy)]
+pub struct FrameCost {
+    stats: RenderStats,
+}
 
 /// What a call changes of the scene's `[render]` table, as the CLI's flags do.
 #[derive(Clone, Copy, Default)]
@@ -85,48 +99,97 @@ pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
     Ok(())
 }
 
-/// Renders `core`'s scene with `overrides` and the per-term `layers`, without the GIL.
-fn render_frame(
+/// Renders `core`'s scene with `overrides` and the per-term `layers` without the GIL, then
+/// hands the frame to `take` (still without the GIL) for what the caller keeps of it.
+fn render_frame<T: Send>(
     py: Python<'_>,
     core: &SceneCore,
     overrides: Overrides,
     layers: &[Aov],
     threads: Option<usize>,
-) -> PyResult<(Frame, Encoding)> {
+    take: impl FnOnce(&mut Frame, Encoding, FrameCost) -> T + Send,
+) -> PyResult<T> {
     if threads == Some(0) {
         return Err(value_error("threads must be at least 1"));
     }
     let scene = overridden(&core.scene, overrides)?;
-    let (frame, encoding, warnings) = py.detach(|| -> PyResult<_> {
+    let (kept, warnings) = py.detach(|| -> PyResult<_> {
         let (world, warnings) = core.world(&scene)?;
-        let mut renderer = take_renderer(threads)?;
+        let mut drawer = take_drawer(threads)?;
         let options = RenderOptions {
             layers,
             progress: None,
         };
-        let (frame, _stats) = renderer.render(&world, &options);
-        give_back(threads, renderer);
-        Ok((frame, world.encoding, warnings))
+        let stats = drawer
+            .renderer
+            .render_into(&world, &options, &mut drawer.frame);
+        let kept = take(&mut drawer.frame, world.encoding, FrameCost { stats });
+        give_back(drawer);
+        Ok((kept, warnings))
     })?;
     warn_all(py, &warnings)?;
-    Ok((frame, encoding))
+    Ok(kept)
 }
 
-fn take_renderer(threads: Option<usize>) -> PyResult<Renderer> {
-    let mut idle = IDLE_RENDERERS
+fn idle_drawers() -> std::sync::MutexGuard<'static, Vec<Drawer>> {
+    IDLE_DRAWERS
         .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    match idle.iter().position(|(t, _)| *t == threads) {
-        Some(i) => Ok(idle.swap_remove(i).1),
-        None => Renderer::new(threads).map_err(|e| value_error(e.to_string())),
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+fn take_drawer(threads: Option<usize>) -> PyResult<Drawer> {
+    let mut idle = idle_drawers();
+    match idle.iter().position(|d| d.threads == threads) {
+        Some(i) => Ok(idle.swap_remove(i)),
+        None => Ok(Drawer {
+            threads,
+            renderer: Renderer::new(threads).map_err(|e| value_error(e.to_string()))?,
+            frame: Frame::default(),
+        }),
     }
 }
 
-fn give_back(threads: Option<usize>, renderer: Renderer) {
-    let mut idle = IDLE_RENDERERS
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    idle.push((threads, renderer));
+fn give_back(drawer: Drawer) {
+    idle_drawers().push(drawer);
+}
+
+/// The images of a frame, as `render` hands them over: the final image and each colour term
+/// as 8-bit RGB bytes, depth and shadow as one float a pixel.
+struct FrameImages {
+    height: usize,
+    width: usize,
+    final_rgb: Vec<u8>,
+    terms: Vec<(Aov, TermPixels)>,
+}
+
+/// One term's pixels.
+enum TermPixels {
+    Rgb(Vec<u8>),
+    Plane(Vec<f32>),
+}
+
+impl FrameImages {
+    fn of(frame: &mut Frame, encoding: Encoding, layers: &[Aov]) -> Result<FrameImages, String> {
+        let rgb = |frame: &Frame, aov: Aov| frame.rgb8(aov, encoding).map_err(|e| e.to_string());
+        let mut terms = Vec::new();
+        for &aov in layers {
+            let pixels = match aov {
+                Aov::Depth => TermPixels::Plane(frame.depth.clone()),
+                Aov::Shadow => {
+                    let layer = frame.layer(Aov::Shadow).unwrap_or_default();
+                    TermPixels::Plane(layer.iter().map(|v| v.x).collect())
+                }
+                _ => TermPixels::Rgb(rgb(frame, aov)?),
+            };
+            terms.push((aov, pixels));
+        }
+        Ok(FrameImages {
+            height: frame.height as usize,
+            width: frame.width as usize,
+            final_rgb: rgb(frame, Aov::Final)?,
+            terms,
+        })
+    }
 }
 
 /// Renders a scene; returns a dict of NumPy arrays: `final` and each term asked for (see
@@ -148,30 +211,25 @@ pub fn render<'py>(
         height,
         samples,
     };
-    let (mut frame, encoding) = render_frame(py, scene, overrides, &layers, threads)?;
-    let (h, w) = (frame.height as usize, frame.width as usize);
-    let images = PyDict::new(py);
-    let rgb = |frame: &Frame, aov: Aov| {
-        frame
-            .rgb8(aov, encoding)
-            .map_err(|e| value_error(e.to_string()))
-    };
-    images.set_item("final", image_array(py, rgb(&frame, Aov::Final)?, h, w, 3))?;
-    for &aov in &layers {
-        match aov {
-            Aov::Depth => {
-                let depth = std::mem::take(&mut frame.depth);
-                images.set_item(aov.name(), plane_array(py, depth, h, w))?;
-            }
-            Aov::Shadow => {
-                let layer = frame.layer(Aov::Shadow).unwrap_or_default();
-                let visibility: Vec<f32> = layer.iter().map(|v| v.x).collect();
-                images.set_item(aov.name(), plane_array(py, visibility, h, w))?;
-            }
-            _ => images.set_item(aov.name(), image_array(py, rgb(&frame, aov)?, h, w, 3))?,
+    let images = render_frame(
+        py,
+        scene,
+        overrides,
+        &layers,
+        threads,
+        |frame, encoding, _| FrameImages::of(frame, encoding, &layers),
+    )?
+    .map_err(value_error)?;
+    let (h, w) = (images.height, images.width);
+    let out = PyDict::new(py);
+    out.set_item("final", image_array(py, images.final_rgb, h, w, 3))?;
+    for (aov, pixels) in images.terms {
+        match pixels {
+            TermPixels::Rgb(rgb) => out.set_item(aov.name(), image_array(py, rgb, h, w, 3))?,
+            TermPixels::Plane(values) => out.set_item(aov.name(), plane_array(py, values, h, w))?,
         }
     }
-    Ok(images)
+    Ok(out)
 }
 
 /// Renders a scene and returns the final image's PNG file bytes: the bytes `phong render`
@@ -191,11 +249,59 @@ pub fn render_png<'py>(
         height,
         samples,
     };
-    let (frame, encoding) = render_frame(py, scene, overrides, &[], threads)?;
-    let png = py
-        .detach(|| frame.png(Aov::Final, encoding))
-        .map_err(|e| value_error(e.to_string()))?;
+    let png = render_frame(py, scene, overrides, &[], threads, |frame, encoding, _| {
+        frame.png(Aov::Final, encoding)
+    })?
+    .map_err(|e| value_error(e.to_string()))?;
     Ok(PyBytes::new(py, &png))
+}
+
+/// Renders a scene once and says what the frame cost: the counts and the milliseconds per
+/// stage that `phong render --stats` prints.
+#[pyfunction]
+#[pyo3(signature = (scene, width=None, height=None, samples=None, threads=None))]
+pub fn render_stats<'py>(
+    py: Python<'py>,
+    scene: &SceneCore,
+    width: Option<i64>,
+    height: Option<i64>,
+    samples: Option<i64>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let overrides = Overrides {
+        width,
+        height,
+        samples,
+    };
+    let cost = render_frame(py, scene, overrides, &[], threads, |_, _, cost| cost)?;
+    let s = cost.stats;
+    let t = s.times;
+    let out = PyDict::new(py);
+    out.set_item("triangles_in", s.triangles_in)?;
+    out.set_item("triangles_degenerate", s.triangles_degenerate)?;
+    out.set_item("triangles_clipped", s.triangles_clipped)?;
+    out.set_item("triangles_after_clip", s.triangles_after_clip)?;
+    out.set_item("fragments_rasterized", s.fragments_rasterized)?;
+    out.set_item("fragments_shaded", s.fragments_shaded)?;
+    out.set_item("samples_covered", s.samples_covered)?;
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+    let stages = [
+        ("shadows", t.shadows),
+        ("vertex", t.vertex),
+        ("setup", t.setup),
+        ("binning", t.binning),
+        ("raster", t.raster),
+        ("shading", t.shading),
+        ("resolve", t.resolve),
+    ];
+    let times = PyDict::new(py);
+    for (name, d) in stages {
+        times.set_item(name, ms(d))?;
+    }
+    let total: f64 = stages.iter().map(|(_, d)| ms(*d)).sum();
+    times.set_item("total", total)?;
+    out.set_item("ms", times)?;
+    Ok(out)
 }
 
 /// PNG file bytes of an `(H, W, 3)` uint8 image by the library's encoder (what `phong render`

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import phong
+from conftest import run_cli
 
 
 @pytest.fixture
@@ -145,3 +146,15 @@ def test_a_changed_view_draws_what_a_fresh_scene_draws(assets):
         assert not np.array_equal(phong.render(changed), phong.render(scene)), change
     moved = scene.with_overrides({"camera.position": (3.0, 2.0, 5.0)})
     assert np.array_equal(phong.render(moved, width=40, samples=8), phong.render(pickle.loads(pickle.dumps(moved)), width=40, samples=8))
+
+
+def test_render_stats_counts_what_the_cli_counts(small_scene, cli, tmp_path):
+    stats = phong.render_stats(small_scene, threads=1)
+    (tmp_path / "s.toml").write_text(small_scene.to_toml())
+    printed = run_cli(cli, "render", tmp_path / "s.toml", "--stats", "-o", tmp_path / "s.png").stdout
+    said = {k.strip(): v.split()[0] for k, v in (line.split(":", 1) for line in printed.splitlines()[1:8])}
+    assert int(said["triangles in"]) == stats["triangles_in"]
+    assert int(said["triangles after clip"]) == stats["triangles_after_clip"]
+    assert int(said["fragments shaded"]) == stats["fragments_shaded"]
+    assert int(said["samples covered"]) == stats["samples_covered"]
+    assert stats["ms"]["total"] >= stats["ms"]["raster"] > 0

@@ -17,7 +17,7 @@ from __future__ import annotations
 from . import _phong, batch
 from ._image import Image
 from ._phong import AOV_NAMES, Mesh, __version__, simplify
-from ._render import render, render_png
+from ._render import render, render_png, render_stats
 from ._scene import Scene, Table, TableList
 
 __all__ = [
@@ -31,6 +31,7 @@ __all__ = [
     "batch",
     "render",
     "render_png",
+    "render_stats",
     "simplify",
 ]
 

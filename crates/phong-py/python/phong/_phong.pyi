@@ -100,6 +100,15 @@ def render_png(
 ) -> bytes:
     """The final image's PNG bytes, as `phong render` writes them."""
 
+def render_stats(
+    scene: SceneCore,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    samples: Optional[int] = None,
+    threads: Optional[int] = None,
+) -> dict[str, Any]:
+    """Counts and milliseconds per stage of one frame (`phong render --stats`)."""
+
 def encode_png(pixels: npt.NDArray[np.uint8], srgb: bool) -> bytes:
     """PNG bytes of an (H, W, 3) uint8 image by the library's encoder."""
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Optional, Union, overload
+from typing import Any, Optional, Union, overload
 
 import numpy as np
 
@@ -89,6 +89,18 @@ def core_is_srgb(scene: Union[Scene, _phong.Mesh]) -> bool:
     if isinstance(scene, Scene):
         return bool(scene._data()["render"]["encoding"] == "srgb")
     return False
+
+
+def render_stats(
+    scene: Union[Scene, _phong.Mesh],
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    samples: Optional[int] = None,
+    threads: Optional[int] = None,
+) -> dict[str, Any]:
+    """Renders a scene once and returns what ``phong render --stats`` prints: the triangle,
+    fragment and sample counts, and ``ms``, the milliseconds of each stage and their total."""
+    return _phong.render_stats(_core(scene), width, height, samples, threads)
 
 
 def render_png(
