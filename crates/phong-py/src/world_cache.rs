@@ -73,3 +73,58 @@ impl BuiltWorld {
         Some(self.world.clone())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn built_default() -> (Scene, BuiltWorld) {
+        let scene = Scene::default_scene();
+        let world = scene
+            .to_world(Path::new("."))
+            .expect("the default scene builds");
+        let built = BuiltWorld::new(&scene, Arc::new(world));
+        (scene, built)
+    }
+
+    #[test]
+    fn a_changed_view_gives_the_world_the_builder_gives() {
+        let (scene, mut built) = built_default();
+        let mut moved = scene.clone();
+        moved.camera.position = [1.0, 2.5, 3.0];
+        moved.camera.fov_y = 20.0;
+        moved.camera.near = 0.5;
+        moved.render.width = 33;
+        moved.render.height = 17;
+        moved.render.samples = 8;
+        let reused = built.reuse(&moved).expect("only the view changed");
+        let fresh = moved.to_world(Path::new(".")).expect("builds");
+        assert_eq!(*reused, fresh);
+        // And back to the first view.
+        let back = built.reuse(&scene).expect("only the view changed");
+        assert_eq!(*back, scene.to_world(Path::new(".")).expect("builds"));
+    }
+
+    #[test]
+    fn the_same_scene_reuses_the_same_world() {
+        let (scene, mut built) = built_default();
+        let first = built.reuse(&scene).expect("same scene");
+        let second = built.reuse(&scene).expect("same scene");
+        assert!(Arc::ptr_eq(&first, &second));
+    }
+
+    #[test]
+    fn any_other_change_builds_anew() {
+        let (scene, mut built) = built_default();
+        let mut lit = scene.clone();
+        lit.lights[0].intensity = 0.5;
+        assert!(built.reuse(&lit).is_none());
+        let mut moved_object = scene.clone();
+        moved_object.objects[0].translate = [0.0, 1.0, 0.0];
+        assert!(built.reuse(&moved_object).is_none());
+        let mut flat = scene.clone();
+        flat.render.shading = phong::Shading::Flat;
+        assert!(built.reuse(&flat).is_none());
+    }
+}

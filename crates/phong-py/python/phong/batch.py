@@ -67,14 +67,13 @@ def orbit(
     frames: int,
     output: str = "frame_{:04d}.png",
     degrees: float = 360.0,
-    scene_for_camera: Optional[Scene] = None,
 ) -> list[Job]:
     """A turntable: ``frames`` jobs whose camera turns ``degrees`` about the vertical axis
     through its target (frame ``i`` at ``i * degrees / frames``), named ``output.format(i)``.
-    A scene file is read here for its camera (or give ``scene_for_camera``)."""
+    A scene file is read here for its camera; the jobs name the file."""
     if frames < 1:
         raise ValueError(f"frames must be at least 1, got {frames}")
-    base = scene if isinstance(scene, Scene) else (scene_for_camera or Scene.load(scene))
+    base = scene if isinstance(scene, Scene) else Scene.load(scene)
     position = np.array(base.camera.position, dtype=np.float64)
     target = np.array(base.camera.target, dtype=np.float64)
     offset = position - target
@@ -215,7 +214,8 @@ def render_many(
     progress: bool = True,
     batch_size: int = 4,
 ) -> BatchResult:
-    """Renders every job to its PNG under ``out_dir`` (see the module docs).
+    """Renders every job to its PNG under ``out_dir`` (see the module docs). A job's scene is
+    taken as it is when this is called.
 
     ``workers``: processes (local) or Ray actors (ray); default: the cores (of the cluster,
     for ray) divided by ``threads``, the renderer threads of each worker (each Ray actor asks
