@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import Any, Optional, Union
 
 import numpy as np
@@ -49,7 +50,7 @@ class Mesh:
     def materials(self) -> list[str]:
         """The names of the file's materials."""
     @property
-    def source(self) -> Optional[str]:
+    def source(self) -> Optional[Path]:
         """The file the mesh was loaded from, or None."""
     @property
     def vertex_count(self) -> int: ...
@@ -77,7 +78,7 @@ class SceneCore:
     def attach_mesh_as(self, name: str, mesh: Mesh) -> None: ...
     def attached_meshes(self) -> list[tuple[str, Mesh]]: ...
     @property
-    def base_dir(self) -> str: ...
+    def base_dir(self) -> Path: ...
     def to_json(self) -> str: ...
     def to_toml(self) -> str: ...
 

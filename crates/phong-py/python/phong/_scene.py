@@ -13,6 +13,7 @@ import copy
 import json
 import os
 from collections.abc import Iterator, Mapping
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Optional, Union
 
 from . import _keypath, _phong
@@ -27,8 +28,10 @@ PathLike = Union[str, "os.PathLike[str]"]
 def _plain(value: Any) -> Any:
     """A value as JSON holds it: tuples and NumPy arrays as lists, NumPy scalars as numbers,
     views as their dictionaries."""
-    if isinstance(value, (Table, TableList)):
+    if isinstance(value, Table):
         return value.to_dict()
+    if isinstance(value, TableList):
+        return value.to_list()
     if isinstance(value, Mapping):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -282,7 +285,7 @@ class Scene:
         return Scene(self._core)
 
     @property
-    def base_dir(self) -> str:
+    def base_dir(self) -> Path:
         """The folder relative mesh and texture paths start from."""
         return self._core.base_dir
 
@@ -373,7 +376,7 @@ class Scene:
         scale = min(1.0, max_side / max(width, height))
         return render(self, width=max(1, round(width * scale)), height=max(1, round(height * scale)))
 
-    def _repr_png_(self) -> bytes:
+    def _repr_png_(self) -> Optional[bytes]:
         """Jupyter shows a scene as its preview."""
         return self.preview()._repr_png_()
 
@@ -397,7 +400,7 @@ class Scene:
         return (_unpickle_scene, (self._core.to_json(), self.base_dir, meshes))
 
 
-def _unpickle_scene(text: str, base_dir: str, meshes: dict[str, _phong.Mesh]) -> Scene:
+def _unpickle_scene(text: str, base_dir: Path, meshes: dict[str, _phong.Mesh]) -> Scene:
     core = _phong.SceneCore.from_json(text, base_dir)
     for name, mesh in meshes.items():
         core.attach_mesh_as(name, mesh)
