@@ -1,16 +1,19 @@
 // gl.js: WebGL2 drawing. Programs from phong.vert / phong.frag (the vertex shader's
 // `#include "phong.frag" model` line is replaced by the fragment shader's model region), mesh
-// buffers (indexed for Gouraud and Phong; expanded per triangle with its world centroid and face
-// normal for flat), each run of faces with its material (the mesh file's, with the object's
-// keys over it: SPEC §6) and texture (mipmapped, trilinear), a wireframe overlay, one or three
-// viewports, and multisampling (SPEC §8).
+// buffers (indexed for Gouraud and Phong; one vertex per triangle corner, with the triangle's
+// world centroid and face normal, for flat, and for Phong with shadows), each run of faces with
+// its material (the mesh file's, with the object's keys over it: SPEC §6) and texture
+// (mipmapped, trilinear), a wireframe overlay, one or three viewports, multisampling (SPEC §8)
+// and shadow maps (SPEC §7, drawn by shadow.js before the frame when the lights or the objects
+// changed).
 
 import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
   perspective } from './mat.js';
+import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
 
 const INCLUDE = /^#include "phong\.frag" model\s*$/m;
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
-export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth'];
+export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth', 'shadow'];
 export const SAMPLE_COUNTS = [1, 4, 8, 16];
 const LIGHT_KINDS = { point: 0, directional: 1, spot: 2 };
 /** SPEC §5's default material (scene/format.rs). */
@@ -66,6 +69,8 @@ export class Renderer {
     this.maxSamples = gl.getParameter(gl.MAX_SAMPLES);
     this.msaa = null;
     this.samples = { asked: 1, drawn: 1, max: this.maxSamples };
+    this.shadows = new ShadowMaps(gl, (vert, frag) => this.link(vert, frag));
+    this.shadowFrame = this.shadows.frame;
   }
 
   /** The multisampled target for `samples` at the canvas size; rebuilt only when either
@@ -112,6 +117,11 @@ export class Renderer {
   /** Compiles the Phong program; throws with the compiler's log (the old program stays). */
   setShaders(vert, frag) {
     const program = this.link(expandVertex(vert, frag), frag);
+    const gl = this.gl;
+    // The shadow maps' matrices come from uniform buffer binding 0 (an edited shader may
+    // have dropped the block).
+    const block = gl.getUniformBlockIndex(program, 'ShadowMaps');
+    if (block !== gl.INVALID_INDEX) gl.uniformBlockBinding(program, block, 0);
     if (this.program) this.gl.deleteProgram(this.program);
     this.program = program;
     this.locations = new Map();
@@ -181,20 +191,22 @@ export class Renderer {
       textures: mesh.textures.map((data) => ({ data, gl: new Map() })),
       edges: this.buffer(gl.ELEMENT_ARRAY_BUFFER, edges),
       count: mesh.indices.length,
-      flat: new Map(),
+      corners: new Map(),
     });
   }
 
-  /** The flat-shading buffers of mesh `key` placed by `m`: one vertex per triangle corner,
-   * each carrying the triangle's world centroid and unit face normal (as render.rs's
-   * flat_sample computes them, in world space). */
-  flatBuffers(key, m) {
+  /** The buffers of mesh `key` placed by `m` with one vertex per triangle corner, each
+   * carrying its vertex normal and the triangle's world centroid and unit face normal (as
+   * flat.rs's flat_sample computes them, in world space): flat shading, and Phong shading
+   * with shadows (the lookup takes the triangle's face normal, SPEC §7). */
+  cornerBuffers(key, m) {
     const mesh = this.meshes.get(key);
     const id = Array.from(m).join(',');
-    if (mesh.flat.has(id)) return mesh.flat.get(id);
-    const { positions, indices, uvs } = mesh.source;
+    if (mesh.corners.has(id)) return mesh.corners.get(id);
+    const { positions, normals, indices, uvs } = mesh.source;
     const n = indices.length;
     const pos = new Float32Array(n * 3);
+    const nor = new Float32Array(n * 3);
     const uv = new Float32Array(n * 2);
     const cen = new Float32Array(n * 3);
     const face = new Float32Array(n * 3);
@@ -207,6 +219,7 @@ export class Renderer {
       for (let k = 0; k < 3; k++) {
         uv.set(uvs.subarray(indices[t + k] * 2, indices[t + k] * 2 + 2), (t + k) * 2);
         pos.set(p[k], (t + k) * 3);
+        nor.set(normals.subarray(indices[t + k] * 3, indices[t + k] * 3 + 3), (t + k) * 3);
         cen.set(c, (t + k) * 3);
         face.set(f, (t + k) * 3);
       }
@@ -214,11 +227,12 @@ export class Renderer {
     const gl = this.gl;
     const bufs = {
       positions: this.buffer(gl.ARRAY_BUFFER, pos),
+      normals: this.buffer(gl.ARRAY_BUFFER, nor),
       uvs: this.buffer(gl.ARRAY_BUFFER, uv),
       centroids: this.buffer(gl.ARRAY_BUFFER, cen),
       faces: this.buffer(gl.ARRAY_BUFFER, face),
     };
-    mesh.flat.set(id, bufs);
+    mesh.corners.set(id, bufs);
     return bufs;
   }
 
@@ -306,7 +320,7 @@ const f32 = (m) => Float32Array.from(m);
 
 /** Background clear colour of `view` for the scene (encoded like the CPU's output). */
 function clearColor(scene, view) {
-  if (view === 'depth') return [1, 1, 1];
+  if (view === 'depth' || view === 'shadow') return [1, 1, 1];
   const bg = scene.render.background.map((c) => Math.min(Math.max(c, 0), 1));
   return scene.render.encoding === 'srgb' ? bg.map(srgbEncode) : bg;
 }
@@ -314,7 +328,7 @@ function clearColor(scene, view) {
 /** Sets the scene-wide uniforms: lights, ambient, eye, modes. */
 function setSceneUniforms(r, scene, view, shading) {
   const gl = r.gl;
-  const lights = scene.lights.slice(0, 8);
+  const lights = scene.lights.slice(0, MAX_LIGHTS);
   gl.uniform1i(r.loc('u_light_count'), lights.length);
   lights.forEach((l, i) => setLight(r, `u_lights[${i}]`, l));
   const a = scene.ambient;
@@ -324,6 +338,28 @@ function setSceneUniforms(r, scene, view, shading) {
   gl.uniform1i(r.loc('u_view'), VIEWS.indexOf(view));
   gl.uniform1i(r.loc('u_shading'), SHADINGS.indexOf(shading));
   gl.uniform1i(r.loc('u_srgb'), scene.render.encoding === 'srgb' ? 1 : 0);
+  setShadowUniforms(r, lights.length);
+}
+
+/** The frame's shadow maps (texture unit 1, matrices in uniform buffer 0) and per light its
+ * first map, whether they are cube faces and its texel factor. */
+function setShadowUniforms(r, lightCount) {
+  const gl = r.gl;
+  const f = r.shadowFrame;
+  gl.uniform1i(r.loc('u_shadows'), f.on ? 1 : 0);
+  gl.uniform1i(r.loc('u_shadow_size'), f.size);
+  gl.uniform1i(r.loc('u_shadow_filter'), f.filter);
+  for (let i = 0; i < lightCount; i++) {
+    const l = f.lights[i] || { layer: -1, cube: false, texel: 0 };
+    gl.uniform1i(r.loc(`u_shadow_layer[${i}]`), l.layer);
+    gl.uniform1i(r.loc(`u_shadow_cube[${i}]`), l.cube ? 1 : 0);
+    gl.uniform1f(r.loc(`u_shadow_texel[${i}]`), l.texel);
+  }
+  gl.uniform1i(r.loc('u_shadow_maps'), 1);
+  gl.activeTexture(gl.TEXTURE1);
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, r.shadows.texture);
+  gl.activeTexture(gl.TEXTURE0);
+  gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, r.shadows.matrices);
 }
 
 /** One light with build.rs's defaults (position [2, 4, 3], direction [0, −1, 0], window 20). */
@@ -391,11 +427,12 @@ function drawObject(r, o, shading, srgb) {
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
   gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
-  const flat = shading === 'flat';
-  if (flat) {
-    const b = r.flatBuffers(key, m);
+  // One vertex per corner where the shader needs the triangle's face normal.
+  const perCorner = shading === 'flat' || (shading === 'phong' && r.shadowFrame.on);
+  if (perCorner) {
+    const b = r.cornerBuffers(key, m);
     r.attrib(0, b.positions);
-    r.attrib(1, null);
+    r.attrib(1, shading === 'flat' ? null : b.normals);
     r.attrib(2, b.centroids);
     r.attrib(3, b.faces);
     r.attrib(4, b.uvs, 2);
@@ -410,7 +447,7 @@ function drawObject(r, o, shading, srgb) {
   for (const g of mesh.groups) {
     const file = g.material === null ? null : mesh.materials[g.material];
     setMaterial(r, mesh, resolveMaterial(o.material, file), srgb);
-    if (flat) gl.drawArrays(gl.TRIANGLES, g.first * 3, g.count * 3);
+    if (perCorner) gl.drawArrays(gl.TRIANGLES, g.first * 3, g.count * 3);
     else gl.drawElements(gl.TRIANGLES, g.count * 3, gl.UNSIGNED_INT, g.first * 12);
   }
 }
@@ -478,6 +515,14 @@ function frameTarget(r, scene) {
 export function drawFrame(r, scene, { view, split, wire }) {
   const gl = r.gl;
   if (!r.program) return;
+  // The shadow maps first: they draw into their own framebuffer and viewport.
+  const placed = [];
+  for (const o of scene.objects) {
+    const key = meshKey(o);
+    const mesh = r.meshes.get(key);
+    if (mesh) placed.push({ key, mesh, worldFromObject: worldFromObject(o.translate, o.rotate, o.scale) });
+  }
+  r.shadowFrame = r.shadows.update(scene, placed);
   const ms = frameTarget(r, scene);
   const flip = ms !== null;
   gl.bindFramebuffer(gl.FRAMEBUFFER, flip ? ms.draw : null);

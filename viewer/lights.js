@@ -1,7 +1,7 @@
 // lights.js: the lights panel (add, remove; point / directional / spot; colour, intensity,
-// position, direction, cone, attenuation) and a live plot of each light's f_att(d).
+// position, direction, cone, attenuation, casts shadows) and a live plot of each light's f_att(d).
 
-import { button, color, forget, select, slider } from './ui.js';
+import { button, checkbox, color, forget, select, slider } from './ui.js';
 
 const TYPES = [['point', 'point'], ['directional', 'directional'], ['spot', 'spot']];
 const MODELS = [['window', 'window'], ['inverse_square', 'inverse square'], ['quadratic', 'quadratic (kc, kl, kq)'], ['none', 'none']];
@@ -103,6 +103,9 @@ function lightBox(root, app, i, rebuild) {
       get: () => l().outer_angle, set: (v) => (l().outer_angle = Math.max(v, l().inner_angle + 0.5)), changed });
   }
   if (l().attenuation) attenuationControls(box, l, i, changed, rebuild, app);
+  // SPEC §7: a light's `shadows` (default true) applies where render.shadows is not none.
+  checkbox(box, { id: `light${i}-shadows`, label: 'casts shadows', get: () => l().shadows !== false,
+    set: (v) => (l().shadows = v), changed });
   box.append(canvas);
   plot(canvas, l());
   button(box, { id: `light${i}-remove`, label: `remove light ${i + 1}`, click: () => {

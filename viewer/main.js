@@ -18,7 +18,7 @@ const app = {
   pending: 0,
   scheduled: false,
   lastTime: null,
-  samplesNote: '',
+  frameNote: '',
   changed: () => {},
 };
 window.phongViewer = app;
@@ -76,17 +76,19 @@ function frame(time) {
   }
   resize();
   drawFrame(app.renderer, app.scene, app.ui);
-  showSamples();
+  showNotes();
   app.frames++;
 }
 
-/** Says in the status line when the frame's sample count is not the scene's (the GPU's
- * MAX_SAMPLES is lower, or it cannot draw that many), and when that stops. */
-function showSamples() {
+/** Says in the status line when the frame differs from what the scene asks: fewer samples
+ * (the GPU's MAX_SAMPLES is lower, or it cannot draw that many), shadow maps for
+ * `shadows = "ray"` (rays are the CPU reference's) or smaller maps; and when that stops. */
+function showNotes() {
   const { asked, drawn, max } = app.renderer.samples;
-  const note = drawn !== asked ? `${asked} samples asked, ${drawn} drawn (MAX_SAMPLES ${max})` : '';
-  if (note === app.samplesNote) return;
-  app.samplesNote = note;
+  const samples = drawn !== asked ? `${asked} samples asked, ${drawn} drawn (MAX_SAMPLES ${max})` : '';
+  const note = [samples, app.renderer.shadowFrame.note].filter(Boolean).join('; ');
+  if (note === app.frameNote) return;
+  app.frameNote = note;
   status(note || `${drawn} sample${drawn === 1 ? '' : 's'}`);
 }
 

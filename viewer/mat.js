@@ -31,7 +31,12 @@ export function mul(a, b) {
 
 /** view_from_world: glam's Mat4::look_at_rh. */
 export function lookAt(eye, target, up) {
-  const f = normalize(sub(target, eye));
+  return lookTo(eye, sub(target, eye), up);
+}
+
+/** view_from_world looking from `eye` along `dir`: glam's Mat4::look_to_rh. */
+export function lookTo(eye, dir, up) {
+  const f = normalize(dir);
   const s = normalize(cross(f, up));
   const u = cross(s, f);
   return Float64Array.from([
@@ -51,6 +56,33 @@ export function perspective(fovYDeg, aspect, near, far) {
     0, f, 0, 0,
     0, 0, (far + near) * nf, -1,
     0, 0, 2 * far * near * nf, 0,
+  ]);
+}
+
+/** clip_from_view of a symmetric frustum whose half-angle has tangent `tanHalf`: glam's
+ * Mat4::perspective_rh_gl with fov_y = 2·atan(tanHalf) (depth to [−1, 1]). */
+export function perspectiveTan(tanHalf, aspect, near, far) {
+  const f = 1 / tanHalf;
+  const nf = 1 / (near - far);
+  return Float64Array.from([
+    f / aspect, 0, 0, 0,
+    0, f, 0, 0,
+    0, 0, (far + near) * nf, -1,
+    0, 0, 2 * far * near * nf, 0,
+  ]);
+}
+
+/** clip_from_view of the box [left, right] × [bottom, top] × [−far, −near]: glam's
+ * Mat4::orthographic_rh_gl (depth to [−1, 1]). */
+export function orthographic(left, right, bottom, top, near, far) {
+  const rl = 1 / (right - left);
+  const tb = 1 / (top - bottom);
+  const fn = 1 / (far - near);
+  return Float64Array.from([
+    2 * rl, 0, 0, 0,
+    0, 2 * tb, 0, 0,
+    0, 0, -2 * fn, 0,
+    -(right + left) * rl, -(top + bottom) * tb, -(far + near) * fn, 1,
   ]);
 }
 

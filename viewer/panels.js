@@ -1,5 +1,5 @@
 // panels.js: the side panels: view (shading, image, specular lobe, side by side, wireframe,
-// auto-rotate, size, samples, background), camera (fov, near, far), object and material (model
+// auto-rotate, size, samples, background), shadows (none / map / ray, filter, map size), camera (fov, near, far), object and material (model
 // menu, ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
@@ -24,6 +24,23 @@ function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
   select(p, { id: 'samples', label: 'samples', options: names(SAMPLE_COUNTS.map(String)),
     get: () => String(r().samples ?? 1), set: (v) => (r().samples = Number(v)), changed });
   color(p, { id: 'background', label: 'background', get: () => r().background, set: (v) => (r().background = v), changed });
+  shadowControls(p, r, changed);
+}
+
+/** The map sizes offered (any size the scene gives is offered too). */
+const MAP_SIZES = [256, 512, 1024, 2048, 4096];
+
+/** render.shadows, shadow_filter and shadow_map_size (SPEC §7). WebGL draws shadow maps; rays
+ * are the CPU renderer's only, so "ray" shows maps here and rays in the CPU reference (the
+ * status line says so). */
+function shadowControls(p, r, changed) {
+  select(p, { id: 'shadows', label: 'shadows', get: () => r().shadows ?? 'none', set: (v) => (r().shadows = v), changed,
+    options: [['none', 'none'], ['map', 'shadow maps'], ['ray', 'ray (CPU reference; WebGL draws maps)']] });
+  select(p, { id: 'shadow-filter', label: 'shadow filter', get: () => r().shadow_filter ?? 'pcf',
+    set: (v) => (r().shadow_filter = v), changed, options: [['pcf', 'PCF (4×4 kernel)'], ['hard', 'hard']] });
+  select(p, { id: 'shadow-map-size', label: 'shadow map size', get: () => String(r().shadow_map_size ?? 2048),
+    set: (v) => (r().shadow_map_size = Number(v)), changed,
+    options: () => [...new Set([...MAP_SIZES, r().shadow_map_size ?? 2048])].sort((a, b) => a - b).map((n) => [String(n), `${n}²`]) });
 }
 
 function cameraPanel(app, p, changed) {

@@ -9,6 +9,8 @@
 //
 // Blinn-Phong replaces max(V·R, 0) by max(n·H, 0), H = normalize(L + V). The ambient term is
 // never attenuated. 0^0 is 1. Output: round(255·clamp(I)) (linear unless the scene says srgb).
+// Shadows (SPEC §7): each light's diffuse and specular times its visibility from the shadow maps
+// (shadow_visibility: the bias rule and the filter of crates/phong/src/shadow/lookup.rs).
 precision highp float;
 precision highp int;
 
@@ -34,6 +36,7 @@ const int VIEW_SPECULAR = 3;
 const int VIEW_UNLIT = 4;
 const int VIEW_NORMAL = 5;
 const int VIEW_DEPTH = 6;
+const int VIEW_SHADOW = 7;
 // Shading
 const int FLAT = 0;
 const int GOURAUD = 1;
@@ -142,12 +145,122 @@ void incident(Light light, vec3 p, out vec3 to_light, out float f_att) {
   }
 }
 
-/// Evaluates the reflection model at one point: ambient once, then diffuse and specular summed
-/// over the lights. u_ambient is Ia (colour × intensity).
-Terms shade(vec3 p_world, vec3 normal, vec3 eye) {
+// Shadow maps (SPEC §7, "map"): a port of crates/phong/src/shadow/lookup.rs, reading the maps
+// viewer/shadow.js draws where projection.rs places them. For a point p on a face of unit
+// normal n (turned to the light), L the unit direction to the light, cos θ = n·L (held at least
+// sin 2°) and w the world size of one texel at p:
+//   p' = p + n·w·sin θ  (normal offset),   q = p' + L·w·(SLOPE_BIAS·tan θ + CONSTANT_BIAS),
+// then q's texel and window depth in the map; a texel whose depth is less than q's shadows it.
+// "hard" compares the texel containing q; "pcf" is the mean of nine bilinear comparisons
+// around q, one weighted sum over 4×4 texels with separable weights [1 − f, 1, 1, f] / 3.
+const int MAX_SHADOW_MAPS = 48;     // MAX_LIGHTS lights, each at most a cube's six faces
+// ShadowFilter
+const int HARD = 0;
+const int PCF = 1;
+const float SLOPE_BIAS = 3.0;       // depth bias per unit of tan θ, in texels
+const float CONSTANT_BIAS = 0.5;    // depth bias of a surface facing the light, in texels
+const float MIN_COS = 0.034899496;  // cos θ ≥ sin 2°: the bias stays finite at grazing light
+// Each cube face's axis, in projection.rs's order (+x, −x, +y, −y, +z, −z).
+const vec3 CUBE_AXES[6] = vec3[6](vec3(1.0, 0.0, 0.0), vec3(-1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0),
+  vec3(0.0, -1.0, 0.0), vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, -1.0));
+
+uniform bool u_shadows;                     // this frame has shadow maps
+uniform highp sampler2DArray u_shadow_maps; // window depths, one layer per map, row 0 at the top
+uniform int u_shadow_size;                  // texels per side of every map
+uniform int u_shadow_filter;                // ShadowFilter
+uniform int u_shadow_layer[MAX_LIGHTS];     // light i's first map; −1: it casts no shadow
+uniform bool u_shadow_cube[MAX_LIGHTS];     // its maps are six cube faces about its position
+uniform float u_shadow_texel[MAX_LIGHTS];   // directional: a texel's world size; perspective:
+                                            // 2·tan(half field of view) / size
+layout(std140) uniform ShadowMaps {
+  mat4 u_map_clip_from_world[MAX_SHADOW_MAPS];  // each map's world → clip (OpenGL conventions)
+};
+
+/// The cube face (index into CUBE_AXES) that sees the direction d: its largest component, ties
+/// to x before y before z.
+int cube_face(vec3 d) {
+  vec3 a = abs(d);
+  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0 ? 0 : 1;
+  if (a.y >= a.z) return d.y >= 0.0 ? 2 : 3;
+  return d.z >= 0.0 ? 4 : 5;
+}
+
+/// The depth at texel (x, y) of map `layer`, each clamped to the map (DepthMap::at).
+float map_depth(int layer, int x, int y) {
+  int last = u_shadow_size - 1;
+  return texelFetch(u_shadow_maps, ivec3(clamp(x, 0, last), clamp(y, 0, last), layer), 0).r;
+}
+
+/// ⌊x⌋ of a texel coordinate, held within two texels of the map (map_depth clamps it further;
+/// int() of a value far outside is undefined).
+float texel_floor(float x) {
+  return floor(clamp(x, -2.0, float(u_shadow_size) + 2.0));
+}
+
+/// The 3×3 bilinear comparisons around window position `at` (x, y in texels, z the depth),
+/// as one 4×4 weighted sum (lookup.rs's pcf).
+float pcf(int layer, vec3 at) {
+  vec2 f = vec2(at.x - 0.5, at.y - 0.5);
+  vec2 b = vec2(texel_floor(f.x), texel_floor(f.y));
+  vec2 t = f - b;
+  float wx[4] = float[4](1.0 - t.x, 1.0, 1.0, t.x);
+  float wy[4] = float[4](1.0 - t.y, 1.0, 1.0, t.y);
+  int x0 = int(b.x) - 1;
+  int y0 = int(b.y) - 1;
+  float sum = 0.0;
+  for (int j = 0; j < 4; j++) {
+    float row = 0.0;
+    for (int i = 0; i < 4; i++) row += map_depth(layer, x0 + i, y0 + j) >= at.z ? wx[i] : 0.0;
+    sum += wy[j] * row;
+  }
+  return sum / 9.0;
+}
+
+/// The visibility in [0, 1] of light i, arriving from the unit direction to_light, at p on a
+/// face of unit geometric normal `face` (LightMaps::visibility).
+float shadow_visibility(int i, vec3 p, vec3 face, vec3 to_light) {
+  float cos_theta = dot(face, to_light);
+  vec3 n = cos_theta >= 0.0 ? face : -face;
+  cos_theta = clamp(abs(cos_theta), MIN_COS, 1.0);
+  float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+  float tan_theta = sin_theta / cos_theta;
+  int layer = u_shadow_layer[i];
+  // The footprint: constant for an orthographic map; per_distance · r² / d at distance r from
+  // the light and depth d along the map's axis for a perspective one.
+  float w = u_shadow_texel[i];
+  if (u_lights[i].kind != DIRECTIONAL) {
+    vec3 to_p = p - u_lights[i].position;
+    vec3 forward = u_lights[i].direction;
+    if (u_shadow_cube[i]) {
+      int f = cube_face(to_p);
+      layer += f;
+      forward = CUBE_AXES[f];
+    }
+    w = u_shadow_texel[i] * dot(to_p, to_p) / max(dot(to_p, forward), 1e-6);
+  }
+  vec3 offset = p + n * (w * sin_theta);
+  vec3 q = offset + to_light * (w * (SLOPE_BIAS * tan_theta + CONSTANT_BIAS));
+  vec4 clip = u_map_clip_from_world[layer] * vec4(q, 1.0);
+  vec3 ndc = clip.xyz / clip.w;
+  float s = float(u_shadow_size);
+  vec3 at = vec3((ndc.x + 1.0) * 0.5 * s, (1.0 - ndc.y) * 0.5 * s, 0.5 * ndc.z + 0.5);
+  if (u_shadow_filter == HARD) {
+    return map_depth(layer, int(texel_floor(at.x)), int(texel_floor(at.y))) >= at.z ? 1.0 : 0.0;
+  }
+  return pcf(layer, at);
+}
+
+/// Evaluates the reflection model at one point of a surface of unit geometric normal `face`:
+/// ambient once, then diffuse and specular summed over the lights, each light that casts
+/// shadows and can light the point seen with its visibility (shade_with, as shadow/mod.rs's
+/// shade_point calls it). `shadow` is the mean of those visibilities, 1 where there is none
+/// (the `shadow` image). u_ambient is Ia (colour × intensity).
+Terms shade(vec3 p_world, vec3 normal, vec3 face, vec3 eye, out float shadow) {
   vec3 n = normal;
   vec3 to_eye = normalize_or_zero(eye - p_world);
   Terms terms = Terms(u_ambient * u_material.ka * u_material.ambient_color, vec3(0.0), vec3(0.0));
+  float seen_sum = 0.0;
+  int seen_count = 0;
   for (int i = 0; i < MAX_LIGHTS; i++) {
     if (i >= u_light_count) break;
     vec3 to_light;
@@ -157,14 +270,22 @@ Terms shade(vec3 p_world, vec3 normal, vec3 eye) {
     if (isnan(f_att) || f_att <= 0.0 || isinf(f_att) || to_light == vec3(0.0)) continue;
     float n_dot_l = dot(n, to_light);
     if (n_dot_l <= 0.0) continue;
+    float seen = 1.0;
+    if (u_shadows && u_shadow_layer[i] >= 0) {
+      seen = shadow_visibility(i, p_world, face, to_light);
+      seen_sum += seen;
+      seen_count++;
+    }
+    if (seen <= 0.0) continue;
     float lobe = u_specular == BLINN_LOBE
       ? dot(n, normalize_or_zero(to_light + to_eye))
       : dot(reflect_about(to_light, n), to_eye);
     float spec = pow_spec(max(lobe, 0.0), u_material.shininess);
-    vec3 energy = u_lights[i].radiance * f_att;
+    vec3 energy = u_lights[i].radiance * (f_att * seen);
     terms.diffuse += energy * (u_material.kd * n_dot_l) * u_material.color;
     terms.specular += energy * (u_material.ks * spec) * u_material.specular_color;
   }
+  shadow = seen_count == 0 ? 1.0 : seen_sum / float(seen_count);
   return terms;
 }
 
@@ -207,8 +328,11 @@ in vec3 v_front;              // Gouraud: the vertex colours lit with n (texture
 in vec3 v_front_rest;
 in vec3 v_back;               // ... and with −n
 in vec3 v_back_rest;
+in float v_shadow_front;      // Gouraud: the vertices' shadow values lit with n and with −n
+in float v_shadow_back;
 flat in vec3 v_centroid;      // flat: the triangle's centroid ...
-flat in vec3 v_face_normal;   // ... and geometric face normal (world space)
+flat in vec3 v_face_normal;   // ... and geometric face normal (world space; Phong with shadows
+                              // too: the shadow lookup's face, as per_pixel.rs takes it)
 out vec4 frag_color;
 
 /// The sRGB transfer function (IEC 61966-2-1), as target.rs's srgb_encode.
@@ -227,14 +351,23 @@ void main() {
   // Sampled here, outside any branch, so its derivatives (the mip level) are defined.
   vec3 texel = u_textured ? texture(u_texture, v_uv).rgb : vec3(1.0);
   vec3 c;
+  float shadow = 1.0;
   if (u_view == VIEW_NORMAL) {
     c = normal * 0.5 + 0.5;
   } else if (u_view == VIEW_UNLIT) {
     c = u_material.color * texel;
   } else if (u_shading == GOURAUD) {
     c = gl_FrontFacing ? v_front * texel + v_front_rest : v_back * texel + v_back_rest;
+    shadow = gl_FrontFacing ? v_shadow_front : v_shadow_back;
+  } else if (u_shading == FLAT) {
+    c = select_term(textured_terms(shade(v_centroid, normal, v_face_normal, u_eye, shadow), texel));
   } else {
-    c = select_term(textured_terms(shade(u_shading == FLAT ? v_centroid : v_p_world, normal, u_eye), texel));
+    c = select_term(textured_terms(shade(v_p_world, normal, v_face_normal, u_eye, shadow), texel));
+  }
+  if (u_view == VIEW_SHADOW) {
+    // A visibility, not a colour: never sRGB-encoded (target.rs).
+    frag_color = vec4(vec3(shadow), 1.0);
+    return;
   }
   c = clamp(c, 0.0, 1.0);
   if (u_srgb) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));

@@ -15,7 +15,7 @@ uniform mat4 u_clip_from_world;
 in vec3 a_position;      // object space
 in vec3 a_normal;        // object space
 in vec3 a_centroid;      // flat: world-space centroid of the triangle
-in vec3 a_face_normal;   // flat: world-space unit face normal
+in vec3 a_face_normal;   // flat, and Phong with shadows: world-space unit face normal
 in vec2 a_uv;            // texture coordinates
 
 out vec3 v_p_world;
@@ -25,6 +25,8 @@ out vec3 v_front;        // Gouraud: the part of the lit colour the texture mult
 out vec3 v_front_rest;   // ... and the rest (SPEC §6), lit with n
 out vec3 v_back;
 out vec3 v_back_rest;    // the same lit with −n
+out float v_shadow_front; // the vertex's shadow value lit with n ...
+out float v_shadow_back;  // ... and with −n
 flat out vec3 v_centroid;
 flat out vec3 v_face_normal;
 
@@ -40,9 +42,13 @@ void main() {
   v_front_rest = vec3(0.0);
   v_back = vec3(0.0);
   v_back_rest = vec3(0.0);
+  v_shadow_front = 1.0;
+  v_shadow_back = 1.0;
   if (u_shading == GOURAUD) {
-    split_term(shade(p_world, normal, u_eye), v_front, v_front_rest);
-    split_term(shade(p_world, -normal, u_eye), v_back, v_back_rest);
+    // Each light's visibility is taken at the vertex, the lookup leaving along the vertex
+    // normal (gouraud.rs's light_vertices: a vertex has no one face).
+    split_term(shade(p_world, normal, normal, u_eye, v_shadow_front), v_front, v_front_rest);
+    split_term(shade(p_world, -normal, normal, u_eye, v_shadow_back), v_back, v_back_rest);
   }
   gl_Position = u_clip_from_world * vec4(p_world, 1.0);
 }

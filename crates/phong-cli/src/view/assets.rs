@@ -40,6 +40,11 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
         include_bytes!("../../../../viewer/reference.js"),
     ),
     (
+        "/shadow.js",
+        JS,
+        include_bytes!("../../../../viewer/shadow.js"),
+    ),
+    (
         "/panels.js",
         JS,
         include_bytes!("../../../../viewer/panels.js"),
