@@ -96,6 +96,10 @@ const CONTROLS = [
   [[['light0-type', 'spot']], 'light0-dir-x', '0.5'], [[['light0-type', 'spot']], 'light0-outer', '10'],
   [[['light0-type', 'spot'], ['light0-outer', '60']], 'light0-inner', '2'],
   [[], 'light0-remove', null], [[], 'light-add', null],
+  // Shadows (SPEC §7), from either default of the built-in scene.
+  [[['shadows', 'none']], 'shadows', 'map'], [[['shadows', 'map']], 'shadows', 'none'],
+  [[['shadows', 'map']], 'shadow-filter', 'hard'], [[['shadows', 'map']], 'shadow-map-size', '256'],
+  [[['shadows', 'map']], 'light0-shadows', false], [[['shadows', 'map']], 'view', 'shadow'],
 ];
 
 test('every control changes the image', async () => {
@@ -263,6 +267,29 @@ test('the exported TOML says the samples set with the control and renders to the
     execFileSync(PHONG, ['render', `scene-${n}.toml`, '-o', `out-${n}.png`], { cwd: dir });
     assert.ok(readFileSync(join(dir, `out-${n}.png`)).equals(png), `samples = ${n}: phong render of the exported TOML differs from the CPU reference`);
   }
+  await page.evaluate(() => window.phongViewer.restore());
+});
+
+test('the shadow controls land in the exported TOML, which renders to the CPU reference; "ray" is said to be drawn as maps', async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'phong-view-'));
+  await digestAfter([['samples', '1'], ['shadows', 'map'], ['shadow-filter', 'hard'], ['shadow-map-size', '512'],
+    ['light1-shadows', false]]);
+  const png = Buffer.from(await page.evaluate(async () => Array.from((await window.phongViewer.reference()).png)));
+  const toml = await page.evaluate(() => window.phongViewer.exportToml());
+  assert.match(toml, /^shadows = "map"$/m);
+  assert.match(toml, /^shadow_filter = "hard"$/m);
+  assert.match(toml, /^shadow_map_size = 512$/m);
+  assert.match(toml, /^shadows = false$/m, 'the second light casts no shadows');
+  writeFileSync(join(dir, 'shadows.toml'), toml);
+  execFileSync(PHONG, ['render', 'shadows.toml', '-o', 'shadows.png'], { cwd: dir });
+  assert.ok(readFileSync(join(dir, 'shadows.png')).equals(png), 'phong render of the exported TOML differs from the CPU reference');
+  // The drawn maps are the size asked (the status line would say otherwise).
+  assert.equal(await page.evaluate(() => window.phongViewer.renderer.shadowFrame.size), 512);
+  assert.doesNotMatch(await page.textContent('#status'), /ray|shadow maps drawn/);
+  await digestAfter([['shadows', 'ray']]);
+  assert.match(await page.textContent('#status'), /"ray" is the CPU reference's: WebGL draws shadow maps/);
+  await digestAfter([['shadows', 'none']]);
+  assert.doesNotMatch(await page.textContent('#status'), /ray/);
   await page.evaluate(() => window.phongViewer.restore());
 });
 
