@@ -131,7 +131,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--calls", type=int, default=300, help="timed calls per variant")
     parser.add_argument("--runs", type=int, default=3, help="alternating rounds")
-    parser.add_argument("--frames", type=int, default=200, help="turntable frames per batch")
+    parser.add_argument("--frames", type=int, default=200, help="turntable frames per batch (0: no batch runs)")
     args = parser.parse_args()
     if phong._phong.BUILD_PROFILE != "release":
         sys.exit("phong is a debug build: cd crates/phong-py && maturin develop --release")
@@ -144,15 +144,17 @@ def main() -> None:
     rig.render.width, rig.render.height = 512, 512
     scenes = {"bunny 14K, bunny_framed (1 sample)": framed_scene(small), "bunny 14K, --mesh rig (4 samples)": rig}
     calls = per_call(scenes, args.calls, args.runs)
-    rates = throughput(framed_scene(meshes / "bunny.ply"), args.frames, args.runs)
+    rates = throughput(framed_scene(meshes / "bunny.ply"), args.frames, args.runs) if args.frames else []
 
+    load = os.getloadavg()
     now = datetime.datetime.now()
     lines = [
         "# Python: time per call and batch throughput",
         "",
         f"Produced by `target/python-venv/bin/python bench/python_speed.py --calls {args.calls} --runs {args.runs} --frames {args.frames}`; "
         f"this run: {now:%Y-%m-%d %H:%M}, {commit()}, {platform.machine()}, {os.cpu_count()} cores, "
-        f"Python {platform.python_version()}, phong {phong.__version__} ({phong._phong.BUILD_PROFILE}).",
+        f"Python {platform.python_version()}, phong {phong.__version__} ({phong._phong.BUILD_PROFILE}); "
+        f"load average at the end {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} (1 / 5 / 15 min: the machine is shared).",
         "",
         f"The bunny simplified from {bunny.triangle_count:,} to {small.triangle_count:,} triangles "
         f"(phong.simplify, {simplify_ms:.0f} ms). 512x512, 1 thread; {args.calls} calls per variant, "
@@ -162,7 +164,7 @@ def main() -> None:
         "|---|---|---:|---:|---:|",
     ]
     lines += [f"| {s} | {w} | {m:.2f} | {lo:.2f} | {hi:.2f} |" for s, w, m, lo, hi in calls]
-    lines += [
+    lines += [] if not rates else [
         "",
         f"{args.frames} turntable frames of the bunny ({bunny.triangle_count:,} triangles) at 512x512, bunny_framed's "
         f"lights and material, to PNG files; 1 renderer thread per worker; wall time of each render_many call "
