@@ -133,8 +133,12 @@ fn print_stats(world: &World, s: &RenderStats) {
     );
     let total = t.shadows + t.vertex + t.setup + t.binning + t.raster + t.shading + t.resolve;
     if world.shadows.mode != phong::ShadowMode::None {
-        // Shadow rays are traced while shading; this is what they are tested against.
-        say!("shadows (ms): {:.2} to build the hierarchy", ms(t.shadows));
+        // Shadow rays are traced (or maps read) while shading; this is what they read.
+        let what = match world.shadows.mode {
+            phong::ShadowMode::Map => "to draw the shadow maps",
+            _ => "to build the hierarchy",
+        };
+        say!("shadows (ms): {:.2} {what}", ms(t.shadows));
     }
     say!(
         "time (ms): vertex {:.2}, setup {:.2}, binning {:.2}, raster {:.2}, shading {:.2}, resolve {:.2}, total {:.2}",

@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use phong::scene::{MAX_IMAGE_SIDE, MeshCache, Scene, mesh_scene};
-use phong::{Shading, SpecularModel, World};
+use phong::{Shading, ShadowFilter, ShadowMode, SpecularModel, World};
 use std::path::{Path, PathBuf};
 
 /// What to render and how.
@@ -33,9 +33,35 @@ pub struct SceneArgs {
     /// default scene and --mesh, 1 for scene files that do not say].
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub samples: Option<i64>,
+    /// Shadows: none, map (depth maps from each light) or ray (exact) [default: the scene's;
+    /// map for the default scene, none for scene files that do not say].
+    #[arg(long, value_enum)]
+    pub shadows: Option<ShadowsArg>,
+    /// Shadow-map lookup: hard (one comparison) or pcf (filtered) [default: the scene's, pcf].
+    #[arg(long, value_enum)]
+    pub shadow_filter: Option<ShadowFilterArg>,
+    /// Texels per side of each shadow map (and cube-map face), 16..=8192 [default: the
+    /// scene's, 2048].
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub shadow_map_size: Option<i64>,
     /// Worker threads [default: one per core]. The output is the same for any count.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub threads: Option<usize>,
+}
+
+/// `--shadows`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadowsArg {
+    None,
+    Map,
+    Ray,
+}
+
+/// `--shadow-filter`.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadowFilterArg {
+    Hard,
+    Pcf,
 }
 
 /// `--shading`.
@@ -124,6 +150,23 @@ impl SceneArgs {
         if let Some(n) = self.samples {
             scene.render.samples = flag_u32("--samples", n, "must be 1, 4, 8 or 16")?;
         }
+        if let Some(s) = self.shadows {
+            scene.render.shadows = match s {
+                ShadowsArg::None => ShadowMode::None,
+                ShadowsArg::Map => ShadowMode::Map,
+                ShadowsArg::Ray => ShadowMode::Ray,
+            };
+        }
+        if let Some(f) = self.shadow_filter {
+            scene.render.shadow_filter = match f {
+                ShadowFilterArg::Hard => ShadowFilter::Hard,
+                ShadowFilterArg::Pcf => ShadowFilter::Pcf,
+            };
+        }
+        if let Some(n) = self.shadow_map_size {
+            scene.render.shadow_map_size =
+                flag_u32("--shadow-map-size", n, "must be in [16, 8192]")?;
+        }
         if let Some(s) = self.specular {
             scene.render.specular = match s {
                 SpecularArg::Phong => SpecularModel::Phong,
@@ -132,7 +175,7 @@ impl SceneArgs {
         }
         scene.validate().map_err(|bad| {
             let flag = bad.key.strip_prefix("render.").unwrap_or(&bad.key);
-            format!("--{flag} {}", bad.problem)
+            format!("--{} {}", flag.replace('_', "-"), bad.problem)
         })
     }
 }

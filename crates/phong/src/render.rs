@@ -8,7 +8,7 @@
 //! Gouraud vertex colours and flat triangle colours are computed before rasterisation.
 
 use crate::pipeline::bin::{Bins, bin_ranges};
-use crate::pipeline::front::{self, FrontScratch};
+use crate::pipeline::front::{self, FrontScratch, FrontView};
 use crate::pipeline::tile::{TilePass, draw_all};
 use crate::shading::Shading;
 use crate::shading::flat::light_triangles;
@@ -126,14 +126,15 @@ pub(crate) fn render_frame(
 ) -> RenderStats {
     let mut t = StageTimes::default();
     let FrameScratch { front, bins } = scratch;
-    let occluders = timed(&mut t.shadows, || Occluders::prepare(world));
+    let occluders = timed(&mut t.shadows, || Occluders::prepare(world, paths.simd));
     let occluders = occluders.as_ref();
-    timed(&mut t.vertex, || front::transform(world, front));
+    let camera = FrontView::camera(world);
+    timed(&mut t.vertex, || front::transform(&camera, front));
     let mut prelit = Prelit::PerPixel;
     if world.shading == Shading::Gouraud {
         prelit = Prelit::Vertices(timed(&mut t.vertex, || light_vertices(world, occluders)));
     }
-    let clipped = timed(&mut t.setup, || front::clip_and_setup(world, front));
+    let clipped = timed(&mut t.setup, || front::clip_and_setup(&camera, front));
     let tris = front.triangles();
     if world.shading == Shading::Flat {
         prelit = Prelit::Triangles(timed(&mut t.setup, || {

@@ -12,10 +12,11 @@
 use super::bin::{LOCAL_BITS, split_id, tile_range};
 use super::clip::{ClipVertex, Clipped, clip_triangle, outcode};
 use super::raster::Triangles;
-use super::setup::{ScreenTri, WindowVertex, setup_triangle, setup_window, to_window};
+use super::samples::Samples;
+use super::setup::{ScreenTri, Viewport, WindowVertex, setup_triangle, setup_window, to_window};
 use super::vertex::transform_into;
 use crate::world::World;
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
 /// Source triangles per parallel work item of the setup stage.
@@ -81,19 +82,47 @@ impl TriStore<'_> {
     }
 }
 
-/// The vertex stage: every world position to clip space.
-pub(crate) fn transform(world: &World, scratch: &mut FrontScratch) {
-    transform_into(
-        &world.positions,
-        world.clip_from_world(),
-        &mut scratch.pos_clip,
-    );
+/// What the front end draws: the world's triangles seen through one projection into one
+/// viewport (the camera's, or a light's for a shadow map).
+pub(crate) struct FrontView<'a> {
+    /// World-space vertex positions.
+    pub positions: &'a [Vec3],
+    /// Triangles, as indices into `positions`.
+    pub triangles: &'a [[u32; 3]],
+    /// Each triangle's submission rank (ties in depth go to the lower); a triangle past the
+    /// end of this list ranks as its index.
+    pub triangle_rank: &'a [u32],
+    /// The projection.
+    pub clip_from_world: Mat4,
+    /// The image the projection fills.
+    pub viewport: Viewport,
+    /// The sample pattern.
+    pub samples: Samples,
 }
 
-/// Clips and sets up every triangle of `world` (after [`transform`]); returns how many source
+impl<'a> FrontView<'a> {
+    /// The world seen by its camera.
+    pub fn camera(world: &'a World) -> FrontView<'a> {
+        FrontView {
+            positions: &world.positions,
+            triangles: &world.triangles,
+            triangle_rank: &world.triangle_rank,
+            clip_from_world: world.clip_from_world(),
+            viewport: world.viewport,
+            samples: world.samples,
+        }
+    }
+}
+
+/// The vertex stage: every world position to clip space.
+pub(crate) fn transform(view: &FrontView, scratch: &mut FrontScratch) {
+    transform_into(view.positions, view.clip_from_world, &mut scratch.pos_clip);
+}
+
+/// Clips and sets up every triangle of `view` (after [`transform`]); returns how many source
 /// triangles had to be cut by a clip plane.
-pub(crate) fn clip_and_setup(world: &World, scratch: &mut FrontScratch) -> usize {
-    let vp = world.viewport;
+pub(crate) fn clip_and_setup(view: &FrontView, scratch: &mut FrontScratch) -> usize {
+    let vp = view.viewport;
     let FrontScratch {
         pos_clip,
         vertices,
@@ -111,7 +140,7 @@ pub(crate) fn clip_and_setup(world: &World, scratch: &mut FrontScratch) -> usize
             }),
     );
     let (pos_clip, vertices) = (&*pos_clip, &*vertices);
-    let n_chunks = world.triangles.len().div_ceil(SETUP_CHUNK);
+    let n_chunks = view.triangles.len().div_ceil(SETUP_CHUNK);
     chunks.resize_with(n_chunks, Vec::new);
     chunks.truncate(n_chunks);
     ranges.resize_with(n_chunks, Vec::new);
@@ -119,12 +148,12 @@ pub(crate) fn clip_and_setup(world: &World, scratch: &mut FrontScratch) -> usize
     chunks
         .par_iter_mut()
         .zip(ranges.par_iter_mut())
-        .zip(world.triangles.par_chunks(SETUP_CHUNK))
+        .zip(view.triangles.par_chunks(SETUP_CHUNK))
         .enumerate()
         .map(|(chunk, ((out, range), tris))| {
             out.clear();
             let first = chunk * SETUP_CHUNK;
-            let clipped = setup_chunk(world, pos_clip, vertices, first, tris, out);
+            let clipped = setup_chunk(view, pos_clip, vertices, first, tris, out);
             range.clear();
             range.extend(out.iter().map(|t| tile_range(t.bbox)));
             clipped
@@ -135,18 +164,18 @@ pub(crate) fn clip_and_setup(world: &World, scratch: &mut FrontScratch) -> usize
 /// Sets up the source triangles `tris` (the first one is `first`) into `out`; returns how many
 /// were cut by a clip plane.
 fn setup_chunk(
-    world: &World,
+    view: &FrontView,
     pos_clip: &[Vec4],
     vertices: &[ProjectedVertex],
     first: usize,
     tris: &[[u32; 3]],
     out: &mut Vec<ScreenTri>,
 ) -> usize {
-    let (vp, samples) = (world.viewport, &world.samples);
+    let (vp, samples) = (view.viewport, &view.samples);
     let mut clipped = 0;
     for (k, tri) in tris.iter().enumerate() {
         let source = (first + k) as u32;
-        let rank = world.triangle_rank.get(source as usize).copied();
+        let rank = view.triangle_rank.get(source as usize).copied();
         let ranked = |mut t: ScreenTri| {
             t.rank = rank.unwrap_or(source);
             t

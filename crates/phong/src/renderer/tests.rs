@@ -203,8 +203,9 @@ fn multisampled_edges_are_the_exact_fraction_of_samples_inside() {
             // Only the front face draws anything at a sample; the back one, at the same depth
             // and a higher rank, loses every tie.
             let mut front_end = FrontScratch::default();
-            front::transform(&world, &mut front_end);
-            front::clip_and_setup(&world, &mut front_end);
+            let camera = front::FrontView::camera(&world);
+            front::transform(&camera, &mut front_end);
+            front::clip_and_setup(&camera, &mut front_end);
             let tris: Vec<_> = front_end.triangles().chunks().concat();
             let (frame, _) = Renderer::new(Some(2)).unwrap().render(
                 &world,

@@ -1,6 +1,7 @@
 //! The built-in default scene: the lecture's shininess slide brought to life. Three spheres of
 //! shininess 1, 5 and 50 side by side on a plane, lit by two coloured point lights with window
-//! attenuation. The floor fills the whole frame, so every pixel is shaded.
+//! attenuation, each casting shadow-mapped shadows on the floor (SPEC §7). The floor fills the
+//! whole frame, so every pixel is shaded.
 
 use super::format::*;
 
@@ -52,6 +53,7 @@ impl Scene {
                 height: 540,
                 background: [0.02, 0.02, 0.03],
                 samples: 4,
+                shadows: crate::shadow::ShadowMode::Map,
                 ..RenderSettings::default()
             },
             camera: CameraSettings {

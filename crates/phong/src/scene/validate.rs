@@ -3,7 +3,6 @@
 
 use super::format::*;
 use crate::pipeline::samples::SAMPLE_COUNTS;
-use crate::shadow::settings::ShadowMode;
 use std::fmt;
 
 /// The largest image side accepted.
@@ -138,12 +137,6 @@ impl RenderSettings {
             return fail(
                 "render.samples",
                 format!("must be 1, 4, 8 or 16, got {}", self.samples),
-            );
-        }
-        if self.shadows == ShadowMode::Map {
-            return fail(
-                "render.shadows",
-                "\"map\" (shadow maps) is not built yet; \"ray\" gives the exact shadows".into(),
             );
         }
         let size = self.shadow_map_size;

@@ -3,11 +3,15 @@
 //! - [`ShadowSettings`]: the scene's `render.shadows`, `shadow_map_size`, `shadow_filter`.
 //! - [`Occluders`]: what a frame tests against, prepared once per frame: a [`bvh::Bvh`] for
 //!   `"ray"` (exact, with the watertight test of [`watertight`]), or every triangle one by one
-//!   (the plain renderer's oracle).
+//!   (the plain renderer's oracle); for `"map"`, each shadow-casting light's depth maps
+//!   ([`projection`] fits them, [`depth_map`] draws them, [`lookup`] reads them).
 //! - [`shade_point`]: the reflection model at one point with each light's visibility, and the
 //!   `shadow` image's value there; the lane kernels take the same visibilities per lane.
 
 pub(crate) mod bvh;
+pub(crate) mod depth_map;
+pub(crate) mod lookup;
+pub(crate) mod projection;
 pub mod settings;
 pub(crate) mod watertight;
 
@@ -16,9 +20,13 @@ pub use settings::{ShadowFilter, ShadowMode, ShadowSettings};
 use crate::mesh::info::bounds;
 use crate::shading::phong::{Material, ShadePoint, Terms, lighting_direction, shade_with};
 use crate::shading::{Light, LightKind};
+use crate::simd::SimdLevel;
 use crate::world::World;
 use bvh::Bvh;
 use glam::Vec3;
+use lookup::LightMaps;
+use projection::Bounds;
+use rayon::prelude::*;
 use watertight::ShearedRay;
 
 /// What a frame's shadow rays are tested against.
@@ -27,6 +35,8 @@ enum Occlusion {
     Hierarchy(Bvh),
     /// Every triangle in turn (the plain renderer).
     Every(Vec<[Vec3; 3]>),
+    /// Per light of the world, its maps (`None` for a light that casts no shadows).
+    Maps(Vec<Option<LightMaps>>),
 }
 
 /// The shadow casters of a frame and which lights cast shadows.
@@ -43,17 +53,18 @@ pub(crate) struct Occluders {
 
 impl Occluders {
     /// The occluders of `world`'s frame, or `None` when its shadows are off or no light casts
-    /// them.
-    pub fn prepare(world: &World) -> Option<Occluders> {
-        Self::with(world, |w| {
+    /// them; shadow maps are drawn with the tile kernels of `simd`.
+    pub fn prepare(world: &World, simd: SimdLevel) -> Option<Occluders> {
+        Self::with(world, simd, |w| {
             Occlusion::Hierarchy(Bvh::build(&w.positions, &w.triangles))
         })
     }
 
     /// [`Occluders::prepare`] testing every triangle in turn, with no hierarchy (the plain
-    /// renderer's route to the same answer).
+    /// renderer's route to the same answer). Shadow maps are the same maps: they are what
+    /// `"map"` means.
     pub fn prepare_plain(world: &World) -> Option<Occluders> {
-        Self::with(world, |w| {
+        Self::with(world, SimdLevel::Portable, |w| {
             Occlusion::Every(
                 (w.triangles.iter())
                     .map(|t| t.map(|i| w.positions[i as usize]))
@@ -62,7 +73,12 @@ impl Occluders {
         })
     }
 
-    fn with(world: &World, occlusion: impl FnOnce(&World) -> Occlusion) -> Option<Occluders> {
+    /// The occluders of `world`: its maps for `"map"`, else what `exact` builds.
+    fn with(
+        world: &World,
+        simd: SimdLevel,
+        exact: impl FnOnce(&World) -> Occlusion,
+    ) -> Option<Occluders> {
         if world.shadows.mode == ShadowMode::None {
             return None;
         }
@@ -73,8 +89,12 @@ impl Occluders {
             return None;
         }
         let (lo, hi) = bounds(&world.positions);
+        let occlusion = match world.shadows.mode {
+            ShadowMode::Map => Occlusion::Maps(draw_maps(world, &casts, Bounds { lo, hi }, simd)),
+            _ => exact(world),
+        };
         Some(Occluders {
-            occlusion: occlusion(world),
+            occlusion,
             casts,
             positions: world.lights.iter().map(light_position).collect(),
             offset: 1e-4 * (hi - lo).length(),
@@ -87,8 +107,9 @@ impl Occluders {
         self.casts[i]
     }
 
-    /// The visibility (0 or 1) of light `i`, arriving from the unit direction `to_light`, at
-    /// `p` on a triangle of unit geometric normal `face`.
+    /// The visibility of light `i` (0 or 1 by ray, in `[0, 1]` from a filtered map), arriving
+    /// from the unit direction `to_light`, at `p` on a triangle of unit geometric normal
+    /// `face`.
     pub fn visibility(&self, i: usize, p: Vec3, face: Vec3, to_light: Vec3) -> f32 {
         let side = if face.dot(to_light) >= 0.0 {
             face
@@ -97,19 +118,47 @@ impl Occluders {
         };
         let origin = p + side * self.offset;
         // A segment to the light's position (t in (0, 1)), or a ray towards a directional one.
-        let (direction, t_max) = match self.positions[i] {
+        let segment = || match self.positions[i] {
             Some(at) => (at - origin, 1.0),
             None => (to_light, f32::INFINITY),
         };
         let blocked = match &self.occlusion {
-            Occlusion::Hierarchy(bvh) => bvh.occluded(origin, direction, t_max),
+            Occlusion::Maps(maps) => {
+                return match &maps[i] {
+                    Some(light) => light.visibility(p, face, to_light),
+                    None => 1.0,
+                };
+            }
+            Occlusion::Hierarchy(bvh) => {
+                let (direction, t_max) = segment();
+                bvh.occluded(origin, direction, t_max)
+            }
             Occlusion::Every(tris) => {
+                let (direction, t_max) = segment();
                 let ray = ShearedRay::new(origin, direction);
                 tris.iter().any(|&t| ray.hits(t, t_max))
             }
         };
         if blocked { 0.0 } else { 1.0 }
     }
+}
+
+/// The maps of each light of `world` that `casts` shadows, drawn in parallel.
+fn draw_maps(
+    world: &World,
+    casts: &[bool],
+    bounds: Bounds,
+    simd: SimdLevel,
+) -> Vec<Option<LightMaps>> {
+    let settings = (world.shadows.map_size, world.shadows.filter);
+    (world.lights.par_iter().zip(casts))
+        .map(|(light, &casts)| {
+            casts.then(|| {
+                let (positions, triangles) = (&world.positions, &world.triangles);
+                LightMaps::draw(light, positions, triangles, bounds, settings, simd)
+            })
+        })
+        .collect()
 }
 
 /// Where a light is (`None` for a directional one).

@@ -123,7 +123,7 @@ fn golden_feature_scenes_are_byte_identical() {
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let aovs: &[Aov] = match stem.as_str() {
             "terms" => &Aov::TERMS,
-            "shadows_ray" => &[Aov::Shadow],
+            "shadows_ray" | "shadows_map" | "shadows_map_hard" => &[Aov::Shadow],
             _ => &[],
         };
         failures.extend(check(&stem, &scene, aovs));

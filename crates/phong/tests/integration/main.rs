@@ -9,6 +9,7 @@ mod raster_rules;
 mod reference;
 mod scenes;
 mod shading_modes;
+mod shadow_maps;
 mod shadows;
 mod simplify_seams;
 mod textures;

@@ -150,6 +150,8 @@ fn default_scene_matches_the_reference() {
     let mut scene = Scene::default_scene();
     scene.render.width = 320;
     scene.render.height = 180;
+    // Its shadow maps (both renderers read the same maps), smaller to keep the test quick.
+    scene.render.shadow_map_size = 512;
     assert_scene_equivalent(
         scene.clone(),
         Path::new("."),
@@ -186,6 +188,30 @@ fn ray_shadows_match_the_reference() {
         "default scene, ray shadows, both",
         &[1],
     );
+}
+
+/// Shadow maps (SPEC §7, `"map"`): both renderers draw the same maps and look them up at the
+/// points they shade; each filter, one light casting shadows and then both.
+#[test]
+fn map_shadows_match_the_reference() {
+    let mut scene = Scene::default_scene();
+    scene.render.width = 200;
+    scene.render.height = 112;
+    scene.render.shadows = phong::ShadowMode::Map;
+    scene.render.shadow_map_size = 300;
+    for filter in [phong::ShadowFilter::Pcf, phong::ShadowFilter::Hard] {
+        scene.render.shadow_filter = filter;
+        scene.lights[1].shadows = false;
+        let what = format!("default scene, {filter:?} map shadows");
+        assert_scene_equivalent(scene.clone(), Path::new("."), &what, &[1, 4]);
+        scene.lights[1].shadows = true;
+        assert_scene_equivalent(
+            scene.clone(),
+            Path::new("."),
+            &format!("{what}, both"),
+            &[1],
+        );
+    }
 }
 
 #[test]

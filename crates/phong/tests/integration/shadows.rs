@@ -167,14 +167,3 @@ fn ray_shadows_do_not_depend_on_the_thread_count() {
     let (three, _) = common::render_with(&scene, Some(3));
     assert_eq!(one, three);
 }
-
-#[test]
-fn shadow_maps_are_refused_until_they_exist() {
-    let err = phong::Scene::from_toml_str("[render]\nshadows = \"map\"\n", Path::new("s.toml"))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("render.shadows") && err.contains("ray"),
-        "{err}"
-    );
-}
