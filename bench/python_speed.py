@@ -13,7 +13,7 @@
    each. Wall time of the whole call (pool or actor start-up included).
 
 Runs alternate between the variants; each figure is the median. Prints a Markdown table and
-writes it to bench/results/python-<date>.md.
+adds it to bench/results/python-<date>.md.
 
 Needs: the package built in release into the venv (`cd crates/phong-py && maturin develop
 --release` with target/python-venv active: scripts/python_test.sh makes the venv), ray, and
@@ -176,9 +176,12 @@ def main() -> None:
     lines += [f"| {n} | {r:.1f} | {1e3 / r:.1f} | {', '.join(f'{x:.1f}' for x in runs)} |" for n, r, runs in rates]
     text = "\n".join(lines) + "\n"
     print(text)
+    # One file a day, each run added below the last (the machine is shared: the load beside
+    # each run says how far its figures can be trusted).
     out = ROOT / "bench" / "results" / f"python-{now:%Y-%m-%d}.md"
-    out.write_text(text)
-    print(f"wrote {out.relative_to(ROOT)}")
+    earlier = out.read_text() + "\n" if out.exists() else ""
+    out.write_text(earlier + text)
+    print(f"added the run to {out.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

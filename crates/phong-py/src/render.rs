@@ -183,13 +183,29 @@ impl FrameImages {
             };
             terms.push((aov, pixels));
         }
+        let final_rgb = match frame.layer(Aov::Final) {
+            Some(_) => rgb(frame, Aov::Final)?,
+            None if frame.encoding == encoding => final_rgb(frame),
+            None => return Err(format!("the frame is {:?}-encoded", frame.encoding)),
+        };
         Ok(FrameImages {
             height: frame.height as usize,
             width: frame.width as usize,
-            final_rgb: rgb(frame, Aov::Final)?,
+            final_rgb,
             terms,
         })
     }
+}
+
+/// The final image's RGB bytes from its packed words ([`Frame::rgba`]: red in the lowest
+/// byte, then green and blue): what `Frame::rgb8` gives, written into a buffer of the right
+/// size at once.
+fn final_rgb(frame: &Frame) -> Vec<u8> {
+    let mut rgb = vec![0u8; frame.rgba.len() * 3];
+    for (pixel, word) in rgb.chunks_exact_mut(3).zip(&frame.rgba) {
+        pixel.copy_from_slice(&word.to_le_bytes()[..3]);
+    }
+    rgb
 }
 
 /// Renders a scene; returns a dict of NumPy arrays: `final` and each term asked for (see
@@ -347,4 +363,27 @@ pub fn encode_png<'py>(
         .detach(|| frame.png(Aov::Final, encoding))
         .map_err(|e| value_error(e.to_string()))?;
     Ok(PyBytes::new(py, &png))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn final_rgb_is_what_the_frame_gives_in_both_encodings() {
+        for encoding in [Encoding::Linear, Encoding::Srgb] {
+            let mut scene = Scene::default_scene();
+            scene.render.width = 40;
+            scene.render.height = 24;
+            scene.render.encoding = encoding;
+            let world = scene
+                .to_world(Path::new("."))
+                .expect("the default scene builds");
+            let mut renderer = Renderer::new(Some(1)).expect("one thread");
+            let (frame, _) = renderer.render(&world, &RenderOptions::default());
+            let expected = frame.rgb8(Aov::Final, encoding).expect("the final image");
+            assert_eq!(final_rgb(&frame), expected);
+        }
+    }
 }

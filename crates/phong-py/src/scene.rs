@@ -31,8 +31,11 @@ pub struct SceneFamily {
 /// A checked scene ready to render (see the module docs).
 #[pyclass(module = "phong._phong", name = "SceneCore", frozen)]
 pub struct SceneCore {
+    /// The scene, checked.
     pub scene: Scene,
+    /// The folder its relative mesh and texture paths start from.
     pub base_dir: PathBuf,
+    /// What it shares with the scenes it was made from and that are made from it.
     family: Arc<Mutex<SceneFamily>>,
 }
 
