@@ -1,10 +1,12 @@
-//! The library's errors as Python exceptions carrying the message the CLI prints (without its
-//! `error: ` prefix): `FileNotFoundError` where a file named is not there, `ValueError` for
-//! everything else that is wrong with the input.
+//! What the library reports, as Python reports it: errors as exceptions carrying the message
+//! the CLI prints (without its `error: ` prefix), `FileNotFoundError` where a file named is not
+//! there and `ValueError` for everything else that is wrong with the input; warnings (a missing
+//! MTL file, a scene without lights) as `UserWarning`s.
 
 use phong::{MeshError, SceneError};
-use pyo3::PyErr;
-use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyUserWarning, PyValueError};
+use pyo3::prelude::*;
+use std::ffi::CString;
 
 /// A `ValueError` with `message`.
 pub fn value_error(message: impl Into<String>) -> PyErr {
@@ -25,7 +27,18 @@ pub fn scene_load_error(error: &SceneError) -> PyErr {
     input_error(error.to_string(), !error.file.exists())
 }
 
-/// A mesh file that could not be read or saved.
+/// A mesh file that could not be read.
 pub fn mesh_error(error: &MeshError) -> PyErr {
     input_error(error.to_string(), !error.path.exists())
+}
+
+/// Says each of `warnings` as a Python `UserWarning` (what the CLI prints to standard error).
+pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    let category = py.get_type::<PyUserWarning>();
+    for warning in warnings {
+        let text = warning.strip_prefix("warning: ").unwrap_or(warning);
+        let message = CString::new(text.replace('\0', " ")).expect("NULs replaced");
+        PyErr::warn(py, &category, &message, 2)?;
+    }
+    Ok(())
 }

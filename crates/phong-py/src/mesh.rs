@@ -110,7 +110,7 @@ impl PyMesh {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyMesh> {
         let loaded = py.detach(|| load_mesh(&path)).map_err(|e| mesh_error(&e))?;
-        crate::render::warn_all(py, &loaded.warnings)?;
+        crate::errors::warn_all(py, &loaded.warnings)?;
         Ok(PyMesh::new_from(Arc::new(loaded.mesh), Some(path)))
     }
 

@@ -3,15 +3,13 @@
 //! `phong render` writes.
 
 use crate::arrays::{image_array, plane_array};
-use crate::errors::value_error;
+use crate::errors::{value_error, warn_all};
 use crate::scene::SceneCore;
 use numpy::PyReadonlyArray3;
 use phong::scene::{MAX_IMAGE_SIDE, Scene};
 use phong::{Aov, Encoding, Frame, RenderOptions, RenderStats, Renderer};
-use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use std::ffi::CString;
 use std::sync::Mutex;
 
 /// A renderer and the frame it last drew into (whose buffers the next frame reuses).
@@ -86,17 +84,6 @@ fn overridden(scene: &Scene, overrides: Overrides) -> PyResult<Scene> {
         value_error(format!("{key} {}", bad.problem))
     })?;
     Ok(scene)
-}
-
-/// Says each of `warnings` as a Python `UserWarning` (what the CLI prints to standard error).
-pub fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
-    let category = py.get_type::<PyUserWarning>();
-    for warning in warnings {
-        let text = warning.strip_prefix("warning: ").unwrap_or(warning);
-        let message = CString::new(text.replace('\0', " ")).expect("NULs replaced");
-        PyErr::warn(py, &category, &message, 2)?;
-    }
-    Ok(())
 }
 
 /// Renders `core`'s scene with `overrides` and the per-term `layers` without the GIL, then

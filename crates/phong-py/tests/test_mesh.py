@@ -120,3 +120,13 @@ def test_pickled_mesh_is_equal(assets):
     assert len(cube.materials) == 6
     with pytest.raises(TypeError, match="cannot be pickled"):
         pickle.dumps(phong.simplify(phong.Mesh.load(assets / "six_materials.obj"), 0.9))
+
+
+def test_loader_warnings_are_python_warnings(tmp_path, cli):
+    obj = tmp_path / "quad.obj"
+    obj.write_text("mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n")
+    with pytest.warns(UserWarning) as said:
+        phong.Mesh.load(obj)
+    cli_said = run_cli(cli, "info", obj).stderr.strip().splitlines()
+    assert [f"warning: {w.message}" for w in said] == [line for line in cli_said if line.startswith("warning:")]
+    assert "gone.mtl" in str(said[0].message)
