@@ -8,6 +8,7 @@
 
 mod arrays;
 mod errors;
+mod materials;
 mod mesh;
 mod render;
 mod scene;

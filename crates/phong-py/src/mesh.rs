@@ -3,7 +3,8 @@
 
 use crate::arrays::{float_rows, index_rows, rows_to_array};
 use crate::errors::{input_error, mesh_error, value_error};
-use numpy::PyArray2;
+use crate::materials::{face_material_indices, material_dict};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use phong::glam::{Vec2, Vec3};
 use phong::mesh::{load_mesh, mesh_info, save_mesh};
 use pyo3::exceptions::{PyImportError, PyTypeError};
@@ -174,10 +175,23 @@ impl PyMesh {
             .then(|| rows_to_array(py, self.mesh.uvs.iter().map(|t| t.to_array())))
     }
 
-    /// The names of the file's materials (MTL entries, glTF materials), in the file's order.
+    /// The file's materials (MTL entries, glTF materials) in the file's order, each a dict:
+    /// name, color, ambient_color (None: follows the colour), specular_color, ka, kd, ks,
+    /// shininess, texture (None, or source, width, height and texels as an (H, W, 3) uint8
+    /// array, row 0 at the top).
     #[getter]
-    fn materials(&self) -> Vec<String> {
-        self.mesh.materials.iter().map(|m| m.name.clone()).collect()
+    fn materials<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        (self.mesh.materials.iter())
+            .map(|m| material_dict(py, m))
+            .collect()
+    }
+
+    /// (M,) int32: each face's index into `materials`, -1 for a face without one; None when no
+    /// face has one.
+    #[getter]
+    fn face_materials<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<i32>>> {
+        (!self.mesh.face_materials.is_empty())
+            .then(|| face_material_indices(&self.mesh.face_materials).into_pyarray(py))
     }
 
     /// The file the mesh was loaded from, or None.

@@ -58,7 +58,7 @@ def test_load_reads_files_with_their_materials(assets):
     assert (teapot.vertex_count, teapot.triangle_count) == (792, 992)
     assert str(teapot.source).endswith("teapot.obj")
     cube = phong.Mesh.load(assets / "six_materials.obj")
-    assert len(cube.materials) == 6
+    assert [m["name"] for m in cube.materials][:2] == ["red_matte", "green_glossy"] and len(cube.materials) == 6
 
 
 def test_info_is_what_phong_info_says(assets, cli):
@@ -117,7 +117,7 @@ def test_pickled_mesh_is_equal(assets):
     copy = pickle.loads(pickle.dumps(mesh))
     assert np.array_equal(copy.vertices, mesh.vertices) and np.array_equal(copy.faces, mesh.faces)
     cube = pickle.loads(pickle.dumps(phong.Mesh.load(assets / "six_materials.obj")))
-    assert len(cube.materials) == 6
+    assert [m["name"] for m in cube.materials][:2] == ["red_matte", "green_glossy"] and len(cube.materials) == 6
     with pytest.raises(TypeError, match="cannot be pickled"):
         pickle.dumps(phong.simplify(phong.Mesh.load(assets / "six_materials.obj"), 0.9))
 
@@ -130,3 +130,26 @@ def test_loader_warnings_are_python_warnings(tmp_path, cli):
     cli_said = run_cli(cli, "info", obj).stderr.strip().splitlines()
     assert [f"warning: {w.message}" for w in said] == [line for line in cli_said if line.startswith("warning:")]
     assert "gone.mtl" in str(said[0].message)
+
+
+def test_materials_and_textures_of_a_file(tmp_path):
+    texels = (np.arange(2 * 3 * 3, dtype=np.uint8) * 10).reshape(2, 3, 3)  # row 0 at the top
+    (tmp_path / "t.png").write_bytes(phong.Image(texels).png())
+    (tmp_path / "m.mtl").write_text(
+        "newmtl shiny\nKd 0.5 0.25 1\nKs 0.2 0.2 0.2\nNs 40\nmap_Kd t.png\nnewmtl plain\nKd 1 0 0\n"
+    )
+    (tmp_path / "m.obj").write_text(
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+        "usemtl shiny\nf 1/1 2/2 3/3\nusemtl plain\nf 1/1 3/3 4/4\n"
+    )
+    mesh = phong.Mesh.load(tmp_path / "m.obj")
+    shiny, plain = mesh.materials
+    assert shiny["name"] == "shiny" and shiny["color"] == [0.5, 0.25, 1.0]
+    assert shiny["specular_color"] == pytest.approx([0.2, 0.2, 0.2]) and shiny["ks"] == 1.0
+    assert shiny["shininess"] == 40.0 and shiny["ambient_color"] is None
+    texture = shiny["texture"]
+    assert (texture["width"], texture["height"]) == (3, 2) and texture["source"].endswith("t.png")
+    assert np.array_equal(texture["texels"], texels)
+    assert plain["color"] == [1.0, 0.0, 0.0] and plain["ks"] == 0.0 and plain["texture"] is None
+    assert mesh.face_materials.tolist() == [0, 1]
+    assert phong.Mesh(QUAD_VERTICES, QUAD_FACES).face_materials is None

@@ -47,8 +47,12 @@ class Mesh:
     def uvs(self) -> Optional[npt.NDArray[np.float32]]:
         """(N, 2) float32 texture coordinates, or None."""
     @property
-    def materials(self) -> list[str]:
-        """The names of the file's materials."""
+    def materials(self) -> list[dict[str, Any]]:
+        """The file's materials: name, color, ambient_color, specular_color, ka, kd, ks,
+        shininess, texture (None or source, width, height, texels (H, W, 3) uint8)."""
+    @property
+    def face_materials(self) -> Optional[npt.NDArray[np.int32]]:
+        """(M,) int32 index into `materials` per face, -1 for none; None when no face has one."""
     @property
     def source(self) -> Optional[Path]:
         """The file the mesh was loaded from, or None."""
