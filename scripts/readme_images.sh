@@ -11,6 +11,10 @@ mkdir -p "$out"
 for s in flat gouraud phong; do
   "$phong" render -o "$out/shading-$s.png" --width 480 --height 270 --shading "$s"
 done
+# Shadows: none, shadow maps, exact rays.
+for m in none map ray; do
+  "$phong" render -o "$out/shadows-$m.png" --width 480 --height 270 --shadows "$m"
+done
 # Materials and textures from mesh files (Spot, a six-material cube) and from the scene.
 "$phong" render docs/scenes/materials.toml -o "$out/materials.png"
 

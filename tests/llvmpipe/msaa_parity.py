@@ -140,7 +140,9 @@ def encode(linear, encoding):
 def check_scene(phong, scene_args, name, tmp, size):
     """Renders `scene_args` both ways at every sample count; returns the failures."""
     world = tmp / f"{name}.world"
-    base = scene_args + ["--width", str(size[0]), "--height", str(size[1]), "--shading", "phong"]
+    # Multisampling is compared, not shadows (the GL harness draws none): shadows off.
+    base = scene_args + ["--width", str(size[0]), "--height", str(size[1]), "--shading", "phong",
+                         "--shadows", "none"]
     subprocess.run([phong, "dump-world", *base, "-o", str(world)], check=True, capture_output=True)
     gl = GlWorld(world)
     enc = gl.head["encoding"]

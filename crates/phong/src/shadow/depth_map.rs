@@ -30,18 +30,27 @@ pub(crate) struct DepthMap {
     tiles: Vec<Option<Box<[f32; TILE_PIXELS]>>>,
 }
 
+/// The working memory of [`DepthMap::draw`], reused from map to map.
+#[derive(Default)]
+pub(crate) struct MapScratch {
+    front: FrontScratch,
+    bins: Bins,
+}
+
 /// The far depth: what a texel holds where nothing was drawn.
 pub(crate) const FAR: f32 = 1.0;
 
 impl DepthMap {
     /// Draws the triangles `triangles` over `positions` through `projection` into a map of
-    /// `size` texels a side.
+    /// `size` texels a side, with the front end's and the binning's memory `scratch` (kept
+    /// from map to map).
     pub fn draw(
         positions: &[Vec3],
         triangles: &[[u32; 3]],
         projection: &MapProjection,
         size: u32,
         simd: SimdLevel,
+        scratch: &mut MapScratch,
     ) -> DepthMap {
         let viewport = Viewport {
             width: size,
@@ -55,12 +64,11 @@ impl DepthMap {
             viewport,
             samples: Samples::default(),
         };
-        let mut scratch = FrontScratch::default();
-        front::transform(&view, &mut scratch);
-        front::clip_and_setup(&view, &mut scratch);
-        let mut bins = Bins::default();
-        bin_ranges(&scratch.ranges, viewport, &mut bins);
-        let tris = scratch.triangles();
+        let MapScratch { front, bins } = scratch;
+        front::transform(&view, front);
+        front::clip_and_setup(&view, front);
+        bin_ranges(&front.ranges, viewport, bins);
+        let tris = front.triangles();
         let tiles = (0..bins.lists.len())
             .into_par_iter()
             .map_init(TileBuffers::default, |buffers, tile| {
@@ -169,7 +177,8 @@ mod tests {
         let size = 200;
         let p = directional(Vec3::NEG_Y, bounds, size);
         for simd in [SimdLevel::Best, SimdLevel::Portable] {
-            let map = DepthMap::draw(&positions, &triangles, &p, size, simd);
+            let mut scratch = MapScratch::default();
+            let map = DepthMap::draw(&positions, &triangles, &p, size, simd, &mut scratch);
             let low = p.window(Vec3::new(0.8, 0.0, 0.8), size);
             let high = p.window(Vec3::new(0.0, 0.5, 0.0), size);
             assert!(high.z < low.z);

@@ -23,7 +23,7 @@
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
 use super::ShadowFilter;
-use super::depth_map::DepthMap;
+use super::depth_map::{DepthMap, MapScratch};
 use super::projection::{self, Bounds, MapProjection, cube_face};
 use crate::shading::{Light, LightKind};
 use crate::simd::SimdLevel;
@@ -86,10 +86,11 @@ impl LightMaps {
                 Some(position),
             ),
         };
+        let mut scratch = MapScratch::default();
         let maps = projections
             .into_iter()
             .map(|projection| Map {
-                depth: DepthMap::draw(positions, triangles, &projection, size, simd),
+                depth: DepthMap::draw(positions, triangles, &projection, size, simd, &mut scratch),
                 projection,
             })
             .collect();
