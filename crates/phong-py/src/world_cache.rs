@@ -8,28 +8,14 @@
 //! with those three set as the world builder sets them (`Scene::to_world`: `World::new`'s
 //! viewport and camera, `Samples::standard`).
 
-use phong::scene::{CameraSettings, Scene};
-use phong::{Camera, Samples, Viewport, World};
+use phong::scene::Scene;
+use phong::{Samples, Viewport, World};
 use std::sync::Arc;
 
 /// A world and the scene that it is the world of.
 pub struct BuiltWorld {
     scene: Scene,
     world: Arc<World>,
-}
-
-/// The camera the world builder makes of a scene's `[camera]` (its own conversion is private
-/// to the library).
-fn camera_of(settings: &CameraSettings) -> Camera {
-    let v3 = |t: [f64; 3]| phong::glam::Vec3::new(t[0] as f32, t[1] as f32, t[2] as f32);
-    Camera {
-        position: v3(settings.position),
-        target: v3(settings.target),
-        up: v3(settings.up),
-        fov_y: settings.fov_y as f32,
-        near: settings.near as f32,
-        far: settings.far as f32,
-    }
 }
 
 /// `scene` with the keys a view change may change set to those of `like`.
@@ -63,7 +49,7 @@ impl BuiltWorld {
         let samples = Samples::standard(scene.render.samples)?;
         // Copied only while an earlier frame still draws the old one.
         let world = Arc::make_mut(&mut self.world);
-        world.camera = camera_of(&scene.camera);
+        world.camera = scene.camera.to_camera();
         world.viewport = Viewport {
             width: scene.render.width,
             height: scene.render.height,

@@ -139,7 +139,8 @@ pub fn primitive_mesh(shape: Primitive, resolution: Option<u32>) -> Mesh {
 }
 
 impl CameraSettings {
-    fn to_camera(&self) -> Camera {
+    /// The camera these settings describe (what the world builder places).
+    pub fn to_camera(&self) -> Camera {
         Camera {
             position: v3(self.position),
             target: v3(self.target),
