@@ -3,6 +3,8 @@
 
 use super::format::*;
 use crate::pipeline::samples::SAMPLE_COUNTS;
+use crate::shadow::projection::WIDEST_SPOT_MAP;
+use crate::shadow::settings::ShadowMode;
 use std::fmt;
 
 /// The largest image side accepted.
@@ -105,7 +107,8 @@ fn absent<T>(key: &str, v: &Option<T>, why: &str) -> Check {
     }
 }
 
-/// The range of `render.shadow_map_size` (a cube map of the largest is 1.5 GiB of depth).
+/// The range of `render.shadow_map_size` (a cube map of the largest is 1.5 GiB of depth; the
+/// frame's total is bounded by [`MAX_SHADOW_MAP_BYTES`]).
 const MIN_SHADOW_MAP: u32 = 16;
 const MAX_SHADOW_MAP: u32 = 8192;
 
@@ -122,9 +125,45 @@ impl Scene {
         for (i, object) in self.objects.iter().enumerate() {
             object.validate(&format!("objects[{i}]"))?;
         }
+        self.check_shadow_map_memory()
+    }
+
+    /// Shadow maps (SPEC §7) whose texels could not all be held: each shadow-casting light
+    /// needs one map of `shadow_map_size²` depths (a cube map, six, for a point light or a
+    /// spot wider than 60°), and a scene whose maps could need more than
+    /// [`MAX_SHADOW_MAP_BYTES`] is refused rather than left to exhaust memory.
+    fn check_shadow_map_memory(&self) -> Check {
+        if self.render.shadows != ShadowMode::Map {
+            return Ok(());
+        }
+        let maps: u64 = (self.lights.iter())
+            .filter(|l| l.shadows)
+            .map(|l| match l.kind {
+                LightType::Directional => 1,
+                LightType::Spot if l.cone_angles().1 <= WIDEST_SPOT_MAP as f64 => 1,
+                _ => 6,
+            })
+            .sum();
+        let size = self.render.shadow_map_size as u64;
+        let bytes = maps * size * size * 4;
+        if bytes > MAX_SHADOW_MAP_BYTES {
+            let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+            return fail(
+                "render.shadow_map_size",
+                format!(
+                    "{maps} shadow maps of {size}² could need {:.1} GiB, more than the {:.0} GiB \
+                     allowed: lower it or let fewer lights cast shadows",
+                    gib(bytes),
+                    gib(MAX_SHADOW_MAP_BYTES)
+                ),
+            );
+        }
         Ok(())
     }
 }
+
+/// The most depth a frame's shadow maps may need (every tile drawn): 4 GiB.
+const MAX_SHADOW_MAP_BYTES: u64 = 4 << 30;
 
 impl RenderSettings {
     fn validate(&self) -> Check {

@@ -323,3 +323,24 @@ fn maps_agree_with_rays_on_a_self_shadowing_mesh() {
     scene.camera.target = [0.0, 0.45, 0.0];
     assert_agrees(&scene, Path::new("."), "bunny_1m, point and spot");
 }
+
+/// Maps that could need more than 4 GiB are refused with the key; fewer or smaller are not.
+#[test]
+fn shadow_maps_too_large_for_memory_are_refused() {
+    let scene = |lights: usize, size: u32, kind: &str| {
+        let mut toml = format!("[render]\nshadows = \"map\"\nshadow_map_size = {size}\n");
+        for _ in 0..lights {
+            toml += &format!("[[lights]]\ntype = \"{kind}\"\n");
+        }
+        phong::Scene::from_toml_str(&toml, Path::new("s.toml"))
+    };
+    // Three cube maps of 8192² are 4.5 GiB; eight directional maps of 8192² are 2 GiB.
+    let err = scene(3, 8192, "point").unwrap_err().to_string();
+    assert!(
+        err.contains("render.shadow_map_size") && err.contains("18 shadow maps"),
+        "{err}"
+    );
+    assert!(scene(2, 8192, "point").is_ok());
+    assert!(scene(8, 8192, "directional").is_ok());
+    assert!(scene(8, 4096, "point").is_ok());
+}
