@@ -22,7 +22,7 @@
 //! Moving `q` along `L` keeps it on the same texel of a perspective map (the ray through the
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
-use super::ShadowFilter;
+use super::settings::ShadowFilter;
 use super::depth_map::{DepthMap, MapScratch};
 use super::projection::{self, Bounds, MapProjection, cube_face};
 use crate::shading::{Light, LightKind};
