@@ -22,9 +22,9 @@
 //! Moving `q` along `L` keeps it on the same texel of a perspective map (the ray through the
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
-use super::settings::ShadowFilter;
 use super::depth_map::{DepthMap, MapScratch};
 use super::projection::{self, Bounds, MapProjection, cube_face};
+use super::settings::ShadowFilter;
 use crate::shading::{Light, LightKind};
 use crate::simd::SimdLevel;
 use glam::Vec3;
