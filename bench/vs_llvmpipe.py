@@ -120,6 +120,24 @@ void main() {
 """
 
 
+def back_uniform_blocks(ctx, prog):
+    """Backs every uniform block of `prog` (the viewer's ShadowMaps) with a zeroed buffer, and
+    gives the shadow-map sampler its own texture unit: GL refuses to draw with an active block
+    that has no buffer, or with samplers of two types on one unit. These harnesses draw no
+    shadows (u_shadows stays false, so neither is read). Returns the buffers, to keep alive."""
+    import moderngl
+    if "u_shadow_maps" in prog:
+        prog["u_shadow_maps"].value = 1
+    buffers = []
+    for binding, name in enumerate(n for n in prog if isinstance(prog[n], moderngl.UniformBlock)):
+        block = prog[name]
+        block.binding = binding
+        buf = ctx.buffer(reserve=max(block.size, 16))
+        buf.bind_to_uniform_block(binding)
+        buffers.append(buf)
+    return buffers
+
+
 def set_uniform(prog, name, value):
     if name in prog:
         prog[name].value = value
@@ -135,6 +153,7 @@ def gl_worker(world_path, frames, image_out):
     w, h = head["width"], head["height"]
     vert, frag, _ = shader_sources()
     prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
+    blocks = back_uniform_blocks(ctx, prog)  # noqa: F841 (kept alive while drawing)
     cam = head["camera"]
     view = look_at_rh(np.array(cam["position"]), np.array(cam["target"]), np.array(cam["up"]))
     proj = perspective_rh_gl(math.radians(cam["fov_y"]), w / h, cam["near"], cam["far"])

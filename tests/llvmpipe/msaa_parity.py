@@ -29,7 +29,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
-from vs_llvmpipe import look_at_rh, perspective_rh_gl, psnr, read_png_rgb, read_world, set_uniform, shader_sources  # noqa: E402
+from vs_llvmpipe import back_uniform_blocks, look_at_rh, perspective_rh_gl, psnr, read_png_rgb, read_world, set_uniform, shader_sources  # noqa: E402
 
 # Offsets from the pixel centre in 1/16 pixel, y down (pipeline/samples.rs).
 PATTERNS = {
@@ -54,6 +54,7 @@ class GlWorld:
         self.head, pos, nrm, idx = read_world(world_path)
         vert, frag, _ = shader_sources()
         self.prog = prog = self.ctx.program(vertex_shader=vert, fragment_shader=frag)
+        self.blocks = back_uniform_blocks(self.ctx, prog)
         head = self.head
         if head["shading"] == "flat":
             sys.exit("the harness draws phong or gouraud scenes (flat needs per-face data)")
