@@ -1,8 +1,8 @@
 //! The last world a family of scenes built, and the frames that can reuse it.
 //!
-//! Building a world is most of a frame's cost for a large mesh (every object's vertices
-//! transformed, its normals smoothed: 32 ms for the 75K-triangle bunny, against 16 ms to draw
-//! it at 512²), and a turntable or a sweep of the image size changes nothing of it but the view.
+//! Building a world can cost more than drawing it for a large mesh (every object's vertices
+//! transformed, its normals smoothed; figures in bench/results/python-*.md), and a turntable or
+//! a sweep of the image size changes nothing of it but the view.
 //! So the family keeps its last world with the scene that built it: the same scene reuses it,
 //! and a scene that differs only in the camera, the image size or the sample count reuses it
 //! with those three set as the world builder sets them (`Scene::to_world`: `World::new`'s
