@@ -49,14 +49,7 @@ export function lookTo(eye, dir, up) {
 
 /** clip_from_view: glam's Mat4::perspective_rh_gl (depth to [−1, 1]). */
 export function perspective(fovYDeg, aspect, near, far) {
-  const f = 1 / Math.tan((fovYDeg * Math.PI) / 360);
-  const nf = 1 / (near - far);
-  return Float64Array.from([
-    f / aspect, 0, 0, 0,
-    0, f, 0, 0,
-    0, 0, (far + near) * nf, -1,
-    0, 0, 2 * far * near * nf, 0,
-  ]);
+  return perspectiveTan(Math.tan((fovYDeg * Math.PI) / 360), aspect, near, far);
 }
 
 /** clip_from_view of a symmetric frustum whose half-angle has tangent `tanHalf`: glam's
