@@ -1,16 +1,32 @@
 #!/usr/bin/env python3
 """phong vs Mesa's llvmpipe on the same scene, the same CPU, the same image.
 
-For each scene file and thread count T, this alternates (A B A B ...) two programs:
-  A: `phong bench SCENE --threads T --frames F --json` (loads once, times F frames);
-  B: this script's GL worker in a fresh process with LP_NUM_THREADS=T, which draws the
-     world that `phong dump-world SCENE` writes (the same triangles, materials, lights and
-     camera) with the viewer's GLSL (viewer/phong.vert, viewer/phong.frag) on llvmpipe, timing
-     F frames with glFinish the same way (clear, draw, finish; loading excluded).
-It prints both medians (of the per-run medians), the ratio, and the PSNR between the two images.
+For each scene file and thread count T, this alternates (A B C A B C ...) three programs:
+  A: `phong bench SCENE --threads T --frames F --json` (loads once, times F frames after one
+     untimed warm-up frame);
+  B: this script's GL worker in a fresh process with LP_NUM_THREADS=T, drawing the world that
+     `phong dump-world SCENE` writes (the same triangles, materials, lights and camera) with the
+     GLSL a GL programmer writes for that scene (bench/llvmpipe_glsl.py: light count, types,
+     attenuation models, lobe, shading mode and encoding as compile-time constants) — the MAIN
+     column;
+  C: the same worker with the viewer's general GLSL (viewer/phong.vert, viewer/phong.frag: a
+     loop over up to 8 lights branching on uniforms) — the second column.
+B and C time F frames the way A does: one untimed warm-up frame, then per frame glFinish, clock,
+(shadow depth passes,) clear, draw, (multisample resolve blit,) glFinish, clock.
+It prints the medians (of the per-run medians), phong's speed-up over each, and the PSNR of
+phong's image (`phong render`) against each GL image.
 
-Setup (Debian + pip): bash bench/setup_llvmpipe.sh
+The new features of the scene file are drawn the same way on both sides:
+  - `samples = 4`: a 4-sample RGBA8 framebuffer resolved by glBlitFramebuffer, the projection
+    flipped in y (SPEC §8: GL reports the standard sample positions y up);
+  - `shadows = "map"`: each casting light's depth maps (bench/llvmpipe_shadow.py, a port of
+    projection.rs) drawn every frame by depth-only passes into a DEPTH_COMPONENT32F array
+    (bench/llvmpipe_depth.py), looked up with lookup.rs's bias and filter.
+Textures are not drawn (`phong dump-world` carries no texture coordinates).
+
+Setup (Debian + pip): bash bench/setup_llvmpipe.sh (or the venv target/llvmpipe-venv)
 Usage:  python3 bench/vs_llvmpipe.py [SCENE.toml ...] [--threads 1,2] [--runs 5] [--frames 10]
+        (default scenes: bench/scenes/*.toml, then bench/scenes/features/*.toml)
 """
 import argparse
 import json
@@ -20,14 +36,19 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+SHADERS = ("specialised", "general")
 
 
 def look_at_rh(eye, target, up):
+    """view_from_world of a camera at `eye` looking at `target` (glam's Mat4::look_at_rh)."""
     f = target - eye
     f = f / np.linalg.norm(f)
     s = np.cross(f, up)
@@ -40,6 +61,7 @@ def look_at_rh(eye, target, up):
 
 
 def perspective_rh_gl(fov_y, aspect, near, far):
+    """OpenGL's perspective projection (glam's Mat4::perspective_rh_gl), fov_y in radians."""
     t = 1.0 / math.tan(fov_y / 2.0)
     m = np.zeros((4, 4), dtype=np.float64)
     m[0, 0], m[1, 1] = t / aspect, t
@@ -49,6 +71,7 @@ def perspective_rh_gl(fov_y, aspect, near, far):
 
 
 def read_world(path):
+    """`phong dump-world`'s file: (header dict, positions (V, 3), normals (V, 3), indices (3T,))."""
     data = Path(path).read_bytes()
     nl = data.index(b"\n")
     head = json.loads(data[:nl])
@@ -63,205 +86,349 @@ def read_world(path):
 
 
 def shader_sources():
-    """The viewer's shaders, with phong.frag's model region pasted into phong.vert as gl.js does."""
+    """The viewer's shaders (vertex, fragment, "viewer"), with phong.frag's model region pasted
+    into phong.vert as gl.js does."""
     import re
-    vert = (ROOT / "viewer" / "phong.vert")
-    frag = (ROOT / "viewer" / "phong.frag")
-    if vert.exists() and frag.exists():
-        f = frag.read_text()
-        model = re.search(r"// #region model\n([\s\S]*?)// #endregion model", f).group(1)
-        v = vert.read_text().replace('#include "phong.frag" model', model)
-        return v, f, "viewer"
-    return FALLBACK_VERT, FALLBACK_FRAG, "bench-fallback"
-
-
-# Used only when the viewer's shaders are absent: the same model as shading/phong.rs.
-FALLBACK_VERT = """#version 330 core
-in vec3 a_position; in vec3 a_normal;
-uniform mat4 u_clip_from_world;
-out vec3 v_p_world; out vec3 v_n_world;
-void main() { v_p_world = a_position; v_n_world = a_normal;
-  gl_Position = u_clip_from_world * vec4(a_position, 1.0); }
-"""
-FALLBACK_FRAG = """#version 330 core
-const int MAX_LIGHTS = 8;
-in vec3 v_p_world; in vec3 v_n_world; out vec4 frag;
-uniform vec3 u_eye; uniform vec3 u_ambient; uniform int u_light_count;
-uniform int u_light_type[MAX_LIGHTS]; uniform vec3 u_light_pos[MAX_LIGHTS];
-uniform vec3 u_light_dir[MAX_LIGHTS]; uniform vec3 u_light_radiance[MAX_LIGHTS];
-uniform int u_att_model[MAX_LIGHTS]; uniform vec4 u_att[MAX_LIGHTS];
-uniform vec2 u_cone[MAX_LIGHTS];
-uniform vec3 u_color; uniform vec3 u_ambient_color; uniform vec3 u_specular_color;
-uniform float u_ka; uniform float u_kd; uniform float u_ks; uniform float u_shininess;
-float f_att(int i, float d) {
-  if (u_att_model[i] == 0) { float x = d / u_att[i].x; return max(1.0 - x * x, 0.0); }
-  if (u_att_model[i] == 1) return 1.0 / (d * d);
-  if (u_att_model[i] == 2) return 1.0 / (u_att[i].y + u_att[i].z * d + u_att[i].w * d * d);
-  return 1.0;
-}
-void main() {
-  vec3 n = normalize(v_n_world); if (!gl_FrontFacing) n = -n;
-  vec3 to_eye = normalize(u_eye - v_p_world);
-  vec3 color = u_ambient * u_ka * u_ambient_color;
-  for (int i = 0; i < u_light_count; i++) {
-    vec3 to_light; float att = 1.0;
-    if (u_light_type[i] == 1) { to_light = -u_light_dir[i]; }
-    else { vec3 o = u_light_pos[i] - v_p_world; float d = length(o); to_light = o / d; att = f_att(i, d);
-      if (u_light_type[i] == 2) att *= smoothstep(u_cone[i].y, u_cone[i].x, dot(-to_light, u_light_dir[i])); }
-    float n_dot_l = dot(n, to_light);
-    if (att <= 0.0 || n_dot_l <= 0.0) continue;
-    vec3 r = 2.0 * n_dot_l * n - to_light;
-    float spec = u_shininess == 0.0 ? 1.0 : pow(max(dot(r, to_eye), 0.0), u_shininess);
-    vec3 energy = u_light_radiance[i] * att;
-    color += energy * (u_kd * n_dot_l) * u_color + energy * (u_ks * spec) * u_specular_color;
-  }
-  frag = vec4(clamp(color, 0.0, 1.0), 1.0);
-}
-"""
+    f = (ROOT / "viewer" / "phong.frag").read_text()
+    model = re.search(r"// #region model\n([\s\S]*?)// #endregion model", f).group(1)
+    v = (ROOT / "viewer" / "phong.vert").read_text().replace('#include "phong.frag" model', model)
+    return v, f, "viewer"
 
 
 def back_uniform_blocks(ctx, prog):
     """Backs every uniform block of `prog` (the viewer's ShadowMaps) with a zeroed buffer, and
-    gives the shadow-map sampler its own texture unit: GL refuses to draw with an active block
-    that has no buffer, or with samplers of two types on one unit. These harnesses draw no
-    shadows (u_shadows stays false, so neither is read). Returns the buffers, to keep alive."""
+    gives the shadow-map sampler its own texture unit (1): GL refuses to draw with an active
+    block that has no buffer, or with samplers of two types on one unit. Unless the caller
+    writes the maps' matrices into the buffer and sets u_shadows, no shadow is read. Returns
+    {block name: buffer}, to keep alive (and to fill)."""
     import moderngl
     if "u_shadow_maps" in prog:
         prog["u_shadow_maps"].value = 1
-    buffers = []
+    buffers = {}
     for binding, name in enumerate(n for n in prog if isinstance(prog[n], moderngl.UniformBlock)):
         block = prog[name]
         block.binding = binding
         buf = ctx.buffer(reserve=max(block.size, 16))
         buf.bind_to_uniform_block(binding)
-        buffers.append(buf)
+        buffers[name] = buf
     return buffers
 
 
 def set_uniform(prog, name, value):
+    """Sets `name` when the program has it (the compiler drops what the shader never reads)."""
     if name in prog:
         prog[name].value = value
 
 
-def gl_worker(world_path, frames, image_out):
-    import moderngl
-    ctx = moderngl.create_standalone_context(backend="egl")
-    renderer = ctx.info["GL_RENDERER"]
-    if "llvmpipe" not in renderer:
-        sys.exit(f"GL_RENDERER is '{renderer}', not llvmpipe")
-    head, pos, nrm, idx = read_world(world_path)
-    w, h = head["width"], head["height"]
-    vert, frag, _ = shader_sources()
-    prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
-    blocks = back_uniform_blocks(ctx, prog)  # noqa: F841 (kept alive while drawing)
-    cam = head["camera"]
+def set_array(prog, name, values):
+    """Sets the leading elements of array uniform `name` that the program keeps (the compiler
+    may shorten an array to its last element read)."""
+    if name in prog:
+        u = prog[name]
+        n = max(u.array_length, 1)
+        prog[name].value = values[:n] if u.array_length > 1 else values[0]
+
+
+def scene_shadow_settings(scene_path):
+    """The scene file's shadow settings, with SPEC §7's defaults: {"mode", "size", "filter",
+    "casts": per light whether it casts shadows}."""
+    t = tomllib.loads(Path(scene_path).read_text())
+    r = t.get("render", {})
+    return {"mode": r.get("shadows", "none"), "size": int(r.get("shadow_map_size", 2048)),
+            "filter": r.get("shadow_filter", "pcf"),
+            "casts": [bool(light.get("shadows", True)) for light in t.get("lights", [])]}
+
+
+def shadow_plan(head, positions, settings):
+    """None where the world draws no shadow maps; else {"size", "filter", "layers", "lights":
+    per light None or {"kind", "layer" (its first map), "texel", "maps": [clip_from_world]}},
+    the maps fitted to the bounds of every world position as shadow/mod.rs fits them."""
+    from llvmpipe_shadow import light_maps
+    if settings["mode"] == "none":
+        return None
+    if settings["mode"] != "map":
+        raise SystemExit(f"shadows = {settings['mode']!r}: the llvmpipe harness draws shadow maps only")
+    lights = head["lights"]
+    casts = settings["casts"] + [True] * (len(lights) - len(settings["casts"]))
+    if not any(casts[:len(lights)]):
+        return None
+    lo, hi = positions.min(0).astype(np.float64), positions.max(0).astype(np.float64)
+    entries, layer = [], 0
+    for light, cast in zip(lights, casts):
+        if not cast:
+            entries.append(None)
+            continue
+        m = light_maps(light, lo, hi, settings["size"])
+        entries.append(dict(m, layer=layer))
+        layer += len(m["maps"])
+    return {"size": settings["size"], "filter": settings["filter"], "layers": layer, "lights": entries}
+
+
+def face_normals(pos, idx):
+    """Each triangle's unit geometric normal (world space)."""
+    t = pos[idx.reshape(-1, 3)].astype(np.float64)
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return (n / np.where(length > 0, length, 1.0)).astype(np.float32)
+
+
+def camera_clip(head, flip_y):
+    """clip_from_world of the dumped camera, flipped in y for multisampling (SPEC §8)."""
+    cam, w, h = head["camera"], head["width"], head["height"]
     view = look_at_rh(np.array(cam["position"]), np.array(cam["target"]), np.array(cam["up"]))
     proj = perspective_rh_gl(math.radians(cam["fov_y"]), w / h, cam["near"], cam["far"])
-    clip = (proj @ view).astype(np.float32)
-    set_uniform(prog, "u_clip_from_world", tuple(clip.T.flatten()))
+    flip = np.diag([1.0, -1.0, 1.0, 1.0]) if flip_y else np.identity(4)
+    return flip @ proj @ view
+
+
+def write_matrix(prog, name, m):
+    """Sets the mat4 uniform `name` (numpy row-major, column vectors) if the program has it."""
+    if name in prog:
+        prog[name].write(np.asarray(m, np.float32).T.tobytes())
+
+
+def specialised_program(ctx, head, plan):
+    """The scene's specialised program with its light uniforms and its map uniforms set."""
+    import llvmpipe_glsl
+    vert, frag = llvmpipe_glsl.sources(head, plan)
+    prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
+    set_uniform(prog, "u_eye", tuple(head["camera"]["position"]))
+    for name, values in llvmpipe_glsl.light_uniforms(head["lights"]).items():
+        set_array(prog, name, values)
+    if plan is not None:
+        set_uniform(prog, "u_shadow_maps", 1)
+        set_array(prog, "u_shadow_texel", [e["texel"] if e else 0.0 for e in plan["lights"]])
+        mats = [m for e in plan["lights"] if e for m in e["maps"]]
+        if "u_map_clip_from_world" in prog:
+            prog["u_map_clip_from_world"].write(b"".join(np.asarray(m, np.float32).T.tobytes() for m in mats))
+    return prog, lambda m: llvmpipe_glsl.material_uniforms(m, head["ambient"])
+
+
+def general_program(ctx, head, plan):
+    """The viewer's program with the scene's lights and (with a plan) its shadow uniforms set,
+    the maps' matrices in its ShadowMaps block; returns it, the material setter, the blocks."""
+    vert, frag, _ = shader_sources()
+    prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
+    blocks = back_uniform_blocks(ctx, prog)
     set_uniform(prog, "u_world_from_object", tuple(np.identity(4, np.float32).flatten()))
     set_uniform(prog, "u_normal_from_object", tuple(np.identity(3, np.float32).flatten()))
-    set_uniform(prog, "u_eye", tuple(cam["position"]))
+    set_uniform(prog, "u_eye", tuple(head["camera"]["position"]))
     set_uniform(prog, "u_ambient", tuple(head["ambient"]))
     set_uniform(prog, "u_specular", 1 if head["specular"] == "blinn" else 0)
     set_uniform(prog, "u_view", 0)
-    set_uniform(prog, "u_shading", {"flat": 0, "gouraud": 1, "phong": 2}[head["shading"]])
+    set_uniform(prog, "u_shading", {"gouraud": 1, "phong": 2}[head["shading"]])
     set_uniform(prog, "u_srgb", head["encoding"] == "srgb")
-    if head["shading"] == "flat":
-        sys.exit("the llvmpipe harness draws phong or gouraud scenes (flat needs per-face data)")
     lights = head["lights"]
     set_uniform(prog, "u_light_count", len(lights))
     models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}
     types = {"point": 0, "directional": 1, "spot": 2}
-    pad = lambda xs, n, z: list(xs) + [z] * (n - len(xs))
-    # The bench fallback's array uniforms (ignored by the viewer's shaders, which have none).
-    set_uniform(prog, "u_light_type", pad([types[l["type"]] for l in lights], 8, 0))
-    set_uniform(prog, "u_light_pos", pad([tuple(l.get("position", [0, 0, 0])) for l in lights], 8, (0, 0, 0)))
-    set_uniform(prog, "u_light_dir", pad([tuple(l.get("direction", [0, -1, 0])) for l in lights], 8, (0, 0, 0)))
-    set_uniform(prog, "u_light_radiance", pad([tuple(l["radiance"]) for l in lights], 8, (0, 0, 0)))
-    att = [l.get("attenuation", {"model": "none"}) for l in lights]
-    set_uniform(prog, "u_att_model", pad([models[a["model"]] for a in att], 8, 3))
-    set_uniform(prog, "u_att", pad([(a.get("radius", 1.0), a.get("constant", 1.0), a.get("linear", 0.0),
-                                     a.get("quadratic", 0.0)) for a in att], 8, (1, 1, 0, 0)))
-    set_uniform(prog, "u_cone", pad([(l.get("cos_inner", 1.0), l.get("cos_outer", 0.0)) for l in lights], 8, (1, 0)))
-    # The viewer's struct uniforms.
-    for i, (l, a) in enumerate(zip(lights, att)):
+    for i, light in enumerate(lights):
+        a = light.get("attenuation", {"model": "none"})
         u = f"u_lights[{i}]."
-        set_uniform(prog, u + "kind", types[l["type"]])
-        set_uniform(prog, u + "position", tuple(l.get("position", [0, 0, 0])))
-        set_uniform(prog, u + "direction", tuple(l.get("direction", [0, -1, 0])))
-        set_uniform(prog, u + "cos_inner", float(l.get("cos_inner", 1.0)))
-        set_uniform(prog, u + "cos_outer", float(l.get("cos_outer", 0.0)))
+        set_uniform(prog, u + "kind", types[light["type"]])
+        set_uniform(prog, u + "position", tuple(light.get("position", [0, 0, 0])))
+        set_uniform(prog, u + "direction", tuple(light.get("direction", [0, -1, 0])))
+        set_uniform(prog, u + "cos_inner", float(light.get("cos_inner", 1.0)))
+        set_uniform(prog, u + "cos_outer", float(light.get("cos_outer", 0.0)))
         set_uniform(prog, u + "attenuation", models[a["model"]])
         set_uniform(prog, u + "radius", float(a.get("radius", 1.0)))
         set_uniform(prog, u + "constant", float(a.get("constant", 1.0)))
         set_uniform(prog, u + "linear", float(a.get("linear", 0.0)))
         set_uniform(prog, u + "quadratic", float(a.get("quadratic", 0.0)))
-        set_uniform(prog, u + "radiance", tuple(l["radiance"]))
-    # Positions and normals are already in world space; the flat-only attributes get placeholders.
-    vbo = ctx.buffer(np.hstack([pos, nrm]).astype("f4").tobytes())
-    ibo = ctx.buffer(idx.astype("u4").tobytes())
-    names = [n for n in ("a_position", "a_normal", "a_centroid", "a_face_normal") if n in prog]
-    if "a_centroid" in prog:
-        layout = [(vbo, "3f 3f", "a_position", "a_normal"), (vbo, "3f 3f", *[n for n in names if n in ("a_centroid", "a_face_normal")])]
-    else:
-        layout = [(vbo, "3f 3f", "a_position", "a_normal")]
-    vao = ctx.vertex_array(prog, layout, ibo)
-    fbo = ctx.framebuffer(ctx.renderbuffer((w, h), 4), ctx.depth_renderbuffer((w, h)))
-    fbo.use()
-    ctx.enable(moderngl.DEPTH_TEST)
-    bg = head["background"]
+        set_uniform(prog, u + "radiance", tuple(light["radiance"]))
+    if plan is not None:
+        set_uniform(prog, "u_shadows", True)
+        set_uniform(prog, "u_shadow_size", plan["size"])
+        set_uniform(prog, "u_shadow_filter", {"hard": 0, "pcf": 1}[plan["filter"]])
+        pad = [None] * (8 - len(plan["lights"]))  # the viewer's MAX_LIGHTS
+        entries = plan["lights"] + pad
+        set_array(prog, "u_shadow_layer", [e["layer"] if e else -1 for e in entries])
+        set_array(prog, "u_shadow_cube", [bool(e and e["kind"] == "cube") for e in entries])
+        set_array(prog, "u_shadow_texel", [float(e["texel"]) if e else 0.0 for e in entries])
+        mats = [m for e in plan["lights"] if e for m in e["maps"]]
+        blocks["ShadowMaps"].write(b"".join(np.asarray(m, np.float32).T.tobytes() for m in mats))
 
-    def draw():
-        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+    def material(m):
+        return {"u_material." + k: (tuple(m[k]) if isinstance(m[k], list) else float(m[k]))
+                for k in ("color", "ambient_color", "specular_color", "ka", "kd", "ks", "shininess")}
+    return prog, material, blocks
+
+
+def vertex_layout(prog, head, pos, nrm, idx, per_corner):
+    """(vbo, ibo or None, floats per vertex, content) for `prog`: positions and normals, indexed;
+    or, `per_corner` (the viewer's GLSL with shadows, as gl.js draws it), every triangle's three
+    corners with its geometric face normal in a_face_normal."""
+    if per_corner:
+        corners = idx.astype(np.int64)
+        face = np.repeat(face_normals(pos, idx), 3, axis=0)
+        data = np.hstack([pos[corners], nrm[corners], face]).astype("f4")
+        names = [n for n in ("a_position", "a_normal", "a_face_normal")]
+        return data, None, 9, names
+    return np.hstack([pos, nrm]).astype("f4"), idx.astype("u4"), 6, ["a_position", "a_normal"]
+
+
+class GlFrame:
+    """One dumped world on llvmpipe, drawn with the `shader` ("specialised" or "general") into a
+    framebuffer of the scene's size and sample count, its shadow maps redrawn every frame."""
+
+    def __init__(self, world_path, scene_path, shader):
+        import moderngl
+        self.mgl = moderngl
+        self.ctx = ctx = moderngl.create_standalone_context(backend="egl")
+        self.renderer = ctx.info["GL_RENDERER"]
+        if "llvmpipe" not in self.renderer:
+            sys.exit(f"GL_RENDERER is '{self.renderer}', not llvmpipe")
+        head, pos, nrm, idx = read_world(world_path)
+        if head["shading"] == "flat":
+            sys.exit("the llvmpipe harness draws phong or gouraud scenes (flat needs per-face data)")
+        self.head = head
+        self.plan = shadow_plan(head, pos, scene_shadow_settings(scene_path))
+        if shader == "specialised":
+            self.prog, self.material = specialised_program(ctx, head, self.plan)
+        else:
+            self.prog, self.material, self.blocks = general_program(ctx, head, self.plan)
+        per_corner = shader == "general" and self.plan is not None
+        data, index, stride, names = vertex_layout(self.prog, head, pos, nrm, idx, per_corner)
+        self.vbo = ctx.buffer(data.tobytes())
+        self.ibo = ctx.buffer(index.tobytes()) if index is not None else None
+        fmt = " ".join("3f" if n in self.prog else "12x" for n in names)
+        used = [n for n in names if n in self.prog]
+        self.vao = ctx.vertex_array(self.prog, [(self.vbo, fmt, *used)], self.ibo)
+        self.samples = int(head.get("samples", 1))
+        write_matrix(self.prog, "u_clip_from_world", camera_clip(head, self.samples > 1))
+        self.maps = None
+        if self.plan is not None:
+            from llvmpipe_depth import DepthMaps
+            self.maps = DepthMaps(ctx, self.plan["size"], self.plan["layers"], self.vbo, self.ibo, stride)
+            self.map_matrices = [m for e in self.plan["lights"] if e for m in e["maps"]]
+            self.maps.bind(1)
+        w, h = head["width"], head["height"]
+        count = self.samples if self.samples > 1 else 0
+        self.fbo = ctx.framebuffer(ctx.renderbuffer((w, h), 4, samples=count),
+                                   ctx.depth_renderbuffer((w, h), samples=count))
+        self.resolved = ctx.framebuffer(ctx.renderbuffer((w, h), 4)) if self.samples > 1 else self.fbo
+
+    def draw(self):
+        """One frame: the depth maps, the camera pass, the resolve; returns after glFinish."""
+        mgl, ctx, head = self.mgl, self.ctx, self.head
+        if self.maps is not None:
+            self.maps.draw(self.map_matrices, head["triangles"] * 3)
+        self.fbo.use()
+        ctx.enable(mgl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.front_face = "cw" if self.samples > 1 else "ccw"  # the y flip reverses the winding
+        bg = head["background"]
+        self.fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
         for obj in head["objects"]:
-            m = obj["material"]
-            for k in ("color", "ambient_color", "specular_color"):
-                set_uniform(prog, "u_" + k, tuple(m[k]))
-                set_uniform(prog, "u_material." + k, tuple(m[k]))
-            for k in ("ka", "kd", "ks", "shininess"):
-                set_uniform(prog, "u_" + k, float(m[k]))
-                set_uniform(prog, "u_material." + k, float(m[k]))
-            vao.render(moderngl.TRIANGLES, vertices=obj["triangles"] * 3, first=obj["first_triangle"] * 3)
+            for name, value in self.material(obj["material"]).items():
+                set_uniform(self.prog, name, value)
+            self.vao.render(mgl.TRIANGLES, vertices=obj["triangles"] * 3, first=obj["first_triangle"] * 3)
+        if self.samples > 1:
+            ctx.copy_framebuffer(self.resolved, self.fbo)
         ctx.finish()
 
-    import time
+    def image(self):
+        """The last frame as (H, W, 3) uint8, row 0 at the top."""
+        w, h = self.head["width"], self.head["height"]
+        rgb = np.frombuffer(self.resolved.read(components=3), np.uint8).reshape(h, w, 3)
+        return rgb if self.samples > 1 else rgb[::-1]
+
+
+def time_frames(draw, frames):
+    """The median ms of `frames` calls of `draw` after one untimed call (phong bench's way)."""
     draw()
     times = []
     for _ in range(frames):
-        ctx.finish()
         t0 = time.perf_counter()
         draw()
         times.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(times)
+
+
+def gl_worker(world_path, scene_path, shader, frames, image_out, source_out):
+    """Prints {"ms_median", "renderer"} for `frames` frames of the world; saves the image (.npy)
+    and the GLSL (fragment shader) where asked."""
+    frame = GlFrame(world_path, scene_path, shader)
+    frame.ctx.finish()
+    ms = time_frames(frame.draw, frames)
     if image_out:
-        rgb = np.frombuffer(fbo.read(components=3), np.uint8).reshape(h, w, 3)[::-1]
-        np.save(image_out, rgb)
-    print(json.dumps({"ms_median": statistics.median(times), "renderer": renderer}))
+        np.save(image_out, frame.image())
+    if source_out:
+        import llvmpipe_glsl
+        Path(source_out).write_text("\n".join(llvmpipe_glsl.sources(frame.head, frame.plan)))
+    print(json.dumps({"ms_median": ms, "renderer": frame.renderer}))
 
 
 def read_png_rgb(path):
+    """A PNG as (H, W, 3) uint8."""
     from PIL import Image
     return np.asarray(Image.open(path).convert("RGB"))
 
 
 def psnr(a, b):
+    """PSNR in dB of two uint8 images (inf where equal)."""
     mse = np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2)
     return float("inf") if mse == 0 else 10 * math.log10(255.0 ** 2 / mse)
 
 
 def run_phong(phong, scene, threads, frames):
+    """phong bench's median ms per frame."""
     out = subprocess.run([phong, "bench", str(scene), "--threads", str(threads), "--frames", str(frames), "--json"],
                          check=True, capture_output=True, text=True).stdout
     return json.loads(out)["ms_median"]
 
 
-def run_gl(world, threads, frames, image_out=None):
+def run_gl(world, scene, shader, threads, frames, image_out=None, source_out=None):
+    """The GL worker's result ({"ms_median", "renderer"}) in a fresh process with LP_NUM_THREADS."""
     env = dict(os.environ, LP_NUM_THREADS=str(threads))
-    args = [sys.executable, __file__, "--gl-worker", str(world), "--frames", str(frames)]
+    args = [sys.executable, __file__, "--gl-worker", str(world), "--scene-file", str(scene),
+            "--shader", shader, "--frames", str(frames)]
     if image_out:
         args += ["--image", str(image_out)]
+    if source_out:
+        args += ["--glsl", str(source_out)]
     out = subprocess.run(args, check=True, capture_output=True, text=True, env=env).stdout
     return json.loads(out.strip().splitlines()[-1])
+
+
+def default_scenes():
+    """bench/scenes/*.toml, then the new features' scenes (bench/scenes/features/*.toml)."""
+    base = ROOT / "bench" / "scenes"
+    return sorted(base.glob("*.toml")) + sorted((base / "features").glob("*.toml"))
+
+
+def scene_label(scene):
+    """The scene's name in the table: its stem, with its folder under bench/scenes if any."""
+    try:
+        rel = scene.resolve().relative_to(ROOT / "bench" / "scenes")
+        return str(rel.with_suffix(""))
+    except ValueError:
+        return scene.stem
+
+
+def image_checks(phong, scene, world, tmp, glsl_dir):
+    """PSNR of phong's image against each GL shader's image: {shader: dB}, and the renderer."""
+    ours = tmp / (scene.stem + ".png")
+    subprocess.run([phong, "render", str(scene), "-o", str(ours)], check=True, capture_output=True)
+    mine = read_png_rgb(ours)
+    quality, renderer = {}, ""
+    for shader in SHADERS:
+        theirs = tmp / f"{scene.stem}-{shader}.npy"
+        source = glsl_dir / f"{scene.stem}.glsl" if glsl_dir and shader == "specialised" else None
+        renderer = run_gl(world, scene, shader, 1, 1, theirs, source)["renderer"]
+        quality[shader] = psnr(mine, np.load(theirs))
+    return quality, renderer
+
+
+def time_alternately(phong, scene, world, threads, runs, frames):
+    """Medians over `runs` rounds of phong, specialised GL and general GL run one after another
+    (A B C A B C ...): {"phong" | shader: ms}."""
+    samples = {"phong": [], **{s: [] for s in SHADERS}}
+    for _ in range(runs):
+        samples["phong"].append(run_phong(phong, scene, threads, frames))
+        for shader in SHADERS:
+            samples[shader].append(run_gl(world, scene, shader, threads, frames)["ms_median"])
+    return {k: statistics.median(v) for k, v in samples.items()}
 
 
 def main():
@@ -271,33 +438,37 @@ def main():
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--frames", type=int, default=10)
     ap.add_argument("--phong", default=str(ROOT / "target" / "release" / "phong"))
+    ap.add_argument("--save-glsl", help="a folder to write each scene's specialised GLSL into")
     ap.add_argument("--gl-worker")
+    ap.add_argument("--scene-file")
+    ap.add_argument("--shader", choices=SHADERS, default="specialised")
     ap.add_argument("--image")
+    ap.add_argument("--glsl")
     a = ap.parse_args()
     if a.gl_worker:
-        return gl_worker(a.gl_worker, a.frames, a.image)
-    scenes = [Path(s) for s in a.scenes] or sorted((ROOT / "bench" / "scenes").glob("*.toml"))
-    _, _, shaders = shader_sources()
-    print(f"shaders: {shaders}; runs: {a.runs} alternating (A = phong, B = llvmpipe), {a.frames} frames each")
-    print(f"{'scene':<22} {'T':>2} {'phong ms':>9} {'llvmpipe ms':>12} {'speed-up':>9} {'PSNR dB':>8}")
+        return gl_worker(a.gl_worker, a.scene_file, a.shader, a.frames, a.image, a.glsl)
+    scenes = [Path(s) for s in a.scenes] or default_scenes()
+    glsl_dir = Path(a.save_glsl) if a.save_glsl else None
+    if glsl_dir:
+        glsl_dir.mkdir(parents=True, exist_ok=True)
+    print(f"runs: {a.runs} alternating (A = phong, B = llvmpipe specialised GLSL, C = llvmpipe viewer GLSL), "
+          f"{a.frames} frames each; load average at start {os.getloadavg()[0]:.2f}")
+    print("| scene | T | phong ms | llvmpipe specialised ms | speed-up | PSNR dB "
+          "| llvmpipe viewer GLSL ms | speed-up | PSNR dB | load |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|", flush=True)
+    renderer = ""
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for scene in scenes:
             world = tmp / (scene.stem + ".world")
             subprocess.run([a.phong, "dump-world", str(scene), "-o", str(world)], check=True, capture_output=True)
-            ours = tmp / (scene.stem + ".png")
-            subprocess.run([a.phong, "render", str(scene), "-o", str(ours)], check=True, capture_output=True)
-            theirs = tmp / (scene.stem + ".npy")
-            renderer = run_gl(world, 1, 1, theirs)["renderer"]
-            quality = psnr(read_png_rgb(ours), np.load(theirs))
+            quality, renderer = image_checks(a.phong, scene, world, tmp, glsl_dir)
             for t in [int(x) for x in a.threads.split(",")]:
-                pa, pb = [], []
-                for _ in range(a.runs):
-                    pa.append(run_phong(a.phong, scene, t, a.frames))
-                    pb.append(run_gl(world, t, a.frames)["ms_median"])
-                ma, mb = statistics.median(pa), statistics.median(pb)
-                print(f"{scene.stem:<22} {t:>2} {ma:>9.2f} {mb:>12.2f} {mb / ma:>8.2f}x {quality:>8.2f}", flush=True)
-    print(f"GL_RENDERER: {renderer}")
+                ms = time_alternately(a.phong, scene, world, t, a.runs, a.frames)
+                p, s, g = ms["phong"], ms["specialised"], ms["general"]
+                print(f"| {scene_label(scene)} | {t} | {p:.2f} | {s:.2f} | {s / p:.2f}x | {quality['specialised']:.2f} "
+                      f"| {g:.2f} | {g / p:.2f}x | {quality['general']:.2f} | {os.getloadavg()[0]:.2f} |", flush=True)
+    print(f"GL_RENDERER: {renderer}; load average at end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
