@@ -164,6 +164,15 @@ def shadow_plan(head, positions, settings):
     return {"size": settings["size"], "filter": settings["filter"], "layers": layer, "lights": entries}
 
 
+def clear_color(head):
+    """The background as written to the framebuffer: sRGB-encoded where the scene's output is
+    (SPEC §4: the background is encoded like every pixel)."""
+    bg = [float(c) for c in head["background"]]
+    if head["encoding"] != "srgb":
+        return bg
+    return [12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055 for c in bg]
+
+
 def face_normals(pos, idx):
     """Each triangle's unit geometric normal (world space)."""
     t = pos[idx.reshape(-1, 3)].astype(np.float64)
@@ -317,8 +326,7 @@ class GlFrame:
         ctx.enable(mgl.DEPTH_TEST)
         ctx.depth_func = "<"
         ctx.front_face = "cw" if self.samples > 1 else "ccw"  # the y flip reverses the winding
-        bg = head["background"]
-        self.fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        self.fbo.clear(*clear_color(head), 1.0, depth=1.0)
         for obj in head["objects"]:
             for name, value in self.material(obj["material"]).items():
                 set_uniform(self.prog, name, value)
