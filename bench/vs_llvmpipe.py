@@ -26,7 +26,7 @@ Textures are not drawn (`phong dump-world` carries no texture coordinates).
 
 Setup (Debian + pip): bash bench/setup_llvmpipe.sh (or the venv target/llvmpipe-venv)
 Usage:  python3 bench/vs_llvmpipe.py [SCENE.toml ...] [--threads 1,2] [--runs 5] [--frames 10]
-        (default scenes: bench/scenes/*.toml, then bench/scenes/features/*.toml)
+        (default scenes: bench/scenes/*.toml, then features/*.toml and check/*.toml there)
 """
 import argparse
 import json
@@ -400,9 +400,10 @@ def run_gl(world, scene, shader, threads, frames, image_out=None, source_out=Non
 
 
 def default_scenes():
-    """bench/scenes/*.toml, then the new features' scenes (bench/scenes/features/*.toml)."""
+    """bench/scenes/*.toml (the bench scenes), then bench/scenes/features/*.toml (the new
+    features: multisampling, shadow maps), then bench/scenes/check/*.toml (scenes not tuned for)."""
     base = ROOT / "bench" / "scenes"
-    return sorted(base.glob("*.toml")) + sorted((base / "features").glob("*.toml"))
+    return [s for group in (base, base / "features", base / "check") for s in sorted(group.glob("*.toml"))]
 
 
 def scene_label(scene):
