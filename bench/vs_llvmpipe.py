@@ -380,10 +380,10 @@ def psnr(a, b):
 
 
 def run_phong(phong, scene, threads, frames):
-    """phong bench's median ms per frame."""
+    """phong bench's JSON report (ms_median: the median ms per frame; stages_ms_median; counts)."""
     out = subprocess.run([phong, "bench", str(scene), "--threads", str(threads), "--frames", str(frames), "--json"],
                          check=True, capture_output=True, text=True).stdout
-    return json.loads(out)["ms_median"]
+    return json.loads(out)
 
 
 def run_gl(world, scene, shader, threads, frames, image_out=None, source_out=None):
@@ -431,13 +431,29 @@ def image_checks(phong, scene, world, tmp, glsl_dir):
 
 def time_alternately(phong, scene, world, threads, runs, frames):
     """Medians over `runs` rounds of phong, specialised GL and general GL run one after another
-    (A B C A B C ...): {"phong" | shader: ms}."""
-    samples = {"phong": [], **{s: [] for s in SHADERS}}
+    (A B C A B C ...): ({"phong" | shader: ms}, phong's report of the run whose frame time is
+    the median, for its stages)."""
+    samples, reports = {"phong": [], **{s: [] for s in SHADERS}}, []
     for _ in range(runs):
-        samples["phong"].append(run_phong(phong, scene, threads, frames))
+        reports.append(run_phong(phong, scene, threads, frames))
+        samples["phong"].append(reports[-1]["ms_median"])
         for shader in SHADERS:
             samples[shader].append(run_gl(world, scene, shader, threads, frames)["ms_median"])
-    return {k: statistics.median(v) for k, v in samples.items()}
+    middle = sorted(reports, key=lambda r: r["ms_median"])[(len(reports) - 1) // 2]
+    return {k: statistics.median(v) for k, v in samples.items()}, middle
+
+
+def stage_row(label, report):
+    """A markdown row of phong's stages: ms, and ns a triangle (vertex, setup + binning), a
+    rasterised fragment (raster) and a shaded fragment (shading)."""
+    st, tris = report["stages_ms_median"], report["triangles"]
+    raster, shaded = report["fragments_rasterized"], report["fragments_shaded"]
+    per = lambda ms, n: 1e6 * ms / n if n else float("nan")
+    return (f"| {label} | {report['threads']} | {report['ms_median']:.2f} | {st['vertex']:.2f} "
+            f"| {st['setup_binning']:.2f} ({per(st['vertex'] + st['setup_binning'], tris):.1f} ns/tri) "
+            f"| {st['raster']:.2f} ({per(st['raster'], raster):.1f} ns/frag) "
+            f"| {st['shading']:.2f} ({per(st['shading'], shaded):.1f} ns/frag) "
+            f"| {st['resolve']:.2f} | {st['shadows']:.2f} | {tris} | {raster} | {shaded} |")
 
 
 def main():
@@ -465,7 +481,7 @@ def main():
     print("| scene | T | phong ms | llvmpipe specialised ms | speed-up | PSNR dB "
           "| llvmpipe viewer GLSL ms | speed-up | PSNR dB | load |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|", flush=True)
-    renderer = ""
+    renderer, stages = "", []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for scene in scenes:
@@ -473,11 +489,17 @@ def main():
             subprocess.run([a.phong, "dump-world", str(scene), "-o", str(world)], check=True, capture_output=True)
             quality, renderer = image_checks(a.phong, scene, world, tmp, glsl_dir)
             for t in [int(x) for x in a.threads.split(",")]:
-                ms = time_alternately(a.phong, scene, world, t, a.runs, a.frames)
+                ms, report = time_alternately(a.phong, scene, world, t, a.runs, a.frames)
+                stages.append(stage_row(scene_label(scene), report))
                 p, s, g = ms["phong"], ms["specialised"], ms["general"]
                 print(f"| {scene_label(scene)} | {t} | {p:.2f} | {s:.2f} | {s / p:.2f}x | {quality['specialised']:.2f} "
                       f"| {g:.2f} | {g / p:.2f}x | {quality['general']:.2f} | {os.getloadavg()[0]:.2f} |", flush=True)
     print(f"GL_RENDERER: {renderer}; load average at end {os.getloadavg()[0]:.2f}")
+    print("\nphong's stages (the median run of each row above; ms, and ns a triangle or a fragment):")
+    print("| scene | T | frame | vertex | setup + binning | raster | shading | resolve | shadows "
+          "| triangles | fragments rasterised | fragments shaded |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("\n".join(stages))
 
 
 if __name__ == "__main__":
