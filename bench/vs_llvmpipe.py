@@ -263,16 +263,15 @@ def general_program(ctx, head, plan):
     return prog, material, blocks
 
 
-def vertex_layout(prog, head, pos, nrm, idx, per_corner):
-    """(vbo, ibo or None, floats per vertex, content) for `prog`: positions and normals, indexed;
-    or, `per_corner` (the viewer's GLSL with shadows, as gl.js draws it), every triangle's three
-    corners with its geometric face normal in a_face_normal."""
+def vertex_layout(pos, nrm, idx, per_corner):
+    """(vertex data (N, floats), index data or None, floats per vertex, attribute names in
+    order): positions and normals, indexed; or, `per_corner` (the viewer's GLSL with shadows, as
+    gl.js draws it), every triangle's three corners with its geometric face normal added."""
     if per_corner:
         corners = idx.astype(np.int64)
         face = np.repeat(face_normals(pos, idx), 3, axis=0)
         data = np.hstack([pos[corners], nrm[corners], face]).astype("f4")
-        names = [n for n in ("a_position", "a_normal", "a_face_normal")]
-        return data, None, 9, names
+        return data, None, 9, ["a_position", "a_normal", "a_face_normal"]
     return np.hstack([pos, nrm]).astype("f4"), idx.astype("u4"), 6, ["a_position", "a_normal"]
 
 
@@ -297,7 +296,7 @@ class GlFrame:
         else:
             self.prog, self.material, self.blocks = general_program(ctx, head, self.plan)
         per_corner = shader == "general" and self.plan is not None
-        data, index, stride, names = vertex_layout(self.prog, head, pos, nrm, idx, per_corner)
+        data, index, stride, names = vertex_layout(pos, nrm, idx, per_corner)
         self.vbo = ctx.buffer(data.tobytes())
         self.ibo = ctx.buffer(index.tobytes()) if index is not None else None
         fmt = " ".join("3f" if n in self.prog else "12x" for n in names)
@@ -457,6 +456,7 @@ def stage_row(label, report):
 
 
 def main():
+    """Prints the table (and phong's stages) for the scenes asked, or runs one GL worker."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="*")
     ap.add_argument("--threads", default="1,2")
