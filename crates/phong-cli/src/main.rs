@@ -32,15 +32,27 @@ fn write_stdout(text: std::fmt::Arguments) {
     }
 }
 
+mod animation;
 mod bench_cmd;
+mod contact_sheet;
 mod convert_cmd;
 mod dump_cmd;
+mod image;
 mod info_cmd;
+mod key_path;
 mod output;
+mod plot;
+mod plot_text;
+mod progress;
 mod render_cmd;
 mod scene_args;
+mod scene_source;
 mod simplify_cmd;
+mod sweep;
+mod text;
+mod turntable;
 mod view;
+mod view_url;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -72,6 +84,14 @@ enum Command {
     DumpWorld(dump_cmd::DumpArgs),
     /// Explore the lighting interactively in the browser (WebGL2), with CPU reference renders.
     View(view::ViewArgs),
+    /// Render a scene once per value of one or two keys, as a labelled contact sheet.
+    Sweep(sweep::SweepArgs),
+    /// Render the camera orbiting its target as an animated PNG or a GIF.
+    Turntable(turntable::TurntableArgs),
+    /// Plot the model's curves: attenuation f_att(d), the specular lobe, the diffuse cos θ.
+    Plot(plot::PlotArgs),
+    /// Print the `phong view` address that opens a scene (with edits) in the viewer.
+    ViewUrl(view_url::ViewUrlArgs),
 }
 
 #[derive(clap::Args)]
@@ -120,6 +140,10 @@ fn main() -> ExitCode {
         Command::Simplify(args) => simplify_cmd::run(args),
         Command::DumpWorld(args) => dump_cmd::run(args),
         Command::View(args) => view::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Turntable(args) => turntable::run(args),
+        Command::Plot(args) => plot::run(args),
+        Command::ViewUrl(args) => view_url::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

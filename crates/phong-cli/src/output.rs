@@ -39,3 +39,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         format!("{}: cannot write: {e}", path.display())
     })
 }
+
+/// The format of `path` by its extension, lower-cased, if it is one of `allowed` (`png`,
+/// `gif`, `svg`); otherwise an error naming the file, the command and the formats it writes.
+pub fn format_of<'a>(path: &Path, command: &str, allowed: &[&'a str]) -> Result<&'a str, String> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let found = allowed
+        .iter()
+        .find(|a| ext.as_deref() == Some(**a))
+        .copied();
+    found.ok_or_else(|| {
+        let names: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
+        format!(
+            "{}: {command} writes {}; the extension decides the format",
+            path.display(),
+            names.join(" or ")
+        )
+    })
+}

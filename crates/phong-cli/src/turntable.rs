@@ -1,0 +1,154 @@
+//! `phong turntable`: the scene's camera orbiting its target about the camera's up axis, one
+//! full turn in `--frames` steps, as an animated PNG or a GIF.
+//!
+//! Frame i puts the eye at `target + rotate(up, 2π·i/N)(position − target)`: the same
+//! distance and height above the target as the scene's camera, the same up and field of view.
+//! The frames are rendered in parallel (each one's tiles on the same pool); a frame's pixels do
+//! not depend on the thread count, so neither does the file.
+
+use crate::animation::Animation;
+use crate::image::RgbImage;
+use crate::output::{format_of, write_atomic};
+use crate::progress;
+use crate::scene_source::{SceneSource, parse_sets, size_edits};
+use clap::Args;
+use phong::glam::{Quat, Vec3};
+use phong::{Aov, Camera, RenderOptions, Renderer};
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+/// Options of `phong turntable`.
+#[derive(Args)]
+pub struct TurntableArgs {
+    /// Scene file (TOML, or JSON by extension). Default: the built-in default scene.
+    #[arg(value_name = "SCENE.toml")]
+    scene: Option<PathBuf>,
+    /// Frames in one full turn.
+    #[arg(long, value_name = "N", default_value_t = 36)]
+    frames: u32,
+    /// Frames per second of the animation.
+    #[arg(long, value_name = "FPS", default_value_t = 12)]
+    fps: u16,
+    /// Set a scene key first, KEY=VALUE (as `phong sweep --set`).
+    #[arg(long, value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Width of each frame in pixels [default: the scene's].
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    width: Option<i64>,
+    /// Height of each frame in pixels [default: the scene's].
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    height: Option<i64>,
+    /// Worker threads [default: one per core]. The file is the same for any count.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// The animation: .png (animated PNG) or .gif.
+    #[arg(short, long, value_name = "OUT.png|OUT.gif")]
+    output: PathBuf,
+}
+
+/// The most frames a turntable takes (an hour at 1 fps; far more than a smooth turn needs).
+const MAX_FRAMES: u32 = 3600;
+
+/// `camera` turned about the axis through its target along its up direction by `angle`
+/// radians (counter-clockwise seen from above, right-handed about `up`).
+pub fn orbit(camera: &Camera, angle: f32) -> Camera {
+    let axis = camera.up.normalize_or(Vec3::Y);
+    let offset = camera.position - camera.target;
+    Camera {
+        position: camera.target + Quat::from_axis_angle(axis, angle) * offset,
+        ..*camera
+    }
+}
+
+pub fn run(args: &TurntableArgs) -> Result<(), String> {
+    let format = format_of(&args.output, "phong turntable", &["png", "gif"])?;
+    if !(1..=MAX_FRAMES).contains(&args.frames) {
+        return Err(format!(
+            "--frames must be in [1, {MAX_FRAMES}], got {}",
+            args.frames
+        ));
+    }
+    if !(1..=100).contains(&args.fps) {
+        return Err(format!("--fps must be in [1, 100], got {}", args.fps));
+    }
+    if args.threads == Some(0) {
+        return Err("--threads: must be at least 1".into());
+    }
+    let mut edits = size_edits(args.width, args.height);
+    edits.extend(parse_sets(&args.set)?);
+    let mut source = SceneSource::open(args.scene.as_deref())?;
+    let scene = source.scene_with(&edits.iter().collect::<Vec<_>>())?;
+    let world = source.world(&scene)?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build().map_err(|e| format!("--threads: {e}"))?;
+    let bar = progress::bar(args.frames as usize, "rendering frames");
+    let frames: Vec<RgbImage> = pool.install(|| {
+        (0..args.frames)
+            .into_par_iter()
+            .map(|i| {
+                let angle = std::f64::consts::TAU * f64::from(i) / f64::from(args.frames);
+                let mut view = world.clone();
+                view.camera = orbit(&world.camera, angle as f32);
+                let (frame, _) = Renderer::current_pool().render(&view, &RenderOptions::default());
+                bar.inc(1);
+                frame
+                    .rgb8(Aov::Final, view.encoding)
+                    .map(|pixels| RgbImage {
+                        width: frame.width,
+                        height: frame.height,
+                        pixels,
+                    })
+                    .map_err(|e| e.to_string())
+            })
+            .collect::<Result<_, _>>()
+    })?;
+    bar.finish_and_clear();
+    let animation = Animation {
+        frames,
+        fps: args.fps,
+    };
+    let bytes = match format {
+        "gif" => pool.install(|| animation.gif())?,
+        _ => animation.apng()?,
+    };
+    write_atomic(&args.output, &bytes)?;
+    say!(
+        "wrote {} ({}x{}, {} frames at {} fps)",
+        args.output.display(),
+        world.viewport.width,
+        world.viewport.height,
+        args.frames,
+        args.fps
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera {
+            position: Vec3::new(0.0, 2.0, 5.0),
+            target: Vec3::new(0.0, 1.0, 0.0),
+            up: Vec3::Y,
+            fov_y: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+
+    #[test]
+    fn orbit_keeps_distance_and_height_and_turns_about_up() {
+        let c = camera();
+        let quarter = orbit(&c, std::f32::consts::FRAC_PI_2);
+        // +z turned a quarter turn counter-clockwise about +y is +x.
+        assert!((quarter.position - Vec3::new(5.0, 2.0, 0.0)).length() < 1e-5);
+        assert_eq!((quarter.target, quarter.up), (c.target, c.up));
+        let full = orbit(&c, std::f32::consts::TAU);
+        assert!((full.position - c.position).length() < 1e-5);
+    }
+}
