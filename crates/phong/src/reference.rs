@@ -17,7 +17,9 @@ use crate::pipeline::clip::{ClipVertex, Clipped, clip_triangle};
 use crate::pipeline::samples::centroid;
 use crate::pipeline::setup::{ScreenTri, setup_triangle};
 use crate::shading::Shading;
+use crate::shading::phong::LightShare;
 use crate::shading::phong::{Material, Terms};
+use crate::shadow::shares::{CastingLights, interpolated, shade_apart, weigh_shares};
 use crate::shadow::{Occluders, ShadedPoint, shade_point};
 use crate::target::{Aov, Frame};
 use crate::world::World;
@@ -275,22 +277,53 @@ impl Shader<'_> {
         let mut shaded = match world.shading {
             Shading::Phong => self.lit(material, along(&world.positions), normal, face),
             Shading::Gouraud => {
-                // Each vertex lit with its own normal, shadow rays leaving along it.
-                let at = |k: usize| {
-                    let n = world.normals[vi[k]];
-                    self.lit(material, world.positions[vi[k]], n * sign, n)
-                };
-                let [s0, s1, s2] = [at(0), at(1), at(2)];
                 let w = b.to_array();
-                ShadedPoint {
-                    terms: Terms::weighted([&s0.terms, &s1.terms, &s2.terms], w),
-                    shadow: s0.shadow * w[0] + s1.shadow * w[1] + s2.shadow * w[2],
+                match self.shadowed() {
+                    // Each corner lit with its own normal, the casting lights kept apart; the
+                    // shares interpolated and weighed by the visibility at this point (SPEC §7).
+                    Some((occluders, casting)) => {
+                        let k = casting.count();
+                        let mut shares = vec![LightShare::default(); 3 * k];
+                        let mut rest = [Terms::default(); 3];
+                        for (c, shares) in shares.chunks_mut(k).enumerate() {
+                            let n = world.normals[vi[c]] * sign;
+                            let p = world.positions[vi[c]];
+                            rest[c] = shade_apart(world, &casting, material, p, n, shares);
+                        }
+                        let terms = Terms::weighted([&rest[0], &rest[1], &rest[2]], w);
+                        let share =
+                            |j: usize| interpolated([0, 1, 2].map(|c| &shares[c * k + j]), w);
+                        let at = [along(&world.positions), normal, face];
+                        weigh_shares(world, occluders, &casting, terms, share, at)
+                    }
+                    None => {
+                        let at = |k: usize| {
+                            let n = world.normals[vi[k]];
+                            self.lit(material, world.positions[vi[k]], n * sign, n)
+                        };
+                        let [s0, s1, s2] = [at(0), at(1), at(2)];
+                        ShadedPoint {
+                            terms: Terms::weighted([&s0.terms, &s1.terms, &s2.terms], w),
+                            shadow: s0.shadow * w[0] + s1.shadow * w[1] + s2.shadow * w[2],
+                        }
+                    }
                 }
             }
             Shading::Flat => {
                 normal = face * sign;
                 let centroid = (p[0] + p[1] + p[2]) / 3.0;
-                self.lit(material, centroid, normal, face)
+                match self.shadowed() {
+                    // Lit once at the centroid, the casting lights kept apart and weighed by
+                    // the visibility at this point (SPEC §7).
+                    Some((occluders, casting)) => {
+                        let mut shares = vec![LightShare::default(); casting.count()];
+                        let rest =
+                            shade_apart(world, &casting, material, centroid, normal, &mut shares);
+                        let at = [along(&world.positions), normal, face];
+                        weigh_shares(world, occluders, &casting, rest, |j| shares[j], at)
+                    }
+                    None => self.lit(material, centroid, normal, face),
+                }
             }
         };
         if world.shading != Shading::Phong {
@@ -306,6 +339,12 @@ impl Shader<'_> {
             normal_image: normal * 0.5 + 0.5,
             shadow: shaded.shadow,
         }
+    }
+
+    /// The occluders and the lights that cast shadows, when shadows are on.
+    fn shadowed(&self) -> Option<(&Occluders, CastingLights)> {
+        self.occluders
+            .map(|o| (o, CastingLights::of(self.world, o)))
     }
 
     /// The reflection model at `p_world` with unit normal `normal`, on a face of unit normal

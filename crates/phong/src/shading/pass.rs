@@ -6,7 +6,8 @@
 //! ([`super::gouraud`]), flat by taking its triangle's one sample ([`super::flat`]). Uncovered
 //! pixels get the background, and the depth image (when asked for) the tile's depth buffer.
 
-use super::gouraud;
+use super::flat::{self, LitTriangles};
+use super::gouraud::{self, LitVertices};
 use super::kernel::{FoldedMaterial, LightingCtx};
 use super::lanes::LANES;
 use super::multisample::MultisampleScratch;
@@ -15,7 +16,6 @@ use super::sample::{PixelValue, Sample, store};
 use super::texturing::texel_of;
 use crate::color::{Encoding, pack_rgba, quantize};
 use crate::pipeline::TILE;
-use crate::pipeline::bin::split_id;
 use crate::pipeline::front::TriStore;
 use crate::pipeline::raster::{NO_TRIANGLE, TileBuffers, Triangles};
 use crate::pipeline::samples::{Pattern, centroid};
@@ -30,9 +30,9 @@ pub(crate) enum Prelit {
     /// Per-pixel Phong: nothing ahead; each tile builds planes for the triangles it shows.
     PerPixel,
     /// Gouraud: front and back lighting per vertex.
-    Vertices(Vec<[Sample; 2]>),
+    Vertices(LitVertices),
     /// Flat: one sample per screen triangle, per setup chunk (as the [`TriStore`] holds them).
-    Triangles(Vec<Vec<Sample>>),
+    Triangles(LitTriangles),
 }
 
 /// Which of the equivalent code paths a frame takes (all give the same bytes; tests compare
@@ -136,13 +136,15 @@ impl<'a> ShadePass<'a> {
     /// [`ShadePass::prelit_sample`] before any texture.
     #[inline(always)]
     fn untextured_prelit_sample(&self, id: u32, x: i32, y: i32) -> Sample {
+        let (w, shadows) = (self.world, self.phong.shadows);
         match &self.prelit {
-            Prelit::Triangles(samples) => {
-                let (chunk, i) = split_id(id);
-                samples[chunk][i]
+            Prelit::Triangles(lit) => {
+                let t = self.tris.tri(id);
+                let b = || t.source_bary(t.edges_at(ScreenTri::pixel_centre(x, y)));
+                flat::pixel_sample(w, lit, shadows, id, t, b)
             }
             Prelit::Vertices(lit) => {
-                gouraud::pixel_sample(self.world, lit, self.tris.tri(id), x, y)
+                gouraud::pixel_sample(w, lit, shadows, self.tris.tri(id), x, y)
             }
             Prelit::PerPixel => unreachable!("per-pixel shading goes through packets"),
         }
@@ -290,11 +292,13 @@ impl ShadePass<'_> {
                     // Textures are applied in the packet.
                     continue;
                 }
-                Prelit::Triangles(samples) => {
-                    let (chunk, i) = split_id(id);
-                    samples[chunk][i]
+                Prelit::Triangles(lit) => {
+                    let b = || t.source_bary_f64(t.edges_at_offset(xy[0], xy[1], sub));
+                    flat::pixel_sample(self.world, lit, self.phong.shadows, id, t, b)
                 }
-                Prelit::Vertices(lit) => gouraud::sample_at(self.world, lit, t, xy, sub),
+                Prelit::Vertices(lit) => {
+                    gouraud::sample_at(self.world, lit, self.phong.shadows, t, xy, sub)
+                }
             };
             results[at] = match self.phong.textured {
                 true => self.with_texel(sample, t, xy, sub),

@@ -284,14 +284,45 @@ pub fn shade_with(
     ambient: Vec3,
     lights: &[Light],
     specular: SpecularModel,
-    mut visibility: impl FnMut(usize, Vec3) -> f32,
+    visibility: impl FnMut(usize, Vec3) -> f32,
 ) -> Terms {
-    let n = at.normal;
-    let to_eye = (at.eye - at.p_world).normalize_or_zero();
     let mut terms = Terms {
-        ambient: ambient * material.ka * material.ambient_color,
+        ambient: ambient_term(material, ambient),
         ..Terms::default()
     };
+    shade_each(at, material, lights, specular, visibility, |_, share| {
+        terms.diffuse += share.diffuse;
+        terms.specular += share.specular;
+    });
+    terms
+}
+
+/// `Ia·ka·Ca`: the ambient term, which no light and no shadow changes.
+pub(crate) fn ambient_term(material: &Material, ambient: Vec3) -> Vec3 {
+    ambient * material.ka * material.ambient_color
+}
+
+/// One light's diffuse and specular at a point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct LightShare {
+    /// `Ip·f_att·kd·Cd·(L·n)`, times the visibility it was computed with.
+    pub diffuse: Vec3,
+    /// `Ip·f_att·ks·Cs·spec`, times the visibility it was computed with.
+    pub specular: Vec3,
+}
+
+/// Each light's share at `at`, as [`shade_with`] sums them: `add(i, share)` is called, in
+/// order, for every light that can light the point and is seen with a visibility above 0.
+pub(crate) fn shade_each(
+    at: &ShadePoint,
+    material: &Material,
+    lights: &[Light],
+    specular: SpecularModel,
+    mut visibility: impl FnMut(usize, Vec3) -> f32,
+    mut add: impl FnMut(usize, LightShare),
+) {
+    let n = at.normal;
+    let to_eye = (at.eye - at.p_world).normalize_or_zero();
     for (i, light) in lights.iter().enumerate() {
         let (to_light, f_att) = incident(&light.kind, at.p_world);
         if !can_light(f_att, to_light, n) {
@@ -309,10 +340,14 @@ pub fn shade_with(
         let spec = pow_spec(lobe.max(0.0), material.shininess);
         // `f_att · 1` is `f_att` exactly: an unshadowed light adds what `shade` always added.
         let energy = light.radiance * (f_att * seen);
-        terms.diffuse += energy * (material.kd * n_dot_l) * material.color;
-        terms.specular += energy * (material.ks * spec) * material.specular_color;
+        add(
+            i,
+            LightShare {
+                diffuse: energy * (material.kd * n_dot_l) * material.color,
+                specular: energy * (material.ks * spec) * material.specular_color,
+            },
+        );
     }
-    terms
 }
 
 /// Whether a light arriving from `to_light` with `f_att` (× cone) reaches a surface of normal

@@ -6,13 +6,15 @@
 //!   (the plain renderer's oracle); for `"map"`, each shadow-casting light's depth maps
 //!   ([`projection`] fits them, [`depth_map`] draws them, [`lookup`] reads them).
 //! - [`shade_point`]: the reflection model at one point with each light's visibility, and the
-//!   `shadow` image's value there; the lane kernels take the same visibilities per lane.
+//!   `shadow` image's value there; the lane kernels take the same visibilities per lane;
+//!   [`shares`] weighs flat and Gouraud lighting by each pixel's own visibility.
 
 pub(crate) mod bvh;
 pub(crate) mod depth_map;
 pub(crate) mod lookup;
 pub(crate) mod projection;
 pub mod settings;
+pub(crate) mod shares;
 pub(crate) mod watertight;
 
 pub use settings::{ShadowFilter, ShadowMode, ShadowSettings};

@@ -1,7 +1,9 @@
 //! Shadows (SPEC §7) against closed-form answers: the `shadow` image of `"ray"` under a sphere
 //! is the disc (light straight down) or the ellipse (light tilted) the sphere's cylinder of
 //! light cuts from the plane, at every pixel centre farther than one pixel from the boundary;
-//! `"none"` and lights that cast no shadows leave the image as it was.
+//! `"none"` and lights that cast no shadows leave the image as it was. Flat and Gouraud weigh
+//! each light by the pixel's own visibility, so the same disc is exact on the plane's two
+//! triangles in every shading mode.
 
 use crate::common;
 use phong::glam::{Vec3, Vec4};
@@ -15,12 +17,18 @@ const CENTRE: Vec3 = Vec3::new(0.0, 2.0, 0.0);
 /// A 256-segment sphere over a large plane (grey and red, so `unlit` tells them apart), one
 /// directional light along `direction`, the camera above and to the side.
 fn sphere_over_plane(direction: Vec3, shadows: &str) -> String {
+    shaded_sphere_over_plane(direction, shadows, "phong")
+}
+
+/// [`sphere_over_plane`] in the shading mode `shading`.
+fn shaded_sphere_over_plane(direction: Vec3, shadows: &str, shading: &str) -> String {
     format!(
         r#"
 [render]
 width = 320
 height = 240
 shadows = "{shadows}"
+shading = "{shading}"
 [camera]
 position = [3.0, 7.0, 4.0]
 target = [0.5, 0.0, 0.0]
@@ -58,15 +66,17 @@ fn on_plane(world: &World, x: f32, y: f32) -> Vec3 {
 
 /// Checks the `shadow` image of the scene lit along `direction`: each plane pixel whose point
 /// is farther than one pixel's footprint (plus the mesh's deviation from the sphere) inside or
-/// outside the cylinder of radius r around the sphere's centre along the light is 0 or 255.
-fn assert_exact_shadow(direction: Vec3) {
-    let scene = common::scene(&sphere_over_plane(direction, "ray"));
+/// outside the cylinder of radius r around the sphere's centre along the light is 0 or 255,
+/// and its diffuse image black inside and lit outside.
+fn assert_exact_shadow(direction: Vec3, shading: &str) {
+    let scene = common::scene(&shaded_sphere_over_plane(direction, "ray", shading));
     let world = scene.to_world(Path::new(".")).unwrap();
     let frame = common::render(&scene);
     let d = direction.normalize();
     let shadow = frame.png(Aov::Shadow, Encoding::Linear).unwrap();
     let grey = decode_grey(&shadow, &frame);
     let unlit = frame.rgb8(Aov::Unlit, Encoding::Linear).unwrap();
+    let diffuse = frame.rgb8(Aov::Diffuse, Encoding::Linear).unwrap();
     // The 256-gon's inscribed radius: the mesh lies between it and r.
     let mesh_gap = RADIUS * (1.0 - (std::f32::consts::PI / 256.0).cos());
     let (mut inside, mut outside) = (0, 0);
@@ -93,8 +103,9 @@ fn assert_exact_shadow(direction: Vec3) {
             } else {
                 continue;
             };
-            if grey[i] != want {
-                wrong.push((x, y, grey[i], want));
+            let lit = diffuse[i * 3] > 0;
+            if grey[i] != want || lit != (want == 255) {
+                wrong.push((x, y, grey[i], want, diffuse[i * 3]));
             }
         }
     }
@@ -124,12 +135,20 @@ fn decode_grey(png_bytes: &[u8], frame: &Frame) -> Vec<u8> {
 
 #[test]
 fn a_sphere_under_a_light_straight_down_shadows_exactly_its_disc() {
-    assert_exact_shadow(Vec3::new(0.0, -1.0, 0.0));
+    assert_exact_shadow(Vec3::new(0.0, -1.0, 0.0), "phong");
+}
+
+/// The plane is two triangles: lit once at each centroid (flat) or at each corner (Gouraud),
+/// the light still reaches each pixel only as its own point sees it.
+#[test]
+fn flat_and_gouraud_shadow_exactly_the_disc_across_a_triangle() {
+    assert_exact_shadow(Vec3::new(0.0, -1.0, 0.0), "flat");
+    assert_exact_shadow(Vec3::new(0.0, -1.0, 0.0), "gouraud");
 }
 
 #[test]
 fn a_sphere_under_a_tilted_light_shadows_exactly_its_ellipse() {
-    assert_exact_shadow(Vec3::new(0.6, -1.0, 0.25));
+    assert_exact_shadow(Vec3::new(0.6, -1.0, 0.25), "phong");
 }
 
 /// Shadows on, but the only light casts none: the same bytes as shadows off; and the shadow
