@@ -2,8 +2,10 @@
 # The viewer's browser tests: `phong view` in headless Chromium (WebGL2 on SwiftShader), driven
 # by playwright-core under node's test runner (tests/browser/). Installs what is missing first:
 # Debian's chromium (only when /usr/bin/chromium is absent) and the npm packages (only when
-# tests/browser/node_modules is absent); builds the release binary. Prints the WebGL-vs-CPU
-# PSNR table and the slider-to-frame latency. Takes about two minutes on two cores. With
+# tests/browser/node_modules is absent); builds the dev-profile binary, which the other test
+# steps build too (the same bytes as a release build; what the tests time is the browser, so a
+# second, release build of the whole tree would only lengthen the run), unless PHONG_BIN names
+# one. Prints the WebGL-vs-CPU PSNR table and the slider-to-frame latency. With
 # arguments, runs those test files (and node --test flags) instead of all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +16,10 @@ fi
 if [ ! -d tests/browser/node_modules ]; then
   (cd tests/browser && npm ci --no-audit --no-fund)
 fi
-cargo build --release --locked -p phong-cli
+if [ -z "${PHONG_BIN:-}" ]; then
+  cargo build --locked -q -p phong-cli
+  export PHONG_BIN="$PWD/target/debug/phong"
+fi
 # The shared meshes, for the parity test on the bunny (skipped, and reported so, without them).
 if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   export PHONG_MESHES="$meshes"

@@ -14,8 +14,10 @@ if ! "$venv/bin/python" -c "import moderngl, numpy, PIL" 2>/dev/null; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q --disable-pip-version-check moderngl numpy pillow
 fi
-cargo build --release --locked -q -p phong-cli
-args=()
+cargo build --locked -q -p phong-cli
+# The dev-profile binary: the same bytes as a release build, and already built by the steps
+# before this one.
+args=(--phong target/debug/phong)
 if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   args+=(--meshes "$meshes")
 fi
