@@ -9,13 +9,7 @@
 # arguments, runs those test files (and node --test flags) instead of all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ ! -x /usr/bin/chromium ]; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-fi
-if [ ! -d tests/browser/node_modules ]; then
-  (cd tests/browser && npm ci --no-audit --no-fund)
-fi
+bash scripts/install_test_tools.sh chromium npm
 if [ -z "${PHONG_BIN:-}" ]; then
   cargo build --locked -q -p phong-cli
   export PHONG_BIN="$PWD/target/debug/phong"

@@ -8,10 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 venv="$PWD/target/python-venv"
-if [ ! -x "$venv/bin/python" ]; then
-  "${PYTHON:-python3}" -m venv "$venv"
-fi
-"$venv/bin/python" -m pip install -q --disable-pip-version-check -r crates/phong-py/requirements-test.txt
+bash scripts/install_test_tools.sh python
 cargo build -q --locked -p phong-cli
 (cd crates/phong-py && VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" maturin develop -q --locked)
 PHONG_CLI="$PWD/target/debug/phong" "$venv/bin/python" -m pytest -q -p no:cacheprovider crates/phong-py/tests

@@ -4,6 +4,12 @@
 # comparison with Mesa's llvmpipe, and the viewer in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The packages of the later steps download and install beside the Rust build.
+mkdir -p target
+tools_log=target/install-test-tools.log
+bash scripts/install_test_tools.sh >"$tools_log" 2>&1 &
+tools=$!
+trap 'kill "$tools" 2>/dev/null || true' EXIT
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 python3 scripts/check_cycles.py
@@ -25,6 +31,11 @@ if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
 else
   count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
   echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"
+fi
+if ! wait "$tools"; then
+  cat "$tools_log" >&2
+  echo "installing the test tools failed (scripts/install_test_tools.sh, log above)" >&2
+  exit 1
 fi
 # The Python package: API, errors, same bytes as the CLI, batches on a local Ray cluster.
 bash scripts/python_test.sh

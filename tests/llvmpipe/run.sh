@@ -5,15 +5,8 @@
 # moderngl, numpy and pillow.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-if [ ! -e /usr/lib/x86_64-linux-gnu/dri/swrast_dri.so ] || ! ldconfig -p | grep -q libEGL.so.1; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 >/dev/null
-fi
+bash scripts/install_test_tools.sh mesa llvmpipe
 venv=target/llvmpipe-venv
-if ! "$venv/bin/python" -c "import moderngl, numpy, PIL" 2>/dev/null; then
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install -q --disable-pip-version-check moderngl numpy pillow
-fi
 cargo build --locked -q -p phong-cli
 # The dev-profile binary: the same bytes as a release build, and already built by the steps
 # before this one.
