@@ -45,6 +45,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 SHADERS = ("specialised", "general")
+VIEWER_DIR = ROOT / "viewer"  # where the general column's GLSL is read (--viewer)
 
 
 def look_at_rh(eye, target, up):
@@ -85,13 +86,14 @@ def read_world(path):
     return head, pos, nrm, idx
 
 
-def shader_sources():
-    """The viewer's shaders (vertex, fragment, "viewer"), with phong.frag's model region pasted
-    into phong.vert as gl.js does."""
+def shader_sources(viewer_dir=None):
+    """The viewer's shaders (vertex, fragment, "viewer") from `viewer_dir` (default: this
+    checkout's viewer/), with phong.frag's model region pasted into phong.vert as gl.js does."""
     import re
-    f = (ROOT / "viewer" / "phong.frag").read_text()
+    viewer = Path(viewer_dir) if viewer_dir else ROOT / "viewer"
+    f = (viewer / "phong.frag").read_text()
     model = re.search(r"// #region model\n([\s\S]*?)// #endregion model", f).group(1)
-    v = (ROOT / "viewer" / "phong.vert").read_text().replace('#include "phong.frag" model', model)
+    v = (viewer / "phong.vert").read_text().replace('#include "phong.frag" model', model)
     return v, f, "viewer"
 
 
@@ -213,10 +215,11 @@ def specialised_program(ctx, head, plan):
     return prog, lambda m: llvmpipe_glsl.material_uniforms(m, head["ambient"])
 
 
-def general_program(ctx, head, plan):
-    """The viewer's program with the scene's lights and (with a plan) its shadow uniforms set,
-    the maps' matrices in its ShadowMaps block; returns it, the material setter, the blocks."""
-    vert, frag, _ = shader_sources()
+def general_program(ctx, head, plan, viewer_dir):
+    """The viewer's program (from `viewer_dir`) with the scene's lights and (with a plan) its
+    shadow uniforms set, the maps' matrices in its ShadowMaps block; returns it, the material
+    setter, the blocks."""
+    vert, frag, _ = shader_sources(viewer_dir)
     prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
     blocks = back_uniform_blocks(ctx, prog)
     set_uniform(prog, "u_world_from_object", tuple(np.identity(4, np.float32).flatten()))
@@ -279,7 +282,7 @@ class GlFrame:
     """One dumped world on llvmpipe, drawn with the `shader` ("specialised" or "general") into a
     framebuffer of the scene's size and sample count, its shadow maps redrawn every frame."""
 
-    def __init__(self, world_path, scene_path, shader):
+    def __init__(self, world_path, scene_path, shader, viewer_dir=None):
         import moderngl
         self.mgl = moderngl
         self.ctx = ctx = moderngl.create_standalone_context(backend="egl")
@@ -294,7 +297,7 @@ class GlFrame:
         if shader == "specialised":
             self.prog, self.material = specialised_program(ctx, head, self.plan)
         else:
-            self.prog, self.material, self.blocks = general_program(ctx, head, self.plan)
+            self.prog, self.material, self.blocks = general_program(ctx, head, self.plan, viewer_dir)
         per_corner = shader == "general" and self.plan is not None
         data, index, stride, names = vertex_layout(pos, nrm, idx, per_corner)
         self.vbo = ctx.buffer(data.tobytes())
@@ -352,10 +355,10 @@ def time_frames(draw, frames):
     return statistics.median(times)
 
 
-def gl_worker(world_path, scene_path, shader, frames, image_out, source_out):
+def gl_worker(world_path, scene_path, shader, frames, image_out, source_out, viewer_dir):
     """Prints {"ms_median", "renderer"} for `frames` frames of the world; saves the image (.npy)
     and the GLSL (fragment shader) where asked."""
-    frame = GlFrame(world_path, scene_path, shader)
+    frame = GlFrame(world_path, scene_path, shader, viewer_dir)
     frame.ctx.finish()
     ms = time_frames(frame.draw, frames)
     if image_out:
@@ -386,10 +389,11 @@ def run_phong(phong, scene, threads, frames):
 
 
 def run_gl(world, scene, shader, threads, frames, image_out=None, source_out=None):
-    """The GL worker's result ({"ms_median", "renderer"}) in a fresh process with LP_NUM_THREADS."""
+    """The GL worker's result ({"ms_median", "renderer"}) in a fresh process with LP_NUM_THREADS
+    (the viewer's GLSL read from VIEWER_DIR)."""
     env = dict(os.environ, LP_NUM_THREADS=str(threads))
     args = [sys.executable, __file__, "--gl-worker", str(world), "--scene-file", str(scene),
-            "--shader", shader, "--frames", str(frames)]
+            "--shader", shader, "--frames", str(frames), "--viewer", str(VIEWER_DIR)]
     if image_out:
         args += ["--image", str(image_out)]
     if source_out:
@@ -464,6 +468,8 @@ def main():
     ap.add_argument("--frames", type=int, default=10)
     ap.add_argument("--phong", default=str(ROOT / "target" / "release" / "phong"))
     ap.add_argument("--save-glsl", help="a folder to write each scene's specialised GLSL into")
+    ap.add_argument("--viewer", default=str(ROOT / "viewer"),
+                    help="the folder of the viewer's phong.vert and phong.frag (the second column's GLSL)")
     ap.add_argument("--gl-worker")
     ap.add_argument("--scene-file")
     ap.add_argument("--shader", choices=SHADERS, default="specialised")
@@ -471,13 +477,16 @@ def main():
     ap.add_argument("--glsl")
     a = ap.parse_args()
     if a.gl_worker:
-        return gl_worker(a.gl_worker, a.scene_file, a.shader, a.frames, a.image, a.glsl)
+        return gl_worker(a.gl_worker, a.scene_file, a.shader, a.frames, a.image, a.glsl, a.viewer)
+    global VIEWER_DIR
+    VIEWER_DIR = Path(a.viewer).resolve()
     scenes = [Path(s) for s in a.scenes] or default_scenes()
     glsl_dir = Path(a.save_glsl) if a.save_glsl else None
     if glsl_dir:
         glsl_dir.mkdir(parents=True, exist_ok=True)
     print(f"runs: {a.runs} alternating (A = phong, B = llvmpipe specialised GLSL, C = llvmpipe viewer GLSL), "
           f"{a.frames} frames each; load average at start {os.getloadavg()[0]:.2f}")
+    print(f"phong: {a.phong}; viewer GLSL: {VIEWER_DIR}")
     print("| scene | T | phong ms | llvmpipe specialised ms | speed-up | PSNR dB "
           "| llvmpipe viewer GLSL ms | speed-up | PSNR dB | load |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|", flush=True)
