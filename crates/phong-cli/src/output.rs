@@ -40,9 +40,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     })
 }
 
-/// The format of `path` by its extension, lower-cased, if it is one of `allowed` (`png`,
-/// `gif`, `svg`); otherwise an error naming the file, the command and the formats it writes.
-pub fn format_of<'a>(path: &Path, command: &str, allowed: &[&'a str]) -> Result<&'a str, String> {
+/// Checks an output path before any work is done: its extension must be one of `allowed`
+/// (`png`, `gif`, `svg`), which decides the format returned (lower-cased), and its folder must
+/// exist. Errors name the file, the command and the formats it writes.
+pub fn check_output<'a>(
+    path: &Path,
+    command: &str,
+    allowed: &[&'a str],
+) -> Result<&'a str, String> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -50,12 +55,20 @@ pub fn format_of<'a>(path: &Path, command: &str, allowed: &[&'a str]) -> Result<
         .iter()
         .find(|a| ext.as_deref() == Some(**a))
         .copied();
-    found.ok_or_else(|| {
+    let format = found.ok_or_else(|| {
         let names: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
         format!(
             "{}: {command} writes {}; the extension decides the format",
             path.display(),
             names.join(" or ")
         )
-    })
+    })?;
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => Err(format!(
+            "{}: cannot write: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )),
+        _ => Ok(format),
+    }
 }

@@ -10,7 +10,7 @@
 //! - `falloff`: the diffuse term `kd·max(cos θ, 0)` against θ, beside the unclamped `cos θ`.
 
 use crate::image::RgbImage;
-use crate::output::{format_of, write_atomic};
+use crate::output::{check_output, write_atomic};
 use crate::plot_text::GlyphBackend;
 use crate::scene_source::{SceneSource, parse_sets};
 use crate::text::{FONT_BYTES, font};
@@ -400,7 +400,7 @@ fn chart(args: &PlotArgs) -> Result<Chart, String> {
 }
 
 pub fn run(args: &PlotArgs) -> Result<(), String> {
-    let format = format_of(&args.output, "phong plot", &["png", "svg"])?;
+    let format = check_output(&args.output, "phong plot", &["png", "svg"])?;
     if !(64..=8192).contains(&args.width) || !(64..=8192).contains(&args.height) {
         return Err(format!(
             "--width and --height must be in [64, 8192], got {}x{}",

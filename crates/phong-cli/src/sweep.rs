@@ -9,7 +9,7 @@
 use crate::contact_sheet::{Cell, Panel, assemble};
 use crate::image::RgbImage;
 use crate::key_path::{Edit, KeyValues};
-use crate::output::{format_of, write_atomic};
+use crate::output::{check_output, write_atomic};
 use crate::progress;
 use crate::scene_source::{SceneSource, parse_sets, size_edits};
 use clap::Args;
@@ -105,7 +105,7 @@ fn parse_varies(args: &SweepArgs) -> Result<Vec<KeyValues>, String> {
 }
 
 pub fn run(args: &SweepArgs) -> Result<(), String> {
-    format_of(&args.output, "phong sweep", &["png"])?;
+    check_output(&args.output, "phong sweep", &["png"])?;
     if args.threads == Some(0) {
         return Err("--threads: must be at least 1".into());
     }

@@ -8,7 +8,7 @@
 
 use crate::animation::Animation;
 use crate::image::RgbImage;
-use crate::output::{format_of, write_atomic};
+use crate::output::{check_output, write_atomic};
 use crate::progress;
 use crate::scene_source::{SceneSource, parse_sets, size_edits};
 use clap::Args;
@@ -61,7 +61,7 @@ pub fn orbit(camera: &Camera, angle: f32) -> Camera {
 }
 
 pub fn run(args: &TurntableArgs) -> Result<(), String> {
-    let format = format_of(&args.output, "phong turntable", &["png", "gif"])?;
+    let format = check_output(&args.output, "phong turntable", &["png", "gif"])?;
     if !(1..=MAX_FRAMES).contains(&args.frames) {
         return Err(format!(
             "--frames must be in [1, {MAX_FRAMES}], got {}",

@@ -95,6 +95,12 @@ fn sweep_of_one_key_is_a_row_of_labelled_cells() {
     );
     assert!(out.status.success(), "{}", text(&out));
     assert!(text(&out).contains("3 renders"), "{}", text(&out));
+    // No progress bar (nor anything else) on a standard error that is not a terminal.
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let sheet = decode_png(&dir.path().join("row.png"));
     assert_eq!(
         (sheet.width, sheet.height),
@@ -245,7 +251,7 @@ fn bad_values_and_unknown_keys_name_the_key_and_the_value() {
 }
 
 #[test]
-fn unknown_output_extensions_are_errors_for_each_command() {
+fn outputs_with_unknown_extensions_or_missing_folders_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene();
     let cases: [&[&str]; 3] = [
@@ -269,6 +275,16 @@ fn unknown_output_extensions_are_errors_for_each_command() {
             text(&out)
         );
     }
+    let out = phong(
+        dir.path(),
+        &["turntable", &scene, "--frames", "2", "-o", "no/t.gif"],
+    );
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("the folder no does not exist"),
+        "{}",
+        text(&out)
+    );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
 
