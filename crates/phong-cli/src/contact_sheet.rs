@@ -35,6 +35,45 @@ pub struct Cell {
     pub panels: Vec<Panel>,
 }
 
+/// The largest side of a sheet, in pixels.
+pub const MAX_SIDE: u64 = 32768;
+
+/// What a sheet's size depends on.
+#[derive(Clone, Copy, Debug)]
+pub struct SheetShape {
+    /// Cells, laid out row-major.
+    pub cells: usize,
+    /// Cells per row (at least 1, at most `cells`).
+    pub columns: usize,
+    /// Panels per cell (at least 1).
+    pub panels: usize,
+    /// Each panel's width and height in pixels.
+    pub panel_width: u32,
+    pub panel_height: u32,
+    /// Lines in each cell's label band.
+    pub band_lines: u32,
+}
+
+/// The width and height of a sheet of `shape` (see the module's formula), or an error when a
+/// side would exceed [`MAX_SIDE`], so that a sweep can refuse before it renders anything.
+pub fn sheet_size(shape: SheetShape) -> Result<(u32, u32), String> {
+    let columns = shape.columns.clamp(1, shape.cells.max(1)) as u64;
+    let rows = (shape.cells as u64).div_ceil(columns);
+    let panels = shape.panels.max(1) as u64;
+    let gap = u64::from(GAP);
+    let cell_w = panels * u64::from(shape.panel_width) + (panels - 1) * gap;
+    let cell_h = u64::from(shape.band_lines * LINE_HEIGHT) + u64::from(shape.panel_height);
+    let width = columns * cell_w + (columns + 1) * gap;
+    let height = rows * cell_h + (rows + 1) * gap;
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(format!(
+            "the contact sheet would be {width}×{height} pixels (at most {MAX_SIDE} a side): \
+             give fewer values or a smaller --width/--height"
+        ));
+    }
+    Ok((width as u32, height as u32))
+}
+
 /// Lays out `cells` in rows of `columns`, in order (row-major). Every cell must have the same
 /// number of panels of the same size and the same number of caption lines.
 pub fn assemble(cells: &[Cell], columns: usize) -> Result<RgbImage, String> {
@@ -48,19 +87,19 @@ pub fn assemble(cells: &[Cell], columns: usize) -> Result<RgbImage, String> {
         .any(|c| c.panels.iter().any(|p| p.title.is_some()));
     let band_lines = first.caption.len() as u32 + u32::from(has_titles);
     let band = band_lines * LINE_HEIGHT;
-    let columns = columns.clamp(1, cells.len()) as u32;
-    let rows = (cells.len() as u32).div_ceil(columns);
+    let columns = columns.clamp(1, cells.len());
+    let (sheet_w, sheet_h) = sheet_size(SheetShape {
+        cells: cells.len(),
+        columns,
+        panels: panels as usize,
+        panel_width: w,
+        panel_height: h,
+        band_lines,
+    })?;
+    let columns = columns as u32;
     let cell_w = panels * w + (panels - 1) * GAP;
-    let sheet_w = u64::from(columns) * u64::from(cell_w) + u64::from(columns + 1) * u64::from(GAP);
-    let sheet_h = u64::from(rows) * u64::from(band + h) + u64::from(rows + 1) * u64::from(GAP);
-    if sheet_w > 32768 || sheet_h > 32768 {
-        return Err(format!(
-            "the contact sheet would be {sheet_w}×{sheet_h} pixels (at most 32768 a side): \
-             give fewer values or a smaller --width/--height"
-        ));
-    }
     let font = font()?;
-    let mut sheet = RgbImage::filled(sheet_w as u32, sheet_h as u32, BACKGROUND);
+    let mut sheet = RgbImage::filled(sheet_w, sheet_h, BACKGROUND);
     for (i, cell) in cells.iter().enumerate() {
         let uniform = cell.panels.len() as u32 == panels
             && cell.caption.len() == first.caption.len()

@@ -6,14 +6,14 @@
 //! again by the library (see `scene_source`), so a bad value gets the scene file's message.
 //! Every combination is checked before the first render, so a bad value costs no rendering.
 
-use crate::contact_sheet::{Cell, Panel, assemble};
+use crate::contact_sheet::{Cell, Panel, SheetShape, assemble, sheet_size};
 use crate::image::RgbImage;
 use crate::key_path::{Edit, KeyValues};
 use crate::output::{check_output, write_atomic};
 use crate::progress;
 use crate::scene_source::{SceneSource, parse_sets, size_edits};
 use clap::Args;
-use phong::{Aov, RenderOptions, Renderer};
+use phong::{Aov, RenderOptions, Renderer, Scene};
 use std::path::PathBuf;
 
 /// Options of `phong sweep`.
@@ -104,6 +104,33 @@ fn parse_varies(args: &SweepArgs) -> Result<Vec<KeyValues>, String> {
     }
 }
 
+/// Refuses, before any rendering, a sheet whose cells would differ in size (a varied
+/// `render.width` or `render.height`) or that would be too large.
+fn check_sheet(
+    scenes: &[Scene],
+    layout: &Grid,
+    varies: &[KeyValues],
+    terms: bool,
+) -> Result<(), String> {
+    let size = |s: &Scene| (s.render.width, s.render.height);
+    let (width, height) = scenes.first().map(size).ok_or("nothing to render")?;
+    if scenes.iter().any(|s| size(s) != (width, height)) {
+        return Err(
+            "render.width and render.height cannot be varied: the cells of a sheet are one size"
+                .into(),
+        );
+    }
+    sheet_size(SheetShape {
+        cells: scenes.len(),
+        columns: layout.columns,
+        panels: if terms { TERMS.len() } else { 1 },
+        panel_width: width,
+        panel_height: height,
+        band_lines: varies.len() as u32 + u32::from(terms),
+    })
+    .map(|_| ())
+}
+
 pub fn run(args: &SweepArgs) -> Result<(), String> {
     check_output(&args.output, "phong sweep", &["png"])?;
     if args.threads == Some(0) {
@@ -123,6 +150,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
             source.scene_with(&edits)
         })
         .collect::<Result<Vec<_>, _>>()?;
+    check_sheet(&scenes, &layout, &varies, args.terms)?;
     let mut renderer = Renderer::new(args.threads).map_err(|e| e.to_string())?;
     let layers: &[Aov] = if args.terms {
         &[Aov::Ambient, Aov::Diffuse, Aov::Specular]
@@ -160,16 +188,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let sheet = assemble(&cells, layout.columns).map_err(|e| {
-        let sized = varies
-            .iter()
-            .any(|v| matches!(v.key.to_string().as_str(), "render.width" | "render.height"));
-        if sized {
-            format!("{e}: render.width and render.height cannot be varied on one sheet")
-        } else {
-            e
-        }
-    })?;
+    let sheet = assemble(&cells, layout.columns)?;
     write_atomic(&args.output, &sheet.png()?)?;
     say!(
         "wrote {} ({}x{}, {} renders)",

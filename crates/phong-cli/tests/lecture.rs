@@ -213,7 +213,7 @@ fn labels_are_drawn_in_the_band_above_each_cell() {
 #[test]
 fn bad_values_and_unknown_keys_name_the_key_and_the_value() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &[&str]); 7] = [
+    let cases: [(&str, &[&str]); 8] = [
         (
             "objects[0].material.shininess=5,-1",
             &["objects[0].material.shininess=-1", "must be >= 0"],
@@ -236,6 +236,7 @@ fn bad_values_and_unknown_keys_name_the_key_and_the_value() {
             "render..shading=flat",
             &["render..shading", "not a scene key path"],
         ),
+        ("render.width=64,128", &["render.width", "one size"]),
     ];
     for (vary, expected) in cases {
         let out = sweep(dir.path(), "bad.png", &["--vary", vary]);
@@ -248,6 +249,27 @@ fn bad_values_and_unknown_keys_name_the_key_and_the_value() {
         assert!(!message.contains("panicked"), "{message}");
         assert!(!dir.path().join("bad.png").exists(), "--vary {vary} wrote");
     }
+    // A sheet too large to hold is refused before anything is rendered.
+    let scene = scene();
+    let args = [
+        "sweep",
+        &scene,
+        "--width",
+        "16384",
+        "--height",
+        "16",
+        "--vary",
+        "render.shading=flat,gouraud,phong",
+        "-o",
+        "big.png",
+    ];
+    let out = phong(dir.path(), &args);
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("at most 32768 a side"),
+        "{}",
+        text(&out)
+    );
 }
 
 #[test]
