@@ -13,7 +13,7 @@ use crate::output::{check_output, write_atomic};
 use crate::progress;
 use crate::scene_source::{SceneSource, parse_sets, size_edits};
 use clap::Args;
-use phong::{Aov, RenderOptions, Renderer, Scene};
+use phong::{Aov, RenderOptions, Renderer, Scene, World};
 use std::path::PathBuf;
 
 /// Options of `phong sweep`.
@@ -131,6 +131,39 @@ fn check_sheet(
     .map(|_| ())
 }
 
+/// Renders `world` and cuts the frame into the cell's panels: the final image, or with
+/// `terms` the ambient, diffuse, specular and final ones, titled.
+fn render_panels(
+    renderer: &mut Renderer,
+    world: &World,
+    terms: bool,
+) -> Result<Vec<Panel>, String> {
+    let layers: &[Aov] = if terms {
+        &[Aov::Ambient, Aov::Diffuse, Aov::Specular]
+    } else {
+        &[]
+    };
+    let options = RenderOptions {
+        layers,
+        progress: None,
+    };
+    let (frame, _) = renderer.render(world, &options);
+    let aovs: &[Aov] = if terms { &TERMS } else { &[Aov::Final] };
+    aovs.iter()
+        .map(|&aov| {
+            let pixels = frame.rgb8(aov, world.encoding).map_err(|e| e.to_string())?;
+            Ok(Panel {
+                title: terms.then(|| aov.name().to_string()),
+                image: RgbImage {
+                    width: frame.width,
+                    height: frame.height,
+                    pixels,
+                },
+            })
+        })
+        .collect()
+}
+
 pub fn run(args: &SweepArgs) -> Result<(), String> {
     check_output(&args.output, "phong sweep", &["png"])?;
     if args.threads == Some(0) {
@@ -152,38 +185,13 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         .collect::<Result<Vec<_>, _>>()?;
     check_sheet(&scenes, &layout, &varies, args.terms)?;
     let mut renderer = Renderer::new(args.threads).map_err(|e| e.to_string())?;
-    let layers: &[Aov] = if args.terms {
-        &[Aov::Ambient, Aov::Diffuse, Aov::Specular]
-    } else {
-        &[]
-    };
     let bar = progress::bar(scenes.len(), "rendering cells");
     let mut cells = Vec::with_capacity(scenes.len());
     for (scene, edits) in scenes.iter().zip(&layout.cells) {
         let world = source.world(scene)?;
-        let options = RenderOptions {
-            layers,
-            progress: None,
-        };
-        let (frame, _) = renderer.render(&world, &options);
-        let aovs: &[Aov] = if args.terms { &TERMS } else { &[Aov::Final] };
-        let mut panels = Vec::with_capacity(aovs.len());
-        for &aov in aovs {
-            let pixels = frame
-                .rgb8(aov, world.encoding)
-                .map_err(|e| format!("{}: {e}", source.file.display()))?;
-            panels.push(Panel {
-                title: args.terms.then(|| aov.name().to_string()),
-                image: RgbImage {
-                    width: frame.width,
-                    height: frame.height,
-                    pixels,
-                },
-            });
-        }
         cells.push(Cell {
             caption: edits.iter().map(|e| e.to_string()).collect(),
-            panels,
+            panels: render_panels(&mut renderer, &world, args.terms)?,
         });
         bar.inc(1);
     }

@@ -13,7 +13,7 @@ use crate::progress;
 use crate::scene_source::{SceneSource, parse_sets, size_edits};
 use clap::Args;
 use phong::glam::{Quat, Vec3};
-use phong::{Aov, Camera, RenderOptions, Renderer};
+use phong::{Aov, Camera, RenderOptions, Renderer, World};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -60,6 +60,32 @@ pub fn orbit(camera: &Camera, angle: f32) -> Camera {
     }
 }
 
+/// The `count` frames of one turn of `world`'s camera, rendered in parallel on the current
+/// pool (each frame's tiles on the same pool), with a progress bar.
+fn render_turn(world: &World, count: u32) -> Result<Vec<RgbImage>, String> {
+    let bar = progress::bar(count as usize, "rendering frames");
+    let frames = (0..count)
+        .into_par_iter()
+        .map(|i| {
+            let angle = std::f64::consts::TAU * f64::from(i) / f64::from(count);
+            let mut view = world.clone();
+            view.camera = orbit(&world.camera, angle as f32);
+            let (frame, _) = Renderer::current_pool().render(&view, &RenderOptions::default());
+            bar.inc(1);
+            let pixels = frame
+                .rgb8(Aov::Final, view.encoding)
+                .map_err(|e| e.to_string())?;
+            Ok(RgbImage {
+                width: frame.width,
+                height: frame.height,
+                pixels,
+            })
+        })
+        .collect();
+    bar.finish_and_clear();
+    frames
+}
+
 pub fn run(args: &TurntableArgs) -> Result<(), String> {
     let format = check_output(&args.output, "phong turntable", &["png", "gif"])?;
     if !(1..=MAX_FRAMES).contains(&args.frames) {
@@ -84,28 +110,7 @@ pub fn run(args: &TurntableArgs) -> Result<(), String> {
         pool = pool.num_threads(n);
     }
     let pool = pool.build().map_err(|e| format!("--threads: {e}"))?;
-    let bar = progress::bar(args.frames as usize, "rendering frames");
-    let frames: Vec<RgbImage> = pool.install(|| {
-        (0..args.frames)
-            .into_par_iter()
-            .map(|i| {
-                let angle = std::f64::consts::TAU * f64::from(i) / f64::from(args.frames);
-                let mut view = world.clone();
-                view.camera = orbit(&world.camera, angle as f32);
-                let (frame, _) = Renderer::current_pool().render(&view, &RenderOptions::default());
-                bar.inc(1);
-                frame
-                    .rgb8(Aov::Final, view.encoding)
-                    .map(|pixels| RgbImage {
-                        width: frame.width,
-                        height: frame.height,
-                        pixels,
-                    })
-                    .map_err(|e| e.to_string())
-            })
-            .collect::<Result<_, _>>()
-    })?;
-    bar.finish_and_clear();
+    let frames = pool.install(|| render_turn(&world, args.frames))?;
     let animation = Animation {
         frames,
         fps: args.fps,
