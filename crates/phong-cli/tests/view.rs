@@ -3,7 +3,7 @@
 //! 404, malformed scenes and meshes get 400 with the CLI's message, oversized bodies get 413,
 //! at most two renders run at once (503 for the rest), and the server survives all of it.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, Write};
 use std::net::TcpStream;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -40,25 +40,54 @@ fn start(dir: &Path, args: &[&str]) -> Server {
     Server { child, addr }
 }
 
-/// A raw request (the target is sent exactly as written); returns status and body.
+/// A raw request (the target is sent exactly as written) on a fresh connection; returns
+/// status and body, read as a client does: the head, then `Content-Length` bytes (the server
+/// keeps connections alive), or up to the close where the reply has no length.
 fn request(server: &Server, head: &str, body: &[u8]) -> (u16, Vec<u8>) {
     let mut s = TcpStream::connect(&server.addr).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
     s.write_all(head.as_bytes()).unwrap();
     let _ = s.write_all(body);
+    read_reply(&mut BufReader::new(s))
+}
+
+/// One reply from `reader`: its status and body.
+fn read_reply(reader: &mut impl BufRead) -> (u16, Vec<u8>) {
+    let mut status = 0;
+    let mut length = None;
+    let mut line = String::new();
+    loop {
+        line.clear();
+        if reader.read_line(&mut line).unwrap_or(0) == 0 {
+            return (status, Vec::new());
+        }
+        let text = line.trim_end();
+        if text.is_empty() {
+            break;
+        }
+        if text.starts_with("HTTP/") {
+            status = text
+                .split(' ')
+                .nth(1)
+                .and_then(|c| c.parse().ok())
+                .unwrap_or(0);
+        } else if let Some((name, value)) = text.split_once(':') {
+            if name.eq_ignore_ascii_case("content-length") {
+                length = value.trim().parse::<usize>().ok();
+            }
+        }
+    }
     let mut out = Vec::new();
-    let _ = s.read_to_end(&mut out);
-    let text = String::from_utf8_lossy(&out);
-    let status = text
-        .split(' ')
-        .nth(1)
-        .and_then(|c| c.parse().ok())
-        .unwrap_or(0);
-    let split = out
-        .windows(4)
-        .position(|w| w == b"\r\n\r\n")
-        .map_or(out.len(), |p| p + 4);
-    (status, out[split..].to_vec())
+    match length {
+        Some(n) => {
+            out.resize(n, 0);
+            reader.read_exact(&mut out).unwrap();
+        }
+        None => {
+            let _ = reader.read_to_end(&mut out);
+        }
+    }
+    (status, out)
 }
 
 fn get(server: &Server, target: &str) -> (u16, Vec<u8>) {
@@ -293,4 +322,139 @@ fn at_most_two_renders_run_at_once_and_the_rest_get_503() {
     assert!(statuses.contains(&200), "{statuses:?}");
     assert!(statuses.contains(&503), "{statuses:?}");
     assert_eq!(get(&server, "/").0, 200, "still serving while busy");
+}
+
+/// Milliseconds `f` takes.
+fn millis(f: impl FnOnce()) -> f64 {
+    let start = std::time::Instant::now();
+    f();
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+/// The median of `values`.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+#[test]
+fn idle_and_trickling_clients_neither_delay_the_page_nor_hold_the_server() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &["--head-timeout-ms", "1500"]);
+    // 500 idle connections (a browser's preconnects hold some), never sending a byte.
+    let idle: Vec<TcpStream> = (0..500)
+        .map(|_| TcpStream::connect(&server.addr).unwrap())
+        .collect();
+    // 50 clients trickling a request head, a byte every 50 ms, for 3 s at most.
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let head = b"GET /api/scene HTTP/1.1\r\nHost: x\r\nUser-Agent: a-very-slow-client\r\nAccept: */*\r\n\r\n";
+    let (page, scene, cut) = std::thread::scope(|s| {
+        let tricklers: Vec<_> = (0..50)
+            .map(|_| {
+                let (stop, addr) = (&stop, &server.addr);
+                s.spawn(move || {
+                    let mut c = TcpStream::connect(addr).unwrap();
+                    let started = std::time::Instant::now();
+                    for byte in head.iter().cycle() {
+                        if stop.load(std::sync::atomic::Ordering::Relaxed)
+                            || started.elapsed() > Duration::from_secs(3)
+                            || c.write_all(&[*byte]).is_err()
+                        {
+                            break;
+                        }
+                        std::thread::sleep(Duration::from_millis(50));
+                    }
+                    // Cut off by the head timeout well before 3 s of trickling.
+                    started.elapsed() < Duration::from_millis(2900)
+                })
+            })
+            .collect();
+        std::thread::sleep(Duration::from_millis(300));
+        let page: Vec<f64> = (0..5)
+            .map(|_| millis(|| assert_eq!(get(&server, "/").0, 200)))
+            .collect();
+        let scene: Vec<f64> = (0..5)
+            .map(|_| millis(|| assert_eq!(get(&server, "/api/scene").0, 200)))
+            .collect();
+        let cut: Vec<bool> = tricklers.into_iter().map(|t| t.join().unwrap()).collect();
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        (page, scene, cut)
+    });
+    eprintln!(
+        "with 500 idle and 50 trickling clients: GET / {page:.1?} ms, GET /api/scene {scene:.1?} ms"
+    );
+    assert!(median(page) < 200.0 && median(scene) < 200.0);
+    let cut = cut.iter().filter(|&&c| c).count();
+    assert_eq!(
+        cut, 50,
+        "only {cut} of 50 trickling clients were cut off by the head timeout"
+    );
+    drop(idle);
+    // Keep-alive: two requests on one connection.
+    let mut c = BufReader::new(TcpStream::connect(&server.addr).unwrap());
+    for _ in 0..2 {
+        c.get_mut()
+            .write_all(b"GET /api/scene HTTP/1.1\r\nHost: x\r\n\r\n")
+            .unwrap();
+        let (status, body) = read_reply(&mut c);
+        assert_eq!(status, 200);
+        assert!(body.starts_with(b"{"));
+    }
+}
+
+/// The server's peak resident memory (VmHWM), in MiB.
+fn peak_rss_mib(server: &Server) -> f64 {
+    let status = std::fs::read_to_string(format!("/proc/{}/status", server.child.id())).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    let kib: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    kib / 1024.0
+}
+
+#[test]
+fn renders_under_load_answer_200_or_503_and_memory_stays_bounded() {
+    // PHONG_VIEW_LOAD_SECONDS=30 for the full run of the issue; CI runs 4 s.
+    let seconds: u64 = std::env::var("PHONG_VIEW_LOAD_SECONDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4);
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &["--render-wait-ms", "200"]);
+    let scene = "{\"render\": {\"width\": 320, \"height\": 240, \"samples\": 4}, \"objects\": [{\"primitive\": \"sphere\"}]}";
+    let request = format!(
+        "POST /api/render HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n{scene}",
+        scene.len()
+    );
+    let deadline = std::time::Instant::now() + Duration::from_secs(seconds);
+    // 20 clients, each posting renders one after the other on its kept-alive connection.
+    let statuses: Vec<u16> = std::thread::scope(|s| {
+        let clients: Vec<_> = (0..20)
+            .map(|_| {
+                let (addr, request) = (&server.addr, &request);
+                s.spawn(move || {
+                    let mut c = BufReader::new(TcpStream::connect(addr).unwrap());
+                    let mut statuses = Vec::new();
+                    while std::time::Instant::now() < deadline {
+                        c.get_mut().write_all(request.as_bytes()).unwrap();
+                        statuses.push(read_reply(&mut c).0);
+                    }
+                    statuses
+                })
+            })
+            .collect();
+        clients
+            .into_iter()
+            .flat_map(|c| c.join().unwrap())
+            .collect()
+    });
+    let ok = statuses.iter().filter(|&&s| s == 200).count();
+    let busy = statuses.iter().filter(|&&s| s == 503).count();
+    let peak = peak_rss_mib(&server);
+    eprintln!(
+        "{} renders posted by 20 clients over {seconds} s: {ok} answered 200, {busy} 503; peak RSS {peak:.0} MiB",
+        statuses.len()
+    );
+    assert_eq!(ok + busy, statuses.len(), "{statuses:?}");
+    assert!(ok > 0);
+    assert!(peak < 1024.0, "peak RSS {peak:.0} MiB");
+    assert_eq!(get(&server, "/").0, 200, "still serving");
 }

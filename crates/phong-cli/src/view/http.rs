@@ -5,15 +5,25 @@ use super::api;
 use super::assets::asset;
 use super::reply::{Reply, percent_decode};
 use super::state::State;
-use std::io::Read;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-/// A request's body, not yet read.
+/// A request's body as the server received it.
 pub struct Incoming<'a> {
-    /// Where the body's bytes come from.
-    pub body: &'a mut dyn Read,
+    /// The bytes read: all of them, or none when `content_length` is over the route's limit
+    /// (such a body is never read).
+    pub body: &'a [u8],
     /// Its `Content-Length` (0 when absent).
     pub content_length: usize,
+}
+
+impl Incoming<'_> {
+    /// No body.
+    pub fn empty() -> Incoming<'static> {
+        Incoming {
+            body: &[],
+            content_length: 0,
+        }
+    }
 }
 
 /// The largest mesh upload accepted (64 MiB).
@@ -21,8 +31,8 @@ pub const UPLOAD_LIMIT: usize = 64 << 20;
 /// The largest scene JSON accepted (4 MiB).
 pub const SCENE_LIMIT: usize = 4 << 20;
 
-/// Reads the body, refusing (413) one whose `Content-Length` is over `limit` without reading
-/// it, and never reading past `Content-Length`.
+/// The body, refusing (413) one whose `Content-Length` is over `limit` (the server has not
+/// read it), and never past `Content-Length`.
 fn read_body(incoming: &mut Incoming, limit: usize) -> Result<Vec<u8>, Reply> {
     if incoming.content_length > limit {
         return Err(Reply::text(
@@ -33,16 +43,19 @@ fn read_body(incoming: &mut Incoming, limit: usize) -> Result<Vec<u8>, Reply> {
             ),
         ));
     }
-    let mut body = Vec::with_capacity(incoming.content_length);
-    incoming
-        .body
-        .take(incoming.content_length as u64)
-        .read_to_end(&mut body)
-        .map_err(|e| Reply::text(400, format!("error: cannot read the request: {e}")))?;
-    if body.len() < incoming.content_length {
+    if incoming.body.len() < incoming.content_length {
         return Err(Reply::text(400, "error: the request body ended early"));
     }
-    Ok(body)
+    Ok(incoming.body[..incoming.content_length].to_vec())
+}
+
+/// The largest body route `method path` reads (0 for those that read none).
+pub fn body_limit(method: &str, path: &str) -> usize {
+    match (method, path) {
+        ("POST", p) if p.starts_with("/api/upload/") => UPLOAD_LIMIT,
+        ("POST", "/api/render" | "/api/toml") => SCENE_LIMIT,
+        _ => 0,
+    }
 }
 
 /// Routes one request to its handler.

@@ -2,8 +2,10 @@
 //! page embedded from `viewer/` (WebGL2, a port of `shading/phong.rs`) and an API backed by the
 //! library: the scene as JSON, vertex data, CPU reference renders and TOML export.
 //!
-//! Requests are answered by a pool of worker threads (`server`), so a slow CPU render never blocks the
-//! page; at most two renders run at once (the rest wait briefly, then get 503).
+//! Requests are answered by hyper on a tokio runtime (`server`): idle connections cost nothing,
+//! slow clients meet deadlines, and loading and rendering run on blocking threads, so a slow
+//! CPU render never blocks the page; at most two renders run at once (the rest wait briefly,
+//! then get 503).
 
 mod api;
 mod assets;
@@ -37,6 +39,10 @@ pub struct ViewArgs {
     /// 503, in milliseconds.
     #[arg(long, value_name = "MS", default_value_t = 3000)]
     render_wait_ms: u64,
+    /// How long a client may take to send a request head (and to start the next one on a
+    /// kept-alive connection), in milliseconds.
+    #[arg(long, value_name = "MS", default_value_t = 10_000, value_parser = clap::value_parser!(u64).range(100..=600_000))]
+    head_timeout_ms: u64,
 }
 
 /// Whether `path` names a mesh file (by extension) rather than a scene.
@@ -103,6 +109,6 @@ pub fn run(args: &ViewArgs) -> Result<(), String> {
     say!("phong view: http://{bound}/  (Ctrl-C to stop)");
     let mut state = State::new(scene, dir, cache);
     state.slot_wait = std::time::Duration::from_millis(args.render_wait_ms);
-    server::serve(listener, Arc::new(state));
-    Ok(())
+    let head_timeout = std::time::Duration::from_millis(args.head_timeout_ms);
+    server::serve(listener, Arc::new(state), head_timeout)
 }

@@ -1,132 +1,199 @@
-//! The HTTP/1.1 server: a loopback listener, a fixed pool of worker threads, one request per
-//! connection. Request heads are parsed with `httparse`; bodies are read only up to their
-//! `Content-Length`, which must be within the route's limit (checked before reading).
+//! The HTTP/1.1 server: hyper on a tokio runtime. A connection costs a small task, not a
+//! thread, so idle sockets (a browser's preconnects, keep-alive) cost nothing; every request
+//! head must arrive within the head timeout (`phong view --head-timeout-ms`, 10 s by default:
+//! hyper's header read timeout, which also closes a connection left idle that long) and every
+//! body within [`BODY_TIMEOUT`]; keep-alive works.
+//!
+//! Work is split by what it waits on: the page's files and the scene JSON are answered on the
+//! runtime's threads at once; everything that loads, simplifies or renders runs on a bounded
+//! pool of blocking threads ([`BLOCKING_THREADS`]), where the render slots of
+//! [`State::render_slot`] keep at most two CPU renders running. What the server holds is
+//! bounded: at most [`MAX_CONNECTIONS`] connections (more wait in the listen backlog), at most
+//! [`BODIES_AT_ONCE`] request bodies being read or handled at once (the others get 503 after
+//! [`BODY_WAIT`]), each within its route's limit (413 from the `Content-Length` alone).
 
-use super::http::{self, Incoming};
+use super::http::{self, Incoming, body_limit};
 use super::reply::Reply;
 use super::state::State;
-use std::io::{BufRead, BufReader, Read, Write};
-use std::net::{Shutdown, TcpListener, TcpStream};
-use std::sync::mpsc::{Receiver, channel};
-use std::sync::{Arc, Mutex};
+use http_body_util::{BodyExt, Full, Limited};
+use hyper::body::{Bytes, Incoming as Body};
+use hyper::header::{CACHE_CONTROL, CONTENT_LENGTH, CONTENT_TYPE, HeaderValue, TRANSFER_ENCODING};
+use hyper::server::conn::http1;
+use hyper::service::service_fn;
+use hyper::{Request, Response, StatusCode};
+use hyper_util::rt::{TokioIo, TokioTimer};
+use std::convert::Infallible;
+use std::net::TcpListener;
+use std::sync::Arc;
 use std::time::Duration;
+use tokio::sync::Semaphore;
 
-/// Worker threads answering connections (an idle browser socket holds one for at most
-/// [`READ_TIMEOUT`]).
-pub const WORKERS: usize = 16;
-/// The longest a client may take to send a request.
-const READ_TIMEOUT: Duration = Duration::from_secs(10);
-/// The largest request head accepted.
+/// The longest a client may take to send a request body.
+const BODY_TIMEOUT: Duration = Duration::from_secs(60);
+/// The largest request head accepted (hyper's read buffer).
 const MAX_HEAD: usize = 16 << 10;
+/// Connections served at once.
+const MAX_CONNECTIONS: usize = 2048;
+/// Threads for requests that load, simplify or render.
+const BLOCKING_THREADS: usize = 16;
+/// Request bodies read or handled at once (each at most its route's limit).
+const BODIES_AT_ONCE: usize = 8;
+/// How long a request with a body waits for one of the [`BODIES_AT_ONCE`] before it gets 503.
+const BODY_WAIT: Duration = Duration::from_secs(5);
+/// Runtime threads: accepting, parsing, and answering what needs no blocking thread.
+const RUNTIME_THREADS: usize = 2;
 
-/// Serves `listener` until the process ends.
-pub fn serve(listener: TcpListener, state: Arc<State>) {
-    let (tx, rx) = channel::<TcpStream>();
-    let rx = Arc::new(Mutex::new(rx));
-    for _ in 0..WORKERS {
-        let (rx, state) = (Arc::clone(&rx), Arc::clone(&state));
-        std::thread::spawn(move || worker(&rx, &state));
-    }
-    for stream in listener.incoming().flatten() {
-        if tx.send(stream).is_err() {
-            break;
-        }
-    }
+/// What every connection task shares.
+struct Shared {
+    state: Arc<State>,
+    connections: Arc<Semaphore>,
+    bodies: Semaphore,
+    /// The longest a client may take to send a request head.
+    head_timeout: Duration,
 }
 
-fn worker(rx: &Mutex<Receiver<TcpStream>>, state: &State) {
+/// Serves `listener` until the process ends, each request head due within `head_timeout`.
+pub fn serve(
+    listener: TcpListener,
+    state: Arc<State>,
+    head_timeout: Duration,
+) -> Result<(), String> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(RUNTIME_THREADS)
+        .max_blocking_threads(BLOCKING_THREADS)
+        .enable_io()
+        .enable_time()
+        .build()
+        .map_err(|e| format!("cannot start the server: {e}"))?;
+    let shared = Arc::new(Shared {
+        state,
+        connections: Arc::new(Semaphore::new(MAX_CONNECTIONS)),
+        bodies: Semaphore::new(BODIES_AT_ONCE),
+        head_timeout,
+    });
+    runtime.block_on(accept_loop(listener, shared))
+}
+
+async fn accept_loop(listener: TcpListener, shared: Arc<Shared>) -> Result<(), String> {
+    listener
+        .set_nonblocking(true)
+        .map_err(|e| format!("cannot serve: {e}"))?;
+    let listener =
+        tokio::net::TcpListener::from_std(listener).map_err(|e| format!("cannot serve: {e}"))?;
     loop {
-        let next = super::state::lock(rx).recv();
-        let Ok(stream) = next else { return };
-        let _ = connection(stream, state);
+        let Ok(permit) = Arc::clone(&shared.connections).acquire_owned().await else {
+            return Ok(());
+        };
+        let stream = match listener.accept().await {
+            Ok((stream, _)) => stream,
+            // Out of file descriptors or a connection reset before it was accepted: the
+            // listener is fine; try again shortly.
+            Err(_) => {
+                tokio::time::sleep(Duration::from_millis(20)).await;
+                continue;
+            }
+        };
+        let _ = stream.set_nodelay(true);
+        let shared = Arc::clone(&shared);
+        tokio::spawn(async move {
+            let service = service_fn(|request| answer(Arc::clone(&shared), request));
+            let _ = http1::Builder::new()
+                .timer(TokioTimer::new())
+                .header_read_timeout(shared.head_timeout)
+                .max_buf_size(MAX_HEAD)
+                .keep_alive(true)
+                .serve_connection(TokioIo::new(stream), service)
+                .await;
+            drop(permit);
+        });
     }
 }
 
-/// Reads the head up to the blank line (at most [`MAX_HEAD`] bytes).
-fn read_head(reader: &mut BufReader<TcpStream>) -> std::io::Result<Option<Vec<u8>>> {
-    let mut head = Vec::new();
-    loop {
-        let n = reader.by_ref().take(1024).read_until(b'\n', &mut head)?;
-        if n == 0 || head.len() > MAX_HEAD {
-            return Ok(None);
-        }
-        if head.ends_with(b"\r\n\r\n") || head.ends_with(b"\n\n") {
-            return Ok(Some(head));
-        }
-    }
+/// Answers one request.
+async fn answer(
+    shared: Arc<Shared>,
+    request: Request<Body>,
+) -> Result<Response<Full<Bytes>>, Infallible> {
+    let reply = route(&shared, request).await;
+    Ok(response(reply))
 }
 
-/// Answers one request on `stream`, then closes it.
-fn connection(stream: TcpStream, state: &State) -> std::io::Result<()> {
-    stream.set_read_timeout(Some(READ_TIMEOUT))?;
-    stream.set_write_timeout(Some(Duration::from_secs(30)))?;
-    let mut reader = BufReader::new(stream.try_clone()?);
-    let reply = match read_head(&mut reader)? {
-        None => Reply::text(400, "error: malformed or oversized request head"),
-        Some(head) => parse_and_route(&head, &mut reader, state),
-    };
-    let mut out = stream;
-    write_reply(&mut out, &reply)?;
-    out.flush()?;
-    let _ = out.shutdown(Shutdown::Write);
-    // Drain a little of what the client may still be sending (an over-limit body), so closing
-    // does not reset the connection before it has read the reply.
-    let _ = out.set_read_timeout(Some(Duration::from_millis(200)));
-    let _ = std::io::copy(&mut reader.take(1 << 20), &mut std::io::sink());
-    Ok(())
-}
-
-fn parse_and_route(head: &[u8], reader: &mut BufReader<TcpStream>, state: &State) -> Reply {
-    let mut headers = [httparse::EMPTY_HEADER; 64];
-    let mut req = httparse::Request::new(&mut headers);
-    match req.parse(head) {
-        Ok(httparse::Status::Complete(_)) => {}
-        _ => return Reply::text(400, "error: malformed request"),
-    }
-    let (Some(method), Some(url)) = (req.method, req.path) else {
-        return Reply::text(400, "error: malformed request");
-    };
-    let header = |name: &str| {
-        req.headers
-            .iter()
-            .find(|h| h.name.eq_ignore_ascii_case(name))
-            .map(|h| String::from_utf8_lossy(h.value).trim().to_string())
-    };
-    if header("Transfer-Encoding").is_some() {
+async fn route(shared: &Arc<Shared>, request: Request<Body>) -> Reply {
+    let method = request.method().as_str().to_string();
+    let target = request.uri().path_and_query().map_or_else(
+        || request.uri().path().to_string(),
+        |pq| pq.as_str().to_string(),
+    );
+    let path = target.split('?').next().unwrap_or("");
+    let limit = body_limit(&method, path);
+    if request.headers().contains_key(TRANSFER_ENCODING) {
         return Reply::text(411, "error: send the body with a Content-Length");
     }
-    let content_length = match header("Content-Length").map(|v| v.parse::<usize>()) {
+    let content_length = match request
+        .headers()
+        .get(CONTENT_LENGTH)
+        .map(|v| v.to_str().ok().and_then(|s| s.trim().parse::<usize>().ok()))
+    {
         None => 0,
-        Some(Ok(n)) => n,
-        Some(Err(_)) => return Reply::text(400, "error: bad Content-Length"),
+        Some(Some(n)) => n,
+        Some(None) => return Reply::text(400, "error: bad Content-Length"),
     };
-    let mut incoming = Incoming {
-        body: reader,
-        content_length,
-    };
-    http::handle(state, method, url, &mut incoming)
-}
-
-fn reason(status: u16) -> &'static str {
-    match status {
-        200 => "OK",
-        400 => "Bad Request",
-        404 => "Not Found",
-        411 => "Length Required",
-        413 => "Payload Too Large",
-        503 => "Service Unavailable",
-        _ => "Internal Server Error",
+    if content_length == 0 && !needs_blocking(&method, path) {
+        // The page's files and the scene: nothing to read, nothing to wait for.
+        return http::handle(&shared.state, &method, &target, &mut Incoming::empty());
     }
+    if content_length > limit {
+        // Refused from the Content-Length alone (the handler says which limit).
+        let mut incoming = Incoming {
+            body: &[],
+            content_length,
+        };
+        return http::handle(&shared.state, &method, &target, &mut incoming);
+    }
+    let Ok(Ok(_body_permit)) = tokio::time::timeout(BODY_WAIT, shared.bodies.acquire()).await
+    else {
+        return Reply::text(503, "error: the server is busy; try again");
+    };
+    let body = if content_length == 0 {
+        Bytes::new()
+    } else {
+        let read = Limited::new(request.into_body(), content_length).collect();
+        match tokio::time::timeout(BODY_TIMEOUT, read).await {
+            Ok(Ok(collected)) => collected.to_bytes(),
+            Ok(Err(e)) => return Reply::text(400, format!("error: cannot read the request: {e}")),
+            Err(_) => return Reply::text(408, "error: the request body took too long"),
+        }
+    };
+    let shared = Arc::clone(shared);
+    let work = tokio::task::spawn_blocking(move || {
+        let mut incoming = Incoming {
+            body: &body,
+            content_length,
+        };
+        http::handle(&shared.state, &method, &target, &mut incoming)
+    });
+    work.await
+        .unwrap_or_else(|_| Reply::text(500, "error: internal error"))
 }
 
-fn write_reply(out: &mut TcpStream, reply: &Reply) -> std::io::Result<()> {
-    let head = format!(
-        "HTTP/1.1 {} {}\r\nContent-Type: {}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n",
-        reply.status,
-        reason(reply.status),
-        reply.content_type,
-        reply.body.len()
+/// Whether a bodiless request loads, simplifies or renders (and so runs on a blocking thread).
+fn needs_blocking(method: &str, path: &str) -> bool {
+    method != "GET"
+        || ["/api/mesh/", "/api/primitive/", "/api/texture/"]
+            .iter()
+            .any(|p| path.starts_with(p))
+}
+
+fn response(reply: Reply) -> Response<Full<Bytes>> {
+    let status = StatusCode::from_u16(reply.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+    let mut response = Response::new(Full::new(Bytes::from(reply.body)));
+    *response.status_mut() = status;
+    let headers = response.headers_mut();
+    headers.insert(CONTENT_TYPE, HeaderValue::from_static(reply.content_type));
+    headers.insert(CACHE_CONTROL, HeaderValue::from_static("no-store"));
+    headers.insert(
+        hyper::header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
     );
-    out.write_all(head.as_bytes())?;
-    out.write_all(&reply.body)
+    response
 }
