@@ -435,7 +435,7 @@ def image_checks(phong, scene, world, tmp, glsl_dir):
 def time_alternately(phong, scene, world, threads, runs, frames):
     """Medians over `runs` rounds of phong, specialised GL and general GL run one after another
     (A B C A B C ...): ({"phong" | shader: ms}, phong's report of the run whose frame time is
-    the median, for its stages)."""
+    the median, the lower of the two middle ones for an even count, for its stages)."""
     samples, reports = {"phong": [], **{s: [] for s in SHADERS}}, []
     for _ in range(runs):
         reports.append(run_phong(phong, scene, threads, frames))
@@ -504,7 +504,8 @@ def main():
                 print(f"| {scene_label(scene)} | {t} | {p:.2f} | {s:.2f} | {s / p:.2f}x | {quality['specialised']:.2f} "
                       f"| {g:.2f} | {g / p:.2f}x | {quality['general']:.2f} | {os.getloadavg()[0]:.2f} |", flush=True)
     print(f"GL_RENDERER: {renderer}; load average at end {os.getloadavg()[0]:.2f}")
-    print("\nphong's stages (the median run of each row above; ms, and ns a triangle or a fragment):")
+    print("\nphong's stages (the median run of each row above, the lower middle one for an even count; "
+          "ms, and ns a triangle or a fragment):")
     print("| scene | T | frame | vertex | setup + binning | raster | shading | resolve | shadows "
           "| triangles | fragments rasterised | fragments shaded |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
