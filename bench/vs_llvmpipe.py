@@ -26,7 +26,10 @@ Textures are not drawn (`phong dump-world` carries no texture coordinates).
 
 Setup (Debian + pip): bash bench/setup_llvmpipe.sh (or the venv target/llvmpipe-venv)
 Usage:  python3 bench/vs_llvmpipe.py [SCENE.toml ...] [--threads 1,2] [--runs 5] [--frames 10]
-        (default scenes: bench/scenes/*.toml, then features/*.toml and check/*.toml there)
+                                     [--phong BIN] [--viewer DIR] [--save-glsl DIR]
+        (default scenes: bench/scenes/*.toml, then features/*.toml and check/*.toml there;
+        all of them with --threads 1 --runs 4 --frames 3 take 6-10 minutes on the project's
+        2-core machine, most of it in the second column)
 """
 import argparse
 import json
