@@ -150,3 +150,49 @@ pub fn size_edits(width: Option<i64>, height: Option<i64>) -> Vec<Edit> {
     }
     edits
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edit(text: &str) -> Edit {
+        KeyValues::parse("--set", text, true)
+            .unwrap()
+            .edits
+            .remove(0)
+    }
+
+    #[test]
+    fn edits_change_the_scene_and_later_edits_win() {
+        let source = SceneSource::open(None).unwrap();
+        let (a, b) = (
+            edit("objects[1].material.shininess=7"),
+            edit("objects[1].material.shininess=9"),
+        );
+        let scene = source.scene_with(&[&a, &b]).unwrap();
+        assert_eq!(scene.objects[1].material.shininess, Some(9.0));
+        let unedited = source.scene_with(&[]).unwrap();
+        assert_eq!(unedited, phong::Scene::default_scene());
+    }
+
+    #[test]
+    fn a_bad_edit_is_named_with_the_library_message() {
+        let source = SceneSource::open(None).unwrap();
+        let (fine, bad) = (edit("render.width=64"), edit("ambient.intensity=-1"));
+        let err = source.scene_with(&[&fine, &bad]).unwrap_err();
+        assert!(
+            err.starts_with("the default scene: ambient.intensity=-1: ambient.intensity"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn json_scenes_are_edited_like_toml_ones() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scene.json");
+        std::fs::write(&path, phong::Scene::default_scene().to_json_string()).unwrap();
+        let source = SceneSource::open(Some(&path)).unwrap();
+        let scene = source.scene_with(&[&edit("render.shading=flat")]).unwrap();
+        assert_eq!(scene.render.shading, phong::Shading::Flat);
+    }
+}
