@@ -10,7 +10,7 @@
 
 use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, light_lanes};
 use super::lanes::{LANES, Lane, Lane3};
-use super::phong::Material;
+use super::phong::{Material, lighting_direction};
 use super::sample::{Sample, store};
 use super::texturing::{UvPlanes, texel};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
@@ -20,7 +20,8 @@ use crate::pipeline::interp::Planes;
 use crate::pipeline::raster::{NO_TRIANGLE, TILE_PIXELS, Triangles};
 use crate::pipeline::segment::Segment;
 use crate::pipeline::setup::ScreenTri;
-use crate::shadow::{Occluders, visibility_of};
+
+use crate::shadow::{MeanVisibility, Occluders};
 use crate::world::World;
 use glam::Vec3;
 
@@ -321,8 +322,10 @@ impl Packet {
         }
     }
 
-    /// With shadows, each light's visibility in each shown lane (a shadow ray per lane and
-    /// light that can light it) and the lanes' `shadow` values; false without shadows.
+    /// With shadows, each light's visibility in each shown lane (a lookup or a shadow ray per
+    /// lane and light that can light it) and the lanes' `shadow` values; false without
+    /// shadows. The same values as `shadow::visibility_of` lane by lane, taken light by light so
+    /// that one light's map serves the packet's neighbouring points while they are in cache.
     #[inline(always)]
     fn see(&mut self, inputs: &PhongInputs, tris: &[PhongTri]) -> bool {
         let Some(occluders) = inputs.shadows else {
@@ -330,25 +333,43 @@ impl Packet {
         };
         let lights = &inputs.world.lights;
         self.visibility.resize(lights.len(), [1.0; LANES]);
-        for k in 0..LANES {
+        // Each shown lane's point, shading normal and face normal (lanes of one triangle share
+        // the last one computed).
+        let mut points = [None; LANES];
+        let mut face_of: Option<(u32, Vec3)> = None;
+        for (k, point) in points.iter_mut().enumerate() {
             let (shown, slot) = self.lane_slot(k);
             if !shown {
-                for lane in self.visibility.iter_mut() {
-                    lane[k] = 1.0;
-                }
-                self.shadow.0[k] = 1.0;
                 continue;
             }
+            let source = tris[slot as usize].source;
+            let face = match face_of {
+                Some((s, face)) if s == source => face,
+                _ => {
+                    let face = inputs.world.face_normal(source as usize);
+                    face_of = Some((source, face));
+                    face
+                }
+            };
             let p = Vec3::new(self.p[0][k], self.p[1][k], self.p[2][k]);
             let n = Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]);
-            let face = inputs
-                .world
-                .face_normal(tris[slot as usize].source as usize);
-            let visibility = &mut self.visibility;
-            self.shadow.0[k] = visibility_of(lights, occluders, [p, n, face], |i, v| {
-                visibility[i][k] = v;
-            });
+            *point = Some([p, n, face]);
         }
+        let mut seen = [MeanVisibility::default(); LANES];
+        for (i, light) in lights.iter().enumerate() {
+            let casts = occluders.casts(i);
+            let visibility = &mut self.visibility[i];
+            for (k, point) in points.iter().enumerate() {
+                visibility[k] = match point {
+                    Some([p, n, face]) if casts => match lighting_direction(light, *p, *n) {
+                        Some(to_light) => seen[k].add(occluders.visibility(i, *p, *face, to_light)),
+                        None => 1.0,
+                    },
+                    _ => 1.0,
+                };
+            }
+        }
+        self.shadow.0 = seen.map(|s| s.value());
         true
     }
 

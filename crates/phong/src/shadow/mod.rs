@@ -237,21 +237,22 @@ pub(crate) fn visibility_of(
 }
 
 /// A running mean of visibilities, 1 when empty.
-#[derive(Default)]
-struct MeanVisibility {
+#[derive(Clone, Copy, Default)]
+pub(crate) struct MeanVisibility {
     sum: f32,
     count: u32,
 }
 
 impl MeanVisibility {
     /// Adds `v` and returns it.
-    fn add(&mut self, v: f32) -> f32 {
+    pub fn add(&mut self, v: f32) -> f32 {
         self.sum += v;
         self.count += 1;
         v
     }
 
-    fn value(&self) -> f32 {
+    /// The mean, 1 when nothing was added.
+    pub fn value(&self) -> f32 {
         if self.count == 0 {
             1.0
         } else {
