@@ -60,30 +60,47 @@ pub fn orbit(camera: &Camera, angle: f32) -> Camera {
     }
 }
 
+/// Frame `i` of `count` of one turn of `world`'s camera.
+fn render_frame(world: &World, i: u32, count: u32) -> Result<RgbImage, String> {
+    let angle = std::f64::consts::TAU * f64::from(i) / f64::from(count);
+    let mut view = world.clone();
+    view.camera = orbit(&world.camera, angle as f32);
+    let (frame, _) = Renderer::current_pool().render(&view, &RenderOptions::default());
+    let pixels = frame
+        .rgb8(Aov::Final, view.encoding)
+        .map_err(|e| e.to_string())?;
+    Ok(RgbImage {
+        width: frame.width,
+        height: frame.height,
+        pixels,
+    })
+}
+
 /// The `count` frames of one turn of `world`'s camera, rendered in parallel on the current
 /// pool (each frame's tiles on the same pool), with a progress bar.
+///
+/// Frames go in batches of one per thread: a thread waiting for its frame's tiles may steal
+/// work, and without batches it could start yet another frame, so that the frames in flight
+/// (each with its world copy, buffers and shadow maps) would not be bounded by the threads.
 fn render_turn(world: &World, count: u32) -> Result<Vec<RgbImage>, String> {
     let bar = progress::bar(count as usize, "rendering frames");
-    let frames = (0..count)
-        .into_par_iter()
-        .map(|i| {
-            let angle = std::f64::consts::TAU * f64::from(i) / f64::from(count);
-            let mut view = world.clone();
-            view.camera = orbit(&world.camera, angle as f32);
-            let (frame, _) = Renderer::current_pool().render(&view, &RenderOptions::default());
-            bar.inc(1);
-            let pixels = frame
-                .rgb8(Aov::Final, view.encoding)
-                .map_err(|e| e.to_string())?;
-            Ok(RgbImage {
-                width: frame.width,
-                height: frame.height,
-                pixels,
+    let batch = rayon::current_num_threads().max(1) as u32;
+    let mut frames = Vec::with_capacity(count as usize);
+    for start in (0..count).step_by(batch as usize) {
+        let done: Vec<Result<RgbImage, String>> = (start..(start + batch).min(count))
+            .into_par_iter()
+            .map(|i| {
+                let frame = render_frame(world, i, count);
+                bar.inc(1);
+                frame
             })
-        })
-        .collect();
+            .collect();
+        for frame in done {
+            frames.push(frame?);
+        }
+    }
     bar.finish_and_clear();
-    frames
+    Ok(frames)
 }
 
 pub fn run(args: &TurntableArgs) -> Result<(), String> {
