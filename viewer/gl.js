@@ -1,7 +1,8 @@
 // gl.js: WebGL2 drawing. Programs from phong.vert / phong.frag (the vertex shader's
 // `#include "phong.frag" model` line is replaced by the fragment shader's model region), mesh
 // buffers (indexed for Gouraud and Phong; one vertex per triangle corner, with the triangle's
-// world centroid and face normal, for flat, and for Phong with shadows), each run of faces with
+// world centroid and face normal, for flat, and for Phong and Gouraud with shadows; Gouraud
+// with shadows also reads its triangles' corners from a texture), each run of faces with
 // its material (the mesh file's, with the object's keys over it: SPEC §6) and texture
 // (mipmapped, trilinear), a wireframe overlay, one or three viewports, multisampling (SPEC §8)
 // and shadow maps (SPEC §7, drawn by shadow.js before the frame when the lights or the objects
@@ -12,6 +13,9 @@ import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObjec
 import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
 
 const INCLUDE = /^#include "phong\.frag" model\s*$/m;
+/** Texels a row of a corner texture (phong.frag's CORNER_TEXELS_PER_ROW; WebGL2 guarantees
+ * textures this wide). */
+const CORNER_ROW = 2048;
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
 export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth', 'shadow'];
 export const SAMPLE_COUNTS = [1, 4, 8, 16];
@@ -197,8 +201,8 @@ export class Renderer {
 
   /** The buffers of mesh `key` placed by `m` with one vertex per triangle corner, each
    * carrying its vertex normal and the triangle's world centroid and unit face normal (as
-   * flat.rs's flat_sample computes them, in world space): flat shading, and Phong shading
-   * with shadows (the lookup takes the triangle's face normal, SPEC §7). */
+   * flat.rs's flat_sample computes them, in world space): flat shading, and Phong and
+   * Gouraud shading with shadows (the lookup takes the triangle's face normal, SPEC §7). */
   cornerBuffers(key, m) {
     const mesh = this.meshes.get(key);
     const id = Array.from(m).join(',');
@@ -234,6 +238,43 @@ export class Renderer {
     };
     mesh.corners.set(id, bufs);
     return bufs;
+  }
+
+  /** Mesh `key`'s triangles for Gouraud shading under shadows, which lights each triangle's
+   * corners in the fragment shader (phong.frag's u_corners): an RGB32F texture, CORNER_ROW
+   * texels a row, triangle t's three object-space corner positions at texels 6t…6t + 2 and their
+   * vertex normals at 6t + 3…6t + 5 (72 bytes a triangle). Built on the first such draw and
+   * kept with the mesh (it does not depend on the placement). The shader finds triangle t as
+   * gl_VertexID / 3 of the per-corner draw. */
+  cornerTexture(key) {
+    const mesh = this.meshes.get(key);
+    if (mesh.cornerTexture) return mesh.cornerTexture;
+    const gl = this.gl;
+    const { positions, normals, indices } = mesh.source;
+    const texels = 2 * indices.length;
+    const rows = Math.max(1, Math.ceil(texels / CORNER_ROW));
+    if (rows > gl.getParameter(gl.MAX_TEXTURE_SIZE)) {
+      throw new Error(`${key}: ${indices.length / 3} triangles are more than a corner texture holds on this GPU`);
+    }
+    const data = new Float32Array(rows * CORNER_ROW * 3);
+    for (let t = 0; t < indices.length / 3; t++) {
+      for (let k = 0; k < 3; k++) {
+        const v = indices[3 * t + k] * 3;
+        data.set(positions.subarray(v, v + 3), (6 * t + k) * 3);
+        data.set(normals.subarray(v, v + 3), (6 * t + 3 + k) * 3);
+      }
+    }
+    const texture = gl.createTexture();
+    gl.activeTexture(gl.TEXTURE2);
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGB32F, CORNER_ROW, rows, 0, gl.RGB, gl.FLOAT, data);
+    // Read with texelFetch only; NEAREST without mip levels makes the texture complete.
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.activeTexture(gl.TEXTURE0);
+    mesh.cornerTexture = texture;
+    return texture;
   }
 
   attrib(index, buffer, size = 3) {
@@ -356,6 +397,7 @@ function setShadowUniforms(r, lightCount) {
     gl.uniform1f(r.loc(`u_shadow_texel[${i}]`), l.texel);
   }
   gl.uniform1i(r.loc('u_shadow_maps'), 1);
+  gl.uniform1i(r.loc('u_corners'), 2);
   gl.activeTexture(gl.TEXTURE1);
   gl.bindTexture(gl.TEXTURE_2D_ARRAY, r.shadows.texture);
   gl.activeTexture(gl.TEXTURE0);
@@ -427,8 +469,12 @@ function drawObject(r, o, shading, srgb) {
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
   gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
-  // One vertex per corner where the shader needs the triangle's face normal.
-  const perCorner = shading === 'flat' || (shading === 'phong' && r.shadowFrame.on);
+  // One vertex per corner where the shader needs the triangle's face normal (and, for
+  // Gouraud, its corners: phong.frag lights them per fragment under shadows).
+  const perCorner = shading === 'flat' || r.shadowFrame.on;
+  gl.activeTexture(gl.TEXTURE2);
+  gl.bindTexture(gl.TEXTURE_2D, shading === 'gouraud' && r.shadowFrame.on ? r.cornerTexture(key) : null);
+  gl.activeTexture(gl.TEXTURE0);
   if (perCorner) {
     const b = r.cornerBuffers(key, m);
     r.attrib(0, b.positions);

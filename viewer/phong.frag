@@ -10,7 +10,9 @@
 // Blinn-Phong replaces max(V·R, 0) by max(n·H, 0), H = normalize(L + V). The ambient term is
 // never attenuated. 0^0 is 1. Output: round(255·clamp(I)) (linear unless the scene says srgb).
 // Shadows (SPEC §7): each light's diffuse and specular times its visibility from the shadow maps
-// (shadow_visibility: the bias rule and the filter of crates/phong/src/shadow/lookup.rs).
+// (shadow_visibility: the bias rule and the filter of crates/phong/src/shadow/lookup.rs), taken
+// at the fragment's own point in every shading: flat and Gouraud light where they always do (the
+// centroid, the corners) and weigh each light's share there by the fragment's visibility.
 precision highp float;
 precision highp int;
 
@@ -250,43 +252,117 @@ float shadow_visibility(int i, vec3 p, vec3 face, vec3 to_light) {
   return pcf(layer, at);
 }
 
-/// Evaluates the reflection model at one point of a surface of unit geometric normal `face`:
-/// ambient once, then diffuse and specular summed over the lights, each light that casts
-/// shadows and can light the point seen with its visibility (shade_with, as shadow/mod.rs's
-/// shade_point calls it). `shadow` is the mean of those visibilities, 1 where there is none
-/// (the `shadow` image). u_ambient is Ia (colour × intensity).
-Terms shade(vec3 p_world, vec3 normal, vec3 face, vec3 eye, out float shadow) {
-  vec3 n = normal;
-  vec3 to_eye = normalize_or_zero(eye - p_world);
-  Terms terms = Terms(u_ambient * u_material.ka * u_material.ambient_color, vec3(0.0), vec3(0.0));
-  float seen_sum = 0.0;
-  int seen_count = 0;
+/// Whether a light arriving from `to_light` with `f_att` (× cone) reaches a surface of unit
+/// normal n (phong.rs's can_light): f_att finite and positive, L·n > 0. A light exactly at the
+/// point has no direction (and 1/d² is infinite): it adds nothing.
+bool can_light(float f_att, vec3 to_light, vec3 n) {
+  return !(isnan(f_att) || f_att <= 0.0 || isinf(f_att) || to_light == vec3(0.0))
+    && dot(n, to_light) > 0.0;
+}
+
+/// `Ia·ka·Ca`: the ambient term, which no light and no shadow changes (u_ambient is Ia, colour ×
+/// intensity).
+vec3 ambient_term() {
+  return u_ambient * u_material.ka * u_material.ambient_color;
+}
+
+/// One light's diffuse and specular at a point.
+struct LightShare {
+  vec3 diffuse;   // Ip·f_att·kd·Cd·(L·n), times the visibility it was computed with
+  vec3 specular;  // Ip·f_att·ks·Cs·spec, times the visibility it was computed with
+};
+
+/// Light i's share at p_world (unit normal n; to_eye the unit direction to the eye) seen with
+/// visibility `seen`; zero where it cannot light the point or is not seen (phong.rs's
+/// shade_each, for one light).
+LightShare light_share(int i, vec3 p_world, vec3 n, vec3 to_eye, float seen) {
+  LightShare share = LightShare(vec3(0.0), vec3(0.0));
+  vec3 to_light;
+  float f_att;
+  incident(u_lights[i], p_world, to_light, f_att);
+  if (!can_light(f_att, to_light, n) || seen <= 0.0) return share;
+  float n_dot_l = dot(n, to_light);
+  float lobe = u_specular == BLINN_LOBE
+    ? dot(n, normalize_or_zero(to_light + to_eye))
+    : dot(reflect_about(to_light, n), to_eye);
+  float spec = pow_spec(max(lobe, 0.0), u_material.shininess);
+  vec3 energy = u_lights[i].radiance * (f_att * seen);
+  share.diffuse = energy * (u_material.kd * n_dot_l) * u_material.color;
+  share.specular = energy * (u_material.ks * spec) * u_material.specular_color;
+  return share;
+}
+
+/// A running mean of visibilities (the `shadow` value), 1 when empty.
+struct MeanVisibility {
+  float sum;
+  int count;
+};
+
+float mean_value(MeanVisibility mean) {
+  return mean.count == 0 ? 1.0 : mean.sum / float(mean.count);
+}
+
+/// Light i's visibility at p (unit shading normal n, on a face of unit geometric normal
+/// `face`), as shadow/mod.rs's visibility_of takes it: for a light that casts shadows and can
+/// light p, its shadow-map lookup, which also enters `mean`; 1 for any other light.
+float visibility_at(int i, vec3 p, vec3 n, vec3 face, inout MeanVisibility mean) {
+  if (!u_shadows || u_shadow_layer[i] < 0) return 1.0;
+  vec3 to_light;
+  float f_att;
+  incident(u_lights[i], p, to_light, f_att);
+  if (!can_light(f_att, to_light, n)) return 1.0;
+  float seen = shadow_visibility(i, p, face, to_light);
+  mean.sum += seen;
+  mean.count++;
+  return seen;
+}
+
+/// Where the model is evaluated for a fragment (SPEC §2): `count` points, point k at p[k] with
+/// unit normal n[k] and its result weighted by weight[k]. Phong: the fragment's own point;
+/// flat: the triangle's centroid; Gouraud under shadows: the triangle's three corners, weighted
+/// by the fragment's barycentrics.
+struct LitPoints {
+  int count;
+  vec3 p[3];
+  vec3 n[3];
+  float weight[3];
+};
+
+/// The one point p with unit normal n, weight 1 (the other entries are not read).
+LitPoints lit_at(vec3 p, vec3 n) {
+  return LitPoints(1, vec3[3](p, p, p), vec3[3](n, n, n), float[3](1.0, 0.0, 0.0));
+}
+
+/// The model's terms for a fragment at p (unit shading normal `normal`, on a face of unit
+/// geometric normal `face`), evaluated at `lit`: ambient once, then each light's share at each
+/// lit point, weighted, times the light's visibility at p itself, since visibility is per pixel
+/// in every shading (SPEC §7) though flat and Gouraud light elsewhere. `shadow` is p's shadow
+/// value. With `lit` at p this is shadow/mod.rs's shade_point; at the centroid flat.rs's
+/// pixel_sample; at the corners gouraud.rs's sample_with_bary (the interpolated shares weighed by
+/// the visibilities; the ambient term is the same at every corner).
+Terms shade_lit(LitPoints lit, vec3 p, vec3 normal, vec3 face, out float shadow) {
+  vec3 to_eye[3];
+  for (int k = 0; k < 3; k++) to_eye[k] = normalize_or_zero(u_eye - lit.p[k]);
+  Terms terms = Terms(ambient_term(), vec3(0.0), vec3(0.0));
+  MeanVisibility mean = MeanVisibility(0.0, 0);
   for (int i = 0; i < MAX_LIGHTS; i++) {
     if (i >= u_light_count) break;
-    vec3 to_light;
-    float f_att;
-    incident(u_lights[i], p_world, to_light, f_att);
-    // A light exactly at the point has no direction (and 1/d² is infinite): it adds nothing.
-    if (isnan(f_att) || f_att <= 0.0 || isinf(f_att) || to_light == vec3(0.0)) continue;
-    float n_dot_l = dot(n, to_light);
-    if (n_dot_l <= 0.0) continue;
-    float seen = 1.0;
-    if (u_shadows && u_shadow_layer[i] >= 0) {
-      seen = shadow_visibility(i, p_world, face, to_light);
-      seen_sum += seen;
-      seen_count++;
+    float seen = visibility_at(i, p, normal, face, mean);
+    for (int k = 0; k < 3; k++) {
+      if (k >= lit.count) break;
+      LightShare share = light_share(i, lit.p[k], lit.n[k], to_eye[k], seen);
+      terms.diffuse += lit.weight[k] * share.diffuse;
+      terms.specular += lit.weight[k] * share.specular;
     }
-    if (seen <= 0.0) continue;
-    float lobe = u_specular == BLINN_LOBE
-      ? dot(n, normalize_or_zero(to_light + to_eye))
-      : dot(reflect_about(to_light, n), to_eye);
-    float spec = pow_spec(max(lobe, 0.0), u_material.shininess);
-    vec3 energy = u_lights[i].radiance * (f_att * seen);
-    terms.diffuse += energy * (u_material.kd * n_dot_l) * u_material.color;
-    terms.specular += energy * (u_material.ks * spec) * u_material.specular_color;
   }
-  shadow = seen_count == 0 ? 1.0 : seen_sum / float(seen_count);
+  shadow = mean_value(mean);
   return terms;
+}
+
+/// The model at one point of a surface of unit geometric normal `face`, each light seen with
+/// its visibility there (shadow/mod.rs's shade_point); `shadow` is the point's shadow value.
+Terms shade(vec3 p_world, vec3 normal, vec3 face, out float shadow) {
+  return shade_lit(lit_at(p_world, normal), p_world, normal, face, shadow);
 }
 
 /// The term the view shows (the final colour for the views that are not a term).
@@ -328,12 +404,39 @@ in vec3 v_front;              // Gouraud: the vertex colours lit with n (texture
 in vec3 v_front_rest;
 in vec3 v_back;               // ... and with −n
 in vec3 v_back_rest;
-in float v_shadow_front;      // Gouraud: the vertices' shadow values lit with n and with −n
-in float v_shadow_back;
 flat in vec3 v_centroid;      // flat: the triangle's centroid ...
-flat in vec3 v_face_normal;   // ... and geometric face normal (world space; Phong with shadows
-                              // too: the shadow lookup's face, as per_pixel.rs takes it)
+flat in vec3 v_face_normal;   // ... and geometric face normal (world space; Phong and Gouraud
+                              // with shadows too: the shadow lookup's face)
+flat in int v_triangle;       // Gouraud with shadows: the triangle drawn (an index into
+                              // u_corners) ...
+in vec3 v_bary;               // ... and the fragment's perspective-correct barycentrics in it
 out vec4 frag_color;
+
+// Gouraud with shadows: each triangle's three corners, object space, as RGB32F texels
+// CORNER_TEXELS_PER_ROW a row: triangle t's positions are texels 6t, 6t + 1, 6t + 2 and its
+// vertex normals the next three (gl.js's cornerTexture).
+const int CORNER_TEXELS_PER_ROW = 2048;
+uniform highp sampler2D u_corners;
+uniform mat4 u_world_from_object;   // as phong.vert places the vertices
+uniform mat3 u_normal_from_object;
+
+/// Texel `i` of u_corners.
+vec3 corner_texel(int i) {
+  return texelFetch(u_corners, ivec2(i % CORNER_TEXELS_PER_ROW, i / CORNER_TEXELS_PER_ROW), 0).rgb;
+}
+
+/// Gouraud's lit points under shadows: the corners of `triangle` with their vertex normals ×
+/// `side`, weighted by the fragment's barycentrics b.
+LitPoints triangle_corners(int triangle, vec3 b, float side) {
+  LitPoints lit;
+  lit.count = 3;
+  for (int k = 0; k < 3; k++) {
+    lit.p[k] = (u_world_from_object * vec4(corner_texel(6 * triangle + k), 1.0)).xyz;
+    lit.n[k] = normalize_or_zero(u_normal_from_object * corner_texel(6 * triangle + 3 + k)) * side;
+    lit.weight[k] = b[k];
+  }
+  return lit;
+}
 
 /// The sRGB transfer function (IEC 61966-2-1), as target.rs's srgb_encode.
 float srgb_encode(float c) {
@@ -356,13 +459,17 @@ void main() {
     c = normal * 0.5 + 0.5;
   } else if (u_view == VIEW_UNLIT) {
     c = u_material.color * texel;
-  } else if (u_shading == GOURAUD) {
+  } else if (u_shading == GOURAUD && !u_shadows) {
+    // The vertex colours, interpolated; every visibility is 1.
     c = gl_FrontFacing ? v_front * texel + v_front_rest : v_back * texel + v_back_rest;
-    shadow = gl_FrontFacing ? v_shadow_front : v_shadow_back;
-  } else if (u_shading == FLAT) {
-    c = select_term(textured_terms(shade(v_centroid, normal, v_face_normal, u_eye, shadow), texel));
   } else {
-    c = select_term(textured_terms(shade(v_p_world, normal, v_face_normal, u_eye, shadow), texel));
+    // One call for every shading, lit where the shading says and each light weighed by its
+    // visibility at this fragment: SwiftShader's frame time grows with every branch the shader
+    // has, taken or not (measured), so the shadow lookups are written once.
+    LitPoints lit = lit_at(v_p_world, normal);
+    if (u_shading == FLAT) lit = lit_at(v_centroid, normal);
+    if (u_shading == GOURAUD) lit = triangle_corners(v_triangle, v_bary, side);
+    c = select_term(textured_terms(shade_lit(lit, v_p_world, normal, v_face_normal, shadow), texel));
   }
   if (u_view == VIEW_SHADOW) {
     // A visibility, not a colour: never sRGB-encoded (target.rs).
