@@ -2,9 +2,10 @@
 // 1024² texture: mipmapped trilinear filtering in both) and bunny.ply through `phong view` on
 // the mesh (the automatic camera of scene::mesh_scene), for every shading and every term, with
 // 1 sample per pixel and with 4 (SPEC §8; WebGL draws multisampled then); shadow maps (SPEC §7)
-// on the default scene and on a scene lit by a spot and a directional light, both filters; each
-// pair must reach PSNR >= 35 dB, and each shadow image (a visibility) have at most 1% of its
-// pixels more than 0.25 apart. Prints the table.
+// on the default scene, on a scene lit by a spot and a directional light and on the README's
+// materials scene (textures, a mesh of six material groups), both filters; each pair must reach
+// PSNR >= 35 dB, and each shadow image (a visibility) have at most 1% of its pixels more than
+// 0.25 apart. Prints the table.
 
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -98,11 +99,12 @@ after(() => {
   console.log(lines.join('\n'));
 });
 
-/** The default scene (320×240) with `shadows = "map"`, changed by `edit`, for each filter: every
- * shading's final and shadow images with 1 sample, Phong's with 4. The maps are the scene's
- * 2048² (drawn once: they depend on neither the shading nor the filter). */
-async function shadowParity(name, edit) {
-  const server = await startServer([]);
+/** The server's scene for `args` (the default scene without any) at 320×240 with
+ * `shadows = "map"`, changed by `edit`, for each filter: every shading's final and shadow images
+ * with 1 sample, Phong's with 4. The maps are the scene's 2048² (drawn once: they depend on
+ * neither the shading nor the filter). */
+async function shadowParity(name, edit, args = []) {
+  const server = await startServer(args);
   const chrome = await launch();
   try {
     const scene = await smallDefaultScene(server.url, 320, 240);
@@ -171,6 +173,13 @@ test('shadow maps from a spot and a directional light: WebGL matches the CPU ren
       material: { color: [0.3, 0.6, 0.9] } });
   });
   assertAll('maps: spot + directional');
+});
+
+test('shadow maps on the materials scene (textures, a mesh of six material groups): WebGL matches the CPU renderer (PSNR >= 35 dB, shadow images <= 1% apart), hard and PCF, every shading', async () => {
+  // Gouraud under shadows reads each triangle's corners by its index in the draw: the cube's
+  // runs of faces start past the first triangle.
+  await shadowParity('maps: materials scene', () => {}, [join(ROOT, 'docs/scenes/materials.toml')]);
+  assertAll('maps: materials scene');
 });
 
 test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples',
