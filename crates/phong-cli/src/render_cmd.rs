@@ -18,7 +18,7 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "OUT.png", default_value = "phong.png")]
     output: PathBuf,
     /// Per-term images to write as well: a comma-separated list of ambient, diffuse, specular,
-    /// unlit, normal, depth, shadow, or `all` [default: none].
+    /// unlit, normal, depth, depth_linear, shadow, or `all` [default: none].
     #[arg(long, value_name = "TERMS", value_delimiter = ',')]
     aov: Vec<String>,
     /// Print triangle, fragment and per-stage time counts.

@@ -162,6 +162,7 @@ impl FrameImages {
         for &aov in layers {
             let pixels = match aov {
                 Aov::Depth => TermPixels::Plane(frame.depth.clone()),
+                Aov::DepthLinear => TermPixels::Plane(frame.linear_depth()),
                 Aov::Shadow => {
                     let layer = frame.layer(Aov::Shadow).unwrap_or_default();
                     TermPixels::Plane(layer.iter().map(|v| v.x).collect())

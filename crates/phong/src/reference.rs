@@ -63,7 +63,13 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
         }
     }
     let mut frame = Frame::default();
-    frame.reset(width as u32, height as u32, world.encoding, layers);
+    let depth_range = [world.camera.near, world.camera.far];
+    frame.reset(
+        [width as u32, height as u32],
+        world.encoding,
+        layers,
+        depth_range,
+    );
     let background = Pixel::uniform(world.background);
     for i in 0..pixels {
         let (x, y) = ((i % width) as i32, (i / width) as i32);
@@ -107,7 +113,7 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
                 Aov::Unlit => px.unlit,
                 Aov::Normal => px.normal_image,
                 Aov::Shadow => Vec3::splat(px.shadow),
-                Aov::Final | Aov::Depth => px.total,
+                Aov::Final | Aov::Depth | Aov::DepthLinear => px.total,
             };
         }
         if !frame.depth.is_empty() {

@@ -145,8 +145,9 @@ pub(crate) fn render_frame(
         bin_ranges(&front.ranges, world.viewport, bins)
     });
     let (width, height) = (world.viewport.width, world.viewport.height);
+    let depth_range = [world.camera.near, world.camera.far];
     timed(&mut t.resolve, || {
-        frame.reset(width, height, world.encoding, options.layers)
+        frame.reset([width, height], world.encoding, options.layers, depth_range)
     });
     let layered = !frame.layers.is_empty();
     let shader = ShadePass::new(world, tris, prelit, occluders, layered, paths.shade);

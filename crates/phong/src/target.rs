@@ -22,21 +22,30 @@ pub enum Aov {
     Normal,
     /// The depth buffer as 16-bit grey, far = white.
     Depth,
+    /// The distance from the eye along the view axis as 16-bit grey, linear from the near
+    /// plane (black) to the far plane (white): the depth buffer made readable.
+    DepthLinear,
     /// The mean visibility of the shadow-casting lights (SPEC §7) as 8-bit grey.
     Shadow,
 }
 
 impl Aov {
     /// Every per-term image, in the order `--aov all` writes them.
-    pub const TERMS: [Aov; 7] = [
+    pub const TERMS: [Aov; 8] = [
         Aov::Ambient,
         Aov::Diffuse,
         Aov::Specular,
         Aov::Unlit,
         Aov::Normal,
         Aov::Depth,
+        Aov::DepthLinear,
         Aov::Shadow,
     ];
+
+    /// Whether this image is made from the depth buffer (and so needs it kept).
+    pub fn from_depth(self) -> bool {
+        matches!(self, Aov::Depth | Aov::DepthLinear)
+    }
 
     /// The name used on the command line and in file names (`out.diffuse.png`).
     pub fn name(self) -> &'static str {
@@ -48,6 +57,7 @@ impl Aov {
             Aov::Unlit => "unlit",
             Aov::Normal => "normal",
             Aov::Depth => "depth",
+            Aov::DepthLinear => "depth_linear",
             Aov::Shadow => "shadow",
         }
     }
@@ -67,7 +77,7 @@ impl FromStr for Aov {
             .chain(Aov::TERMS)
             .find(|a| a.name() == s)
             .ok_or_else(|| {
-                format!("unknown image '{s}': expected ambient, diffuse, specular, unlit, normal, depth, shadow or all")
+                format!("unknown image '{s}': expected ambient, diffuse, specular, unlit, normal, depth, depth_linear, shadow or all")
             })
     }
 }
@@ -86,9 +96,11 @@ pub struct Frame {
     pub rgba: Vec<u32>,
     /// How [`Frame::rgba`] was encoded (the world's encoding).
     pub encoding: Encoding,
-    /// Window-space depth, 1.0 (far) where nothing was drawn; empty unless [`Aov::Depth`] was
-    /// requested.
+    /// Window-space depth, 1.0 (far) where nothing was drawn; empty unless [`Aov::Depth`] or
+    /// [`Aov::DepthLinear`] was requested.
     pub depth: Vec<f32>,
+    /// The camera's near and far plane distances, which map window depth back to distance.
+    pub depth_range: [f32; 2],
     /// Requested linear colour images (`Final`, `Ambient`, `Diffuse`, `Specular`, `Unlit`,
     /// `Normal`), in the order requested.
     pub layers: Vec<(Aov, Vec<Vec3>)>,
@@ -121,25 +133,33 @@ impl fmt::Display for ImageError {
 impl std::error::Error for ImageError {}
 
 impl Frame {
-    /// Prepares the frame for a `width × height` render in `encoding` with `layers`. Buffers
-    /// are reused when their size is right; the renderer then writes every pixel of each.
-    pub(crate) fn reset(&mut self, width: u32, height: u32, encoding: Encoding, layers: &[Aov]) {
+    /// Prepares the frame for a `width × height` render in `encoding` with `layers`, by a
+    /// camera of near and far planes `depth_range`. Buffers are reused when their size is
+    /// right; the renderer then writes every pixel of each.
+    pub(crate) fn reset(
+        &mut self,
+        [width, height]: [u32; 2],
+        encoding: Encoding,
+        layers: &[Aov],
+        depth_range: [f32; 2],
+    ) {
         let len = width as usize * height as usize;
         self.width = width;
         self.height = height;
         self.encoding = encoding;
+        self.depth_range = depth_range;
         if self.rgba.len() != len {
             // Zeroed pages from the allocator: the first write faults them in, in parallel.
             self.rgba = vec![0; len];
         }
-        if !layers.contains(&Aov::Depth) {
+        if !layers.iter().any(|a| a.from_depth()) {
             self.depth = Vec::new();
         } else if self.depth.len() != len {
             self.depth = vec![1.0; len];
         }
         let mut colour: Vec<Aov> = Vec::new();
         for &aov in layers {
-            if aov != Aov::Depth && !colour.contains(&aov) {
+            if !aov.from_depth() && !colour.contains(&aov) {
                 colour.push(aov);
             }
         }
@@ -185,27 +205,41 @@ impl Frame {
 
     /// 16-bit depth codes `round(65535·z)`, far = 65535.
     pub fn depth16(&self) -> Vec<u16> {
+        sixteen_bit(&self.depth)
+    }
+
+    /// The distance along the view axis of each pixel's depth, as a fraction of the way from
+    /// the near plane (0) to the far plane (1; also where nothing was drawn). Window depth
+    /// `z` is OpenGL's: `z_ndc = 2z − 1`, `d = 2nf / (f + n − z_ndc·(f − n))`.
+    pub fn linear_depth(&self) -> Vec<f32> {
+        let [n, f] = self.depth_range.map(f64::from);
         self.depth
             .iter()
-            .map(|z| (z.clamp(0.0, 1.0) * 65535.0).round() as u16)
+            .map(|&z| {
+                let ndc = 2.0 * f64::from(z) - 1.0;
+                let d = 2.0 * n * f / (f + n - ndc * (f - n));
+                ((d - n) / (f - n)).clamp(0.0, 1.0) as f32
+            })
             .collect()
     }
 
-    /// PNG file bytes of one image: 8-bit RGB for colour images, 16-bit grey for `Depth`,
+    /// PNG file bytes of one image: 8-bit RGB for colour images, 16-bit grey for `Depth` and
+    /// `DepthLinear`,
     /// 8-bit grey `round(255·v)` for `Shadow` (a visibility, not a colour: never sRGB-encoded).
     pub fn png(&self, aov: Aov, encoding: Encoding) -> Result<Vec<u8>, ImageError> {
         let mut out = Vec::new();
         let mut enc = png::Encoder::new(&mut out, self.width, self.height);
-        let data = if aov == Aov::Depth {
+        let data = if aov.from_depth() {
             enc.set_color(png::ColorType::Grayscale);
             enc.set_depth(png::BitDepth::Sixteen);
             if self.depth.len() != self.width as usize * self.height as usize {
-                return Err(ImageError::Missing(Aov::Depth));
+                return Err(ImageError::Missing(aov));
             }
-            self.depth16()
-                .iter()
-                .flat_map(|d| d.to_be_bytes())
-                .collect()
+            let codes = match aov {
+                Aov::Depth => self.depth16(),
+                _ => sixteen_bit(&self.linear_depth()),
+            };
+            codes.iter().flat_map(|d| d.to_be_bytes()).collect()
         } else if aov == Aov::Shadow {
             enc.set_color(png::ColorType::Grayscale);
             enc.set_depth(png::BitDepth::Eight);
@@ -221,7 +255,7 @@ impl Frame {
             enc.set_depth(png::BitDepth::Eight);
             self.rgb8(aov, encoding)?
         };
-        if encoding == Encoding::Srgb && aov != Aov::Depth && aov != Aov::Shadow {
+        if encoding == Encoding::Srgb && !aov.from_depth() && aov != Aov::Shadow {
             enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         }
         let png_err = |e: png::EncodingError| ImageError::Png(e.to_string());
@@ -230,4 +264,12 @@ impl Frame {
         writer.finish().map_err(png_err)?;
         Ok(out)
     }
+}
+
+/// 16-bit codes `round(65535·v)` of values clamped to [0, 1].
+fn sixteen_bit(values: &[f32]) -> Vec<u16> {
+    values
+        .iter()
+        .map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16)
+        .collect()
 }

@@ -61,10 +61,11 @@ def render(
 
     Returns the final image as an :class:`Image` (an ``(H, W, 3)`` uint8 NumPy array). With
     ``aovs`` (names of per-term images: ambient, diffuse, specular, unlit, normal, depth,
-    shadow, or ``"all"``) returns a dict: ``"final"`` and each term; the colour terms are
-    ``(H, W, 3)`` uint8 Images (the pixels of ``phong render --aov``'s PNGs), ``depth`` is
-    ``(H, W)`` float32 window depth (1 = far, where nothing is drawn) and ``shadow`` ``(H,
-    W)`` float32 visibility in [0, 1].
+    depth_linear, shadow, or ``"all"``) returns a dict: ``"final"`` and each term; the colour
+    terms are ``(H, W, 3)`` uint8 Images (the pixels of ``phong render --aov``'s PNGs),
+    ``depth`` is ``(H, W)`` float32 window depth (1 = far, where nothing is drawn),
+    ``depth_linear`` the ``(H, W)`` float32 distance along the view axis from the near plane
+    (0) to the far plane (1), and ``shadow`` ``(H, W)`` float32 visibility in [0, 1].
 
     Raises ``ValueError`` (an argument out of range, a scene that cannot be built) or
     ``FileNotFoundError`` (a mesh or texture file that is not there), with the CLI's message.

@@ -150,7 +150,7 @@ pub(crate) fn store_value(seg: &mut Segment, i: usize, v: &PixelValue, encoding:
             Aov::Unlit => v.unlit,
             Aov::Normal => v.normal_image,
             Aov::Shadow => Vec3::splat(v.shadow),
-            Aov::Final | Aov::Depth => v.total,
+            Aov::Final | Aov::Depth | Aov::DepthLinear => v.total,
         };
     }
 }

@@ -396,3 +396,35 @@ fn specular_peaks_where_view_and_reflection_align() {
         "peak at {p:?}"
     );
 }
+
+/// The linear depth image (`depth_linear`) is the distance along the view axis, from near
+/// (0) to far (1): on the quad tilted by 60° it follows `5 − z` of the point each pixel sees,
+/// to within 2 of its 65,535 codes, and is 1 (white) where nothing is drawn.
+#[test]
+fn linear_depth_is_the_distance_along_the_view_axis() {
+    let scene = scene(&tilted_quad_scene("type = \"directional\"", "phong", 60.0));
+    let world = scene.to_world(std::path::Path::new(".")).unwrap();
+    let (near, far) = (f64::from(world.camera.near), f64::from(world.camera.far));
+    let frame = render(&scene);
+    let linear = frame.linear_depth();
+    let n = quad_normal(60.0);
+    let (mut checked, mut worst) = (0, 0.0_f64);
+    for y in 0..H {
+        for x in 0..W {
+            let got = f64::from(linear[(y * W + x) as usize]);
+            let want = if covered(&frame, x, y) {
+                checked += 1;
+                ((EYE[2] - hit_plane(x, y, n)[2]) - near) / (far - near)
+            } else {
+                1.0
+            };
+            worst = worst.max((got - want).abs() * 65535.0);
+        }
+    }
+    assert!(checked > 500, "{checked} covered pixels");
+    assert!(worst <= 2.0, "linear depth off by {worst:.2} codes");
+    let png = frame
+        .png(Aov::DepthLinear, phong::Encoding::Linear)
+        .unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
