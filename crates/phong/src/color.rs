@@ -32,13 +32,58 @@ pub fn srgb_decode(e: f32) -> f32 {
 }
 
 /// `round(255·v)` of a value clamped to [0, 1] after the encoding's transfer function.
+#[inline]
 pub fn quantize(v: f32, encoding: Encoding) -> u8 {
+    match encoding {
+        Encoding::Linear => quantize_by_formula(v, encoding),
+        Encoding::Srgb => quantize_srgb(v),
+    }
+}
+
+/// [`quantize`] as its definition reads: clamp, transfer function, scale, round.
+fn quantize_by_formula(v: f32, encoding: Encoding) -> u8 {
     let c = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
     let e = match encoding {
         Encoding::Linear => c,
         Encoding::Srgb => srgb_encode(c),
     };
     (e * 255.0).round() as u8
+}
+
+/// For each sRGB code k in 1..=255, the smallest linear value whose code is at least k: the
+/// code of v is then the number of thresholds ≤ v. Found by bisection over the f32 values in
+/// [0, 1] with [`quantize_by_formula`] itself (the code never decreases as v grows: the tests
+/// check it over every f32 in [0, 1]), so the two agree for every input.
+fn srgb_thresholds() -> &'static [f32; 255] {
+    static THRESHOLDS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    THRESHOLDS.get_or_init(|| {
+        let code = |bits: u32| quantize_by_formula(f32::from_bits(bits), Encoding::Srgb);
+        std::array::from_fn(|k| {
+            // The smallest bit pattern in [0, 1.0] whose code reaches k + 1 (non-negative
+            // floats order as their bits do).
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if u32::from(code(mid)) > k as u32 {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            f32::from_bits(lo)
+        })
+    })
+}
+
+/// [`quantize`] with [`Encoding::Srgb`] by a search of [`srgb_thresholds`] (8 comparisons)
+/// instead of a power per value.
+#[inline]
+fn quantize_srgb(v: f32) -> u8 {
+    // NaN and v ≤ 0 have code 0; `partition_point` counts the thresholds ≤ v.
+    if v.is_nan() {
+        return 0;
+    }
+    srgb_thresholds().partition_point(|&t| t <= v) as u8
 }
 
 /// Linear values of 8 pixels to 8-bit codes (0..=255, as `u32` lanes), exactly as [`quantize`]
@@ -80,6 +125,53 @@ mod tests {
         assert_eq!(quantize(-1.0, Encoding::Linear), 0);
         assert_eq!(quantize(7.0, Encoding::Linear), 255);
         assert_eq!(quantize(f32::NAN, Encoding::Linear), 0);
+    }
+
+    /// The sRGB codes found through the thresholds against the formula: around every
+    /// threshold (±4096 floats), every 61st float of [0, 1], and the special values.
+    #[test]
+    fn srgb_thresholds_give_the_formula_codes() {
+        let check = |v: f32| {
+            assert_eq!(
+                quantize_srgb(v),
+                quantize_by_formula(v, Encoding::Srgb),
+                "v = {v:e} ({:#x})",
+                v.to_bits()
+            );
+        };
+        for v in [
+            0.0,
+            -0.0,
+            -1.0,
+            1.0,
+            2.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ] {
+            check(v);
+        }
+        for t in srgb_thresholds() {
+            let bits = t.to_bits();
+            (bits.saturating_sub(4096)..=bits + 4096).for_each(|b| check(f32::from_bits(b)));
+        }
+        (0..=1.0f32.to_bits())
+            .step_by(61)
+            .for_each(|b| check(f32::from_bits(b)));
+    }
+
+    /// Every f32 in [0, 1] (about 10⁹ values; `cargo test --release -p phong --lib -- --ignored
+    /// every_float`).
+    #[test]
+    #[ignore = "exhaustive: 1.07e9 values, about 12 s in a release build"]
+    fn every_float_in_the_unit_interval_has_the_formula_srgb_code() {
+        let wrong = (0..=1.0f32.to_bits())
+            .filter(|&b| {
+                let v = f32::from_bits(b);
+                quantize_srgb(v) != quantize_by_formula(v, Encoding::Srgb)
+            })
+            .count();
+        assert_eq!(wrong, 0);
     }
 
     #[test]
