@@ -94,7 +94,7 @@ impl DepthMap {
     }
 
     /// The depth at texel (x, y), each clamped to the map.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, x: i32, y: i32) -> f32 {
         let last = self.size as i32 - 1;
         let (x, y) = (x.clamp(0, last) as usize, y.clamp(0, last) as usize);
@@ -107,7 +107,7 @@ impl DepthMap {
     /// The 4×4 texels from (x0, y0), when they lie inside one tile of the map: `Some(None)`
     /// where that tile is empty (every texel [`FAR`]), `None` when they straddle tiles or the
     /// map's edge.
-    #[inline]
+    #[inline(always)]
     pub fn block(&self, x0: i32, y0: i32) -> Option<Option<Block<'_>>> {
         let (t, last) = (TILE as i32, self.size as i32 - 4);
         let inside = x0 >= 0 && y0 >= 0 && x0 <= last && y0 <= last;

@@ -104,7 +104,7 @@ impl LightMaps {
 
     /// The visibility in `[0, 1]` of this light, arriving from the unit direction `to_light`, at
     /// `p` on a face of unit geometric normal `face`.
-    #[inline]
+    #[inline(always)]
     pub fn visibility(&self, p: Vec3, face: Vec3, to_light: Vec3) -> f32 {
         let cos_theta = face.dot(to_light);
         let n = if cos_theta >= 0.0 { face } else { -face };
@@ -131,7 +131,7 @@ impl LightMaps {
 
 /// The 3×3 bilinear comparisons around window position `at` (x, y in texels, z the depth),
 /// as one 4×4 weighted sum.
-#[inline]
+#[inline(always)]
 fn pcf(depth: &DepthMap, at: Vec3) -> f32 {
     let (fx, fy) = (at.x - 0.5, at.y - 0.5);
     let (bx, by) = (floor(fx), floor(fy));

@@ -111,8 +111,23 @@ impl Occluders {
 
     /// The visibility of light `i` (0 or 1 by ray, in `[0, 1]` from a filtered map), arriving
     /// from the unit direction `to_light`, at `p` on a triangle of unit geometric normal
-    /// `face`.
+    /// `face`. Inlined, so a map lookup is compiled into the shading kernel that asks for it
+    /// (for its instruction set) and the lookups of a packet's lanes overlap; rays go through
+    /// [`Occluders::ray_visibility`].
+    #[inline(always)]
     pub fn visibility(&self, i: usize, p: Vec3, face: Vec3, to_light: Vec3) -> f32 {
+        match &self.occlusion {
+            Occlusion::Maps(maps) => match &maps[i] {
+                Some(light) => light.visibility(p, face, to_light),
+                None => 1.0,
+            },
+            _ => self.ray_visibility(i, p, face, to_light),
+        }
+    }
+
+    /// [`Occluders::visibility`] by a shadow ray: 0 or 1.
+    #[inline(never)]
+    fn ray_visibility(&self, i: usize, p: Vec3, face: Vec3, to_light: Vec3) -> f32 {
         let side = if face.dot(to_light) >= 0.0 {
             face
         } else {
@@ -120,23 +135,14 @@ impl Occluders {
         };
         let origin = p + side * self.offset;
         // A segment to the light's position (t in (0, 1)), or a ray towards a directional one.
-        let segment = || match self.positions[i] {
+        let (direction, t_max) = match self.positions[i] {
             Some(at) => (at - origin, 1.0),
             None => (to_light, f32::INFINITY),
         };
         let blocked = match &self.occlusion {
-            Occlusion::Maps(maps) => {
-                return match &maps[i] {
-                    Some(light) => light.visibility(p, face, to_light),
-                    None => 1.0,
-                };
-            }
-            Occlusion::Hierarchy(bvh) => {
-                let (direction, t_max) = segment();
-                bvh.occluded(origin, direction, t_max)
-            }
+            Occlusion::Maps(_) => unreachable!("maps are looked up, not traced"),
+            Occlusion::Hierarchy(bvh) => bvh.occluded(origin, direction, t_max),
             Occlusion::Every(tris) => {
-                let (direction, t_max) = segment();
                 let ray = ShearedRay::new(origin, direction);
                 tris.iter().any(|&t| ray.hits(t, t_max))
             }

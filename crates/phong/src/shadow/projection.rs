@@ -46,7 +46,7 @@ pub(crate) enum Footprint {
 
 impl Footprint {
     /// The world size of a texel at `p`.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, p: Vec3) -> f32 {
         match *self {
             Footprint::Constant(w) => w,
@@ -66,7 +66,7 @@ impl Footprint {
 impl MapProjection {
     /// `p`'s window coordinates in the map: texel x and y (texel `i`'s centre at `i + 0.5`,
     /// y down as the rasteriser's) and window depth.
-    #[inline]
+    #[inline(always)]
     pub fn window(&self, p: Vec3, size: u32) -> Vec3 {
         let clip: Vec4 = self.clip_from_world * p.extend(1.0);
         let ndc = clip.truncate() / clip.w;
@@ -227,7 +227,7 @@ const CUBE_FACES: [(Vec3, Vec3); 6] = [
 
 /// The cube face (index into [`cube`]'s faces) that sees the direction `d`: its largest
 /// component, ties to x before y before z.
-#[inline]
+#[inline(always)]
 pub(crate) fn cube_face(d: Vec3) -> usize {
     let a = d.abs();
     if a.x >= a.y && a.x >= a.z {
