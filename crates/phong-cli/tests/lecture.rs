@@ -5,6 +5,9 @@
 
 use base64::Engine;
 use std::path::{Path, PathBuf};
+mod common;
+
+use common::{phong, text};
 use std::process::{Command, Output};
 
 /// Pixels between cells and around the sheet, and the height of a label line
@@ -12,22 +15,6 @@ use std::process::{Command, Output};
 const GAP: u32 = 4;
 const LINE: u32 = 16;
 const BACKGROUND: [u8; 3] = [24, 24, 28];
-
-fn phong(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_phong"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run phong")
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

@@ -345,7 +345,8 @@ fn idle_and_trickling_clients_neither_delay_the_page_nor_hold_the_server() {
     let idle: Vec<TcpStream> = (0..500)
         .map(|_| TcpStream::connect(&server.addr).unwrap())
         .collect();
-    // 50 clients trickling a request head, a byte every 50 ms, for 3 s at most.
+    // 50 clients trickling a request head a byte at a time, for longer than the head timeout
+    // the server was started with.
     let stop = std::sync::atomic::AtomicBool::new(false);
     let head = b"GET /api/scene HTTP/1.1\r\nHost: x\r\nUser-Agent: a-very-slow-client\r\nAccept: */*\r\n\r\n";
     let (page, scene, cut) = std::thread::scope(|s| {

@@ -42,6 +42,7 @@ pub fn render(world: &World, layers: &[Aov]) -> Frame {
     let shading = Shader {
         world,
         occluders: occluders.as_ref(),
+        casting: occluders.as_ref().map(|o| CastingLights::of(world, o)),
     };
     for (k, tri) in tris.iter().enumerate() {
         let [x0, y0, x1, y1] = tri.bbox;
@@ -256,6 +257,8 @@ fn texel_at(
 struct Shader<'a> {
     world: &'a World,
     occluders: Option<&'a Occluders>,
+    /// With shadows, the lights that cast them (whose shares flat and Gouraud keep apart).
+    casting: Option<CastingLights>,
 }
 
 impl Shader<'_> {
@@ -294,13 +297,13 @@ impl Shader<'_> {
                         for (c, shares) in shares.chunks_mut(k).enumerate() {
                             let n = world.normals[vi[c]] * sign;
                             let p = world.positions[vi[c]];
-                            rest[c] = shade_apart(world, &casting, material, p, n, shares);
+                            rest[c] = shade_apart(world, casting, material, p, n, shares);
                         }
                         let terms = Terms::weighted([&rest[0], &rest[1], &rest[2]], w);
                         let share =
                             |j: usize| interpolated([0, 1, 2].map(|c| &shares[c * k + j]), w);
                         let at = [along(&world.positions), normal, face];
-                        weigh_shares(world, occluders, &casting, terms, share, at)
+                        weigh_shares(world, occluders, casting, terms, share, at)
                     }
                     None => {
                         let at = |k: usize| {
@@ -324,9 +327,9 @@ impl Shader<'_> {
                     Some((occluders, casting)) => {
                         let mut shares = vec![LightShare::default(); casting.count()];
                         let rest =
-                            shade_apart(world, &casting, material, centroid, normal, &mut shares);
+                            shade_apart(world, casting, material, centroid, normal, &mut shares);
                         let at = [along(&world.positions), normal, face];
-                        weigh_shares(world, occluders, &casting, rest, |j| shares[j], at)
+                        weigh_shares(world, occluders, casting, rest, |j| shares[j], at)
                     }
                     None => self.lit(material, centroid, normal, face),
                 }
@@ -348,9 +351,8 @@ impl Shader<'_> {
     }
 
     /// The occluders and the lights that cast shadows, when shadows are on.
-    fn shadowed(&self) -> Option<(&Occluders, CastingLights)> {
-        self.occluders
-            .map(|o| (o, CastingLights::of(self.world, o)))
+    fn shadowed(&self) -> Option<(&Occluders, &CastingLights)> {
+        self.occluders.zip(self.casting.as_ref())
     }
 
     /// The reflection model at `p_world` with unit normal `normal`, on a face of unit normal

@@ -4,12 +4,12 @@
 //! apart and weighed by each pixel's own visibility (SPEC §7, [`crate::shadow::shares`]).
 
 use super::phong::{LightShare, Material};
-use super::sample::{Sample, evaluate};
+use super::sample::{Sample, evaluate, evaluate_apart};
 use crate::pipeline::bin::split_id;
 use crate::pipeline::front::TriStore;
 use crate::pipeline::setup::ScreenTri;
 use crate::shadow::Occluders;
-use crate::shadow::shares::{CastingLights, shade_apart, weigh_shares};
+use crate::shadow::shares::{CastingLights, weigh_shares};
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -53,12 +53,7 @@ pub(crate) fn light_triangles(
             let samples = (chunk.iter().zip(shares.chunks_mut(k)))
                 .map(|(t, shares)| {
                     let (material, centroid, normal) = centroid_of(world, t);
-                    Sample {
-                        terms: shade_apart(world, &casting, material, centroid, normal, shares),
-                        unlit: material.color,
-                        normal,
-                        shadow: 1.0,
-                    }
+                    evaluate_apart(world, &casting, material, centroid, normal, shares)
                 })
                 .collect();
             (samples, shares)
@@ -109,7 +104,6 @@ pub(crate) fn pixel_sample(
     let b = b();
     let vi = w.triangles[t.source as usize].map(|i| w.positions[i as usize]);
     let p = vi[0] * b.x + vi[1] * b.y + vi[2] * b.z;
-    let face = w.face_normal(t.source as usize);
     let k = shadowed.casting.count();
     let shares = &shadowed.shares[chunk][i * k..(i + 1) * k];
     let seen = weigh_shares(
@@ -118,7 +112,9 @@ pub(crate) fn pixel_sample(
         &shadowed.casting,
         sample.terms,
         |j| shares[j],
-        [p, sample.normal, face],
+        // The sample's normal is the face normal on the side shown: the geometric face normal
+        // itself as far as a lookup or a ray is concerned (each turns it to the light).
+        [p, sample.normal, sample.normal],
     );
     Sample {
         terms: seen.terms,

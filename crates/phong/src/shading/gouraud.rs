@@ -5,10 +5,10 @@
 //! visibility (SPEC §7, [`crate::shadow::shares`]).
 
 use super::phong::{LightShare, Terms};
-use super::sample::{Sample, evaluate};
+use super::sample::{Sample, evaluate, evaluate_apart};
 use crate::pipeline::setup::ScreenTri;
 use crate::shadow::Occluders;
-use crate::shadow::shares::{CastingLights, interpolated, shade_apart, weigh_shares};
+use crate::shadow::shares::{CastingLights, interpolated, weigh_shares};
 use crate::world::World;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -61,12 +61,7 @@ pub(crate) fn light_vertices(w: &World, occluders: Option<&Occluders>) -> LitVer
             let (p, n) = (w.positions[i], w.normals[i]);
             let (front, back) = shares.split_at_mut(k);
             for (side, normal, shares) in [(0, n, front), (1, -n, back)] {
-                sides[side] = Sample {
-                    terms: shade_apart(w, &casting, m, p, normal, shares),
-                    unlit: m.color,
-                    normal,
-                    shadow: 1.0,
-                };
+                sides[side] = evaluate_apart(w, &casting, m, p, normal, shares);
             }
         });
     LitVertices {

@@ -2,10 +2,11 @@
 //! shading normal; the values a pixel's outputs show (one sample's, or the mean of several);
 //! and how they are written into a segment of the frame.
 
-use super::phong::{Material, Terms};
+use super::phong::{LightShare, Material, Terms};
 use crate::color::{Encoding, pack_rgba, quantize};
 use crate::pipeline::TILE;
 use crate::pipeline::segment::Segment;
+use crate::shadow::shares::{CastingLights, shade_apart};
 use crate::shadow::{Occluders, shade_point};
 use crate::target::Aov;
 use crate::world::World;
@@ -54,6 +55,25 @@ pub(crate) fn evaluate(
         unlit: material.color,
         normal,
         shadow: shaded.shadow,
+    }
+}
+
+/// The sample at `p_world` (unit shading normal `normal`) lit without the casting lights,
+/// whose unshadowed shares go to `shares` (SPEC §7 for flat and Gouraud: see
+/// [`crate::shadow::shares`]); its `shadow` value is each pixel's own.
+pub(crate) fn evaluate_apart(
+    w: &World,
+    casting: &CastingLights,
+    material: &Material,
+    p_world: Vec3,
+    normal: Vec3,
+    shares: &mut [LightShare],
+) -> Sample {
+    Sample {
+        terms: shade_apart(w, casting, material, p_world, normal, shares),
+        unlit: material.color,
+        normal,
+        shadow: 1.0,
     }
 }
 
