@@ -268,6 +268,59 @@ fn bad_scenes_and_meshes_get_400_with_the_cli_message() {
 }
 
 #[test]
+fn check_answers_the_scene_with_every_key_or_the_cli_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    // Scenes a URL hash may hold that the rules refuse: the page shows this message.
+    let objects = |material: &str| {
+        format!("{{\"objects\": [{{\"primitive\": \"sphere\", \"material\": {material}}}]}}")
+    };
+    for scene in [
+        objects("{\"shininess\": \"shiny\"}"),
+        objects("{\"ka\": -5}"),
+        "{\"render\": {\"width\": 100000, \"height\": 100000}}".to_string(),
+        "{\"scene\": {}}".to_string(),
+    ] {
+        std::fs::write(dir.path().join("scene.json"), &scene).unwrap();
+        let expected = cli_error(dir.path(), &["render", "scene.json"]);
+        let (status, body) = post(&server, "/api/check", scene.as_bytes());
+        assert_eq!(status, 400, "{scene}");
+        assert_eq!(String::from_utf8_lossy(&body).trim(), expected);
+    }
+    // Within the renderer's limits but over the viewer's: refused as /api/render refuses it.
+    let (status, body) = post(
+        &server,
+        "/api/check",
+        b"{\"render\": {\"width\": 16384, \"height\": 16384}}",
+    );
+    assert_eq!(status, 400);
+    assert!(String::from_utf8_lossy(&body).contains("at most 16777216 pixels"));
+    // An empty scene passes, with every key filled in and the CLI's two warnings.
+    let (status, body) = post(&server, "/api/check", b"{}");
+    assert_eq!(status, 200);
+    let answer: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(answer["scene"]["render"]["width"], 800);
+    assert!(answer["scene"]["camera"]["fov_y"].is_number());
+    let warnings = answer["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].as_str().unwrap().contains("has no lights"));
+    // The opened scene passes unchanged and without warnings.
+    let (_, opened) = get(&server, "/api/scene");
+    let (status, body) = post(&server, "/api/check", &opened);
+    assert_eq!(status, 200);
+    let answer: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    let opened: serde_json::Value = serde_json::from_slice(&opened).unwrap();
+    assert_eq!(answer["scene"], opened);
+    assert_eq!(answer["warnings"].as_array().unwrap().len(), 0);
+    // What the page needs to refuse before sending.
+    let (status, body) = get(&server, "/api/limits");
+    assert_eq!(status, 200);
+    let limits: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(limits["upload_bytes"], 64 << 20);
+    assert_eq!(limits["max_pixels"], 4096 * 4096);
+}
+
+#[test]
 fn uploads_are_drawn_and_rendered() {
     let dir = tempfile::tempdir().unwrap();
     let server = start(dir.path(), &[]);

@@ -2,6 +2,7 @@
 //! uploads, CPU renders of a posted scene (any term) as PNG, and scene JSON → TOML with the
 //! serializer the CLI reads.
 
+use super::http::{SCENE_LIMIT, UPLOAD_LIMIT};
 use super::reply::{Reply, query_value};
 use super::state::{State, lock};
 use super::vertex;
@@ -23,6 +24,19 @@ pub fn scene(state: &State) -> Reply {
         "application/json",
         state.scene.to_json_string().into_bytes(),
     )
+}
+
+/// `GET /api/limits`: what the server accepts, so the page can refuse before sending:
+/// `{"upload_bytes", "scene_bytes", "max_pixels", "max_image_side"}` (the body limits of
+/// uploads and scene JSON, the largest image rendered here, the renderer's largest side).
+pub fn limits() -> Reply {
+    let limits = serde_json::json!({
+        "upload_bytes": UPLOAD_LIMIT,
+        "scene_bytes": SCENE_LIMIT,
+        "max_pixels": MAX_PIXELS,
+        "max_image_side": phong::scene::MAX_IMAGE_SIDE,
+    });
+    Reply::ok("application/json", limits.to_string().into_bytes())
 }
 
 /// `GET /api/texture/<name>`: a texture the scene names in an object's `material.texture`
@@ -244,6 +258,34 @@ pub fn render(state: &State, query: &str, body: &[u8]) -> Reply {
         Ok(bytes) => Reply::ok("image/png", bytes),
         Err(message) => Reply::text(500, format!("error: {message}")),
     }
+}
+
+/// `POST /api/check`: the posted scene checked by the rules `POST /api/render` applies (the
+/// library's parsing and validation, then the viewer's own: meshes it may read, an image it
+/// may render). A scene that passes is answered with every key filled in (the serializer's
+/// JSON, as `GET /api/scene` gives it) and the CLI's warnings for likely mistakes:
+/// `{"scene": {...}, "warnings": ["warning: ..."]}`; one that fails gets 400 with the message
+/// the CLI prints. The page checks a scene from its URL hash this way before building on it.
+pub fn check(state: &State, body: &[u8]) -> Reply {
+    let scene = match parse_scene(body).and_then(|s| check_renderable(state, &s).map(|()| s)) {
+        Ok(scene) => scene,
+        Err(reply) => return reply,
+    };
+    let mut warnings = Vec::new();
+    if scene.lights.is_empty() {
+        warnings.push(format!(
+            "warning: {SCENE_NAME} has no lights: only the ambient term lights the image"
+        ));
+    }
+    if scene.objects.is_empty() {
+        warnings.push(format!(
+            "warning: {SCENE_NAME} has no objects: the image is the background only"
+        ));
+    }
+    let checked: serde_json::Value =
+        serde_json::from_str(&scene.to_json_string()).expect("a serialised scene is JSON");
+    let answer = serde_json::json!({ "scene": checked, "warnings": warnings });
+    Reply::ok("application/json", answer.to_string().into_bytes())
 }
 
 /// `POST /api/toml`: the posted scene JSON as the TOML `phong render` reads.

@@ -53,7 +53,7 @@ fn read_body(incoming: &mut Incoming, limit: usize) -> Result<Vec<u8>, Reply> {
 pub fn body_limit(method: &str, path: &str) -> usize {
     match (method, path) {
         ("POST", p) if p.starts_with("/api/upload/") => UPLOAD_LIMIT,
-        ("POST", "/api/render" | "/api/toml") => SCENE_LIMIT,
+        ("POST", "/api/render" | "/api/toml" | "/api/check") => SCENE_LIMIT,
         _ => 0,
     }
 }
@@ -70,6 +70,7 @@ fn route(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Rep
     };
     match (method, path.as_str()) {
         ("GET", "/api/scene") => api::scene(state),
+        ("GET", "/api/limits") => api::limits(),
         ("GET", p) if p.starts_with("/api/primitive/") => {
             api::primitive(&p["/api/primitive/".len()..], query)
         }
@@ -85,6 +86,7 @@ fn route(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Rep
         }
         ("POST", "/api/render") => post(SCENE_LIMIT, &|body| api::render(state, query, &body)),
         ("POST", "/api/toml") => post(SCENE_LIMIT, &|body| api::toml(&body)),
+        ("POST", "/api/check") => post(SCENE_LIMIT, &|body| api::check(state, &body)),
         ("GET", p) => asset(p).map_or_else(Reply::not_found, |(ct, bytes)| {
             Reply::ok(ct, bytes.to_vec())
         }),
