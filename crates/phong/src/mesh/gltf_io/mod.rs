@@ -7,14 +7,17 @@
 //! (else the first scene; else all root nodes; else, without nodes, every mesh), with node
 //! transforms applied: positions by the world matrix, normals by its inverse transpose, and
 //! the winding flipped where the matrix mirrors. Normals are kept only if every primitive
-//! has them; `TEXCOORD_0` where any primitive has it (zeros for those without).
+//! has them; texture coordinates where any primitive has them (zeros for those without):
+//! each primitive reads the `TEXCOORD_n` set its material's `baseColorTexture` names
+//! (`texCoord`, 0 by default), and where that set is missing, `TEXCOORD_0` (or zeros) with a
+//! warning.
 //!
 //! Materials (SPEC §6): every material of the document, in index order, with its base colour
 //! factor and its `baseColorTexture` (PNG or JPEG, from a buffer view, a data URI or a file
 //! beside the glTF file, with its sampler's wrap); each face keeps its primitive's material.
-//! A texture whose image is missing or given only through an extension is a warning, as are
-//! `TEXCOORD_n` sets other than 0; animations, skins and extensions we do not draw are
-//! ignored. Only an `extensionsRequired` entry is an error.
+//! A texture whose image is missing or given only through an extension is a warning;
+//! animations, skins and extensions we do not draw are ignored. Only an `extensionsRequired`
+//! entry is an error.
 
 mod data;
 mod write;
@@ -22,7 +25,7 @@ mod write;
 use std::borrow::Cow;
 
 use glam::{Mat3, Mat4, Vec2, Vec3};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
 use super::text::check_utf8;
@@ -55,12 +58,15 @@ pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Pars
     let doc = parse_document(json, !glb)?;
     let buffers = data::load_buffers(&doc, blob, source)?;
     let mut warnings = Vec::new();
+    let materials = materials(&doc, &buffers, source, &mut warnings)?;
     let mut out = Collector {
         mesh: Mesh::default(),
         normals_complete: true,
         any_uvs: false,
+        warnings,
+        warned: HashSet::new(),
     };
-    out.mesh.materials = materials(&doc, &buffers, source, &mut warnings)?;
+    out.mesh.materials = materials;
     if doc.nodes().len() == 0 {
         for mesh in doc.meshes() {
             out.add_mesh(&mesh, Mat4::IDENTITY, &buffers)?;
@@ -71,7 +77,7 @@ pub(crate) fn load(bytes: &[u8], format: MeshFormat, source: Source<'_>) -> Pars
             out.add_mesh(&mesh, world, &buffers)?;
         }
     }
-    let mut mesh = out.mesh;
+    let (mut mesh, warnings) = (out.mesh, out.warnings);
     if mesh.face_materials.iter().all(|&m| m == NO_MATERIAL) {
         mesh.face_materials.clear();
     }
@@ -99,12 +105,6 @@ fn materials(
         let [r, g, b, _] = pbr.base_color_factor();
         let mut m = FileMaterial::gltf(&name, Vec3::new(r, g, b));
         if let Some(info) = pbr.base_color_texture() {
-            if info.tex_coord() != 0 {
-                warnings.push(Failure::msg(format!(
-                    "material '{name}': its texture uses TEXCOORD_{}; only TEXCOORD_0 is read",
-                    info.tex_coord()
-                )));
-            }
             let texture = info.texture();
             let image = match texture.source() {
                 None => {
@@ -284,8 +284,11 @@ struct Part {
     positions: Vec<Vec3>,
     /// Normals, one per position, if the primitive has them.
     normals: Option<Vec<Vec3>>,
-    /// `TEXCOORD_0`, one per position, if the primitive has it.
+    /// Texture coordinates, one per position, if the primitive has them: the set its
+    /// material's texture names, else `TEXCOORD_0` (see `missing_set`).
     uvs: Option<Vec<Vec2>>,
+    /// The set the material's texture names and the primitive lacks, if so.
+    missing_set: Option<u32>,
     /// The primitive's material, if it has one.
     material: u32,
     /// Triangle list indices (a multiple of 3, all in range).
@@ -302,7 +305,13 @@ fn read_primitive(prim: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Pars
         Some(acc) => Some(data::read_vec3(&acc, buffers, "NORMAL")?),
         None => None,
     };
-    let uvs = match prim.get(&gltf::Semantic::TexCoords(0)) {
+    let set = texcoord_set(prim);
+    let (accessor, missing_set) = match prim.get(&gltf::Semantic::TexCoords(set)) {
+        Some(acc) => (Some(acc), None),
+        None if set != 0 => (prim.get(&gltf::Semantic::TexCoords(0)), Some(set)),
+        None => (None, None),
+    };
+    let uvs = match accessor {
         Some(acc) => Some(data::read_texcoords(&acc, buffers)?),
         None => None,
     };
@@ -333,9 +342,18 @@ fn read_primitive(prim: &gltf::Primitive<'_>, buffers: &[Cow<'_, [u8]>]) -> Pars
         positions,
         normals,
         uvs,
+        missing_set,
         material,
         indices,
     })
+}
+
+/// The `TEXCOORD_n` set the primitive's material samples its base colour texture by (`texCoord`,
+/// 0 without a material or texture).
+fn texcoord_set(prim: &gltf::Primitive<'_>) -> u32 {
+    let material = prim.material();
+    let info = material.pbr_metallic_roughness().base_color_texture();
+    info.map_or(0, |info| info.tex_coord())
 }
 
 /// Accumulates the transformed primitives into one mesh.
@@ -346,6 +364,10 @@ struct Collector {
     normals_complete: bool,
     /// Whether any primitive so far had texture coordinates.
     any_uvs: bool,
+    /// The warnings so far (the materials', then the primitives').
+    warnings: Vec<Failure>,
+    /// The (mesh, primitive) pairs warned about, so an instanced mesh warns once.
+    warned: HashSet<(usize, usize)>,
 }
 
 impl Collector {
@@ -369,6 +391,24 @@ impl Collector {
                 );
                 f
             })?;
+            let set = part.missing_set;
+            if let Some(set) = set.filter(|_| self.warned.insert((mesh.index(), prim.index()))) {
+                let material = prim.material();
+                let name = material.name().map_or_else(
+                    || format!("material{}", material.index().unwrap_or(0)),
+                    str::to_string,
+                );
+                let fallback = match part.uvs {
+                    Some(_) => "TEXCOORD_0 is used instead",
+                    None => "it has no texture coordinates (zeros)",
+                };
+                self.warnings.push(Failure::msg(format!(
+                    "mesh {} primitive {}: material '{name}' samples its texture by \
+                     TEXCOORD_{set}, which the primitive does not have; {fallback}",
+                    mesh.index(),
+                    prim.index()
+                )));
+            }
             self.append(part, world)?;
         }
         Ok(())

@@ -416,3 +416,138 @@ fn an_embedded_texture_and_its_sampler_are_read() {
     // v = 1 − 0 in our bottom-left convention.
     assert_eq!(loaded.mesh.uvs, vec![glam::Vec2::new(0.0, 1.0); 3]);
 }
+
+/// A triangle document with two textured materials (material 0 samples by `TEXCOORD_{set0}`,
+/// material 1 by the default set 0), the given primitives (`(material, [TEXCOORD_n sets])`,
+/// each on the triangle's positions) and two coordinate sets in a second buffer:
+/// `TEXCOORD_0` = `SET0`, `TEXCOORD_1` = `SET1` (glTF's top-left convention).
+fn with_texcoord_sets(set0: u32, prims: &[(u32, &[u32])], nodes: &str) -> String {
+    use crate::texture::{TextureImage, encode_png};
+    let image = TextureImage {
+        source: "t".into(),
+        width: 2,
+        height: 1,
+        texels: vec![[255, 0, 0], [0, 0, 255]],
+    };
+    let png = crate::mesh::base64::encode(&encode_png(&image));
+    let text = with_material(
+        &format!(
+            r#"[{{"name":"by_set","pbrMetallicRoughness":{{"baseColorTexture":{{"index":0,"texCoord":{set0}}}}}}},
+               {{"name":"by_0","pbrMetallicRoughness":{{"baseColorTexture":{{"index":0}}}}}}]"#
+        ),
+        r#"[{"source":0}]"#,
+        &format!(r#"[{{"uri":"data:image/png;base64,{png}"}}]"#),
+        "",
+    );
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let bytes: Vec<u8> = SET0
+        .iter()
+        .chain(SET1.iter())
+        .flatten()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let buffer = doc["buffers"].as_array().unwrap().len();
+    doc["buffers"].as_array_mut().unwrap().push(serde_json::json!({
+        "byteLength": bytes.len(),
+        "uri": format!("data:application/octet-stream;base64,{}", crate::mesh::base64::encode(&bytes)),
+    }));
+    let view = doc["bufferViews"].as_array().unwrap().len();
+    let first = doc["accessors"].as_array().unwrap().len();
+    for (k, offset) in [0, 24].into_iter().enumerate() {
+        doc["bufferViews"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({"buffer": buffer, "byteOffset": offset, "byteLength": 24}));
+        doc["accessors"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({
+                "bufferView": view + k, "componentType": 5126, "count": 3, "type": "VEC2",
+            }));
+    }
+    let template = doc["meshes"][0]["primitives"][0].clone();
+    let primitives: Vec<serde_json::Value> = prims
+        .iter()
+        .map(|&(material, sets)| {
+            let mut prim = template.clone();
+            prim["material"] = material.into();
+            for &set in sets {
+                prim["attributes"][format!("TEXCOORD_{set}")] = (first + set as usize).into();
+            }
+            prim
+        })
+        .collect();
+    doc["meshes"][0]["primitives"] = primitives.into();
+    doc["nodes"] = serde_json::from_str(nodes).unwrap();
+    doc.to_string()
+}
+
+const SET0: [[f32; 2]; 3] = [[0.25, 0.0], [0.25, 0.5], [0.25, 1.0]];
+const SET1: [[f32; 2]; 3] = [[0.75, 0.25], [0.75, 0.5], [0.75, 0.75]];
+
+/// Our bottom-left convention: v = 1 − v.
+fn flipped(set: [[f32; 2]; 3]) -> Vec<glam::Vec2> {
+    set.iter()
+        .map(|&[u, v]| glam::Vec2::new(u, 1.0 - v))
+        .collect()
+}
+
+#[test]
+fn each_primitive_reads_the_texcoord_set_its_texture_names() {
+    // Primitive 0's material samples by TEXCOORD_1, primitive 1's by TEXCOORD_0; both have both.
+    let text = with_texcoord_sets(1, &[(0, &[0, 1]), (1, &[0, 1])], r#"[{"mesh":0}]"#);
+    let loaded = load_text(&text).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let mesh = &loaded.mesh;
+    assert_eq!(mesh.face_materials, vec![0, 1]);
+    assert_eq!(mesh.uvs[..3], flipped(SET1)[..]);
+    assert_eq!(mesh.uvs[3..], flipped(SET0)[..]);
+    // Sampled by set 1, primitive 0 is blue (u = 0.75: the right texel); set 0 would be red.
+    let texture = mesh.materials[0].texture.as_ref().unwrap();
+    let texel = |uv: glam::Vec2| {
+        let x = ((uv.x * texture.image.width as f32) as usize).min(1);
+        texture.image.texels[x]
+    };
+    assert!(mesh.uvs[..3].iter().all(|&uv| texel(uv) == [0, 0, 255]));
+    assert!(mesh.uvs[3..].iter().all(|&uv| texel(uv) == [255, 0, 0]));
+    // The set a texture names is read even where the primitive has no TEXCOORD_0.
+    let text = with_texcoord_sets(1, &[(0, &[1])], r#"[{"mesh":0}]"#);
+    let loaded = load_text(&text).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    assert_eq!(loaded.mesh.uvs, flipped(SET1));
+}
+
+#[test]
+fn a_missing_texcoord_set_warns_once_and_falls_back() {
+    // TEXCOORD_2 is named but absent: TEXCOORD_0 is read, with one warning for a mesh
+    // instanced twice.
+    let nodes = r#"[{"mesh":0},{"mesh":0,"translation":[0,0,1]}]"#;
+    let text = with_texcoord_sets(2, &[(0, &[0, 1])], nodes).replace(
+        r#""scenes":[{"nodes":[0]}]"#,
+        r#""scenes":[{"nodes":[0,1]}]"#,
+    );
+    let loaded = load_text(&text).unwrap();
+    assert_eq!(loaded.mesh.indices.len(), 2);
+    assert_eq!(loaded.mesh.uvs[..3], flipped(SET0)[..]);
+    assert_eq!(loaded.mesh.uvs[3..], flipped(SET0)[..]);
+    assert_eq!(
+        loaded.warnings,
+        vec![
+            "warning: t.gltf: mesh 0 primitive 0: material 'by_set' samples its texture by TEXCOORD_2, which the \
+             primitive does not have; TEXCOORD_0 is used instead"
+        ],
+    );
+    // Named TEXCOORD_1, with no coordinates at all: zeros, and the warning says so.
+    let text = with_texcoord_sets(1, &[(0, &[]), (1, &[0])], r#"[{"mesh":0}]"#);
+    let loaded = load_text(&text).unwrap();
+    assert_eq!(loaded.mesh.uvs[..3], [glam::Vec2::ZERO; 3]);
+    assert_eq!(loaded.mesh.uvs[3..], flipped(SET0)[..]);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].contains(
+            "TEXCOORD_1, which the primitive does not have; it has no texture coordinates"
+        ),
+        "{:?}",
+        loaded.warnings
+    );
+}
