@@ -1,7 +1,7 @@
 // lights.js: the lights panel (add, remove; point / directional / spot; colour, intensity,
 // position, direction, cone, attenuation, casts shadows) and a live plot of each light's f_att(d).
 
-import { button, checkbox, color, forget, select, slider } from './ui.js';
+import { button, checkbox, color, forget, group, select, slider } from './ui.js';
 
 const TYPES = [['point', 'point'], ['directional', 'directional'], ['spot', 'spot']];
 const MODELS = [['window', 'window'], ['inverse_square', 'inverse square'], ['quadratic', 'quadratic (kc, kl, kq)'], ['none', 'none']];
@@ -76,13 +76,16 @@ function vecSliders(box, id, label, v, range, step, changed) {
   }));
 }
 
+/** The indices of the lights whose group is folded. */
+const folded = new Set();
+
 /** One light's controls. */
 function lightBox(root, app, i, rebuild) {
   const l = () => app.scene.lights[i];
-  const box = document.createElement('fieldset');
-  box.className = 'light';
-  box.append(Object.assign(document.createElement('legend'), { textContent: `Light ${i + 1}` }));
-  root.append(box);
+  // Folded lights stay folded when the panel is rebuilt (a light added, removed or retyped).
+  const box = group(root, { className: 'light', title: `Light ${i + 1}`, isOpen: () => !folded.has(i),
+    toggled: (open) => (open ? folded.delete(i) : folded.add(i)) });
+  box.id = `light${i}`;
   const canvas = Object.assign(document.createElement('canvas'), { width: 220, height: 70, id: `light${i}-plot` });
   canvas.setAttribute('aria-label', `attenuation plot of light ${i + 1}`);
   const changed = () => {
@@ -110,6 +113,7 @@ function lightBox(root, app, i, rebuild) {
   plot(canvas, l());
   button(box, { id: `light${i}-remove`, label: `remove light ${i + 1}`, click: () => {
     app.scene.lights.splice(i, 1);
+    folded.clear();
     rebuild();
     app.changed();
   } });

@@ -9,6 +9,8 @@ import { buildLights } from './lights.js';
 import { compare } from './reference.js';
 import { decodeHash, defaultUi, encodeHash } from './state.js';
 import { buildPanels, frameObject } from './panels.js';
+import { boxImageSize, fitCanvas, watchBox } from './fit.js';
+import { refreshAll } from './ui.js';
 
 const app = {
   scene: null,
@@ -92,6 +94,7 @@ function showNotes() {
   status(note || `${drawn} sample${drawn === 1 ? '' : 's'}`);
 }
 
+/** Gives the canvas the image's size and shows it fitted to the view box. */
 function resize() {
   const c = app.renderer.canvas;
   const { width, height } = app.scene.render;
@@ -99,7 +102,20 @@ function resize() {
     c.width = width;
     c.height = height;
   }
+  fitCanvas(c, document.getElementById('view-box'));
 }
+
+/** With "size follows the window", makes the image the view box's size in device pixels. */
+function followBox() {
+  if (!app.ui.fit || !app.scene) return;
+  const [width, height] = boxImageSize(document.getElementById('view-box'));
+  const r = app.scene.render;
+  if (r.width === width && r.height === height) return;
+  Object.assign(r, { width, height });
+  refreshAll();
+  changed();
+}
+app.followBox = followBox;
 
 let hashTimer = null;
 /** Called after every change: redraw, load what is missing, update the URL (debounced). */
@@ -216,6 +232,10 @@ async function main() {
   app.ui = fromHash ? fromHash.ui : defaultUi();
   app.refresh = buildPanels(app, { SHADINGS, VIEWS, SAMPLE_COUNTS, buildLights });
   attachControls(canvas, () => app.scene.camera, changed);
+  watchBox(document.getElementById('view-box'), () => {
+    fitCanvas(canvas, document.getElementById('view-box'));
+    followBox();
+  });
   canvas.addEventListener('dragover', (e) => e.preventDefault());
   canvas.addEventListener('drop', (e) => {
     e.preventDefault();

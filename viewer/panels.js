@@ -5,6 +5,7 @@
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
 import { length, sub, transformPoint, worldFromObject } from './mat.js';
 import { objectMaterial } from './gl.js';
+import { MAX_SIDE, MIN_SIDE } from './fit.js';
 
 const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
 const names = (list) => list.map((v) => [v, v]);
@@ -19,12 +20,15 @@ function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
   checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui().split, set: (v) => (ui().split = v), changed });
   checkbox(p, { id: 'wire', label: 'wireframe', get: () => ui().wire, set: (v) => (ui().wire = v), changed });
   checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui().rotate, set: (v) => (ui().rotate = v), changed });
-  number(p, { id: 'width', label: 'width', min: 16, max: 4096, step: 1, get: () => r().width, set: (v) => (r().width = Math.round(v)), changed });
-  number(p, { id: 'height', label: 'height', min: 16, max: 4096, step: 1, get: () => r().height, set: (v) => (r().height = Math.round(v)), changed });
+  // A size typed in is kept: it stops the size following the window.
+  const size = (key) => (v) => { r()[key] = Math.round(v); ui().fit = false; refreshAll(); };
+  number(p, { id: 'width', label: 'width', min: MIN_SIDE, max: MAX_SIDE, step: 1, get: () => r().width, set: size('width'), changed });
+  number(p, { id: 'height', label: 'height', min: MIN_SIDE, max: MAX_SIDE, step: 1, get: () => r().height, set: size('height'), changed });
+  checkbox(p, { id: 'fit', label: 'size follows the window', get: () => ui().fit, set: (v) => (ui().fit = v),
+    changed: () => { app.followBox(); changed(); } });
   select(p, { id: 'samples', label: 'samples', options: names(SAMPLE_COUNTS.map(String)),
     get: () => String(r().samples ?? 1), set: (v) => (r().samples = Number(v)), changed });
   color(p, { id: 'background', label: 'background', get: () => r().background, set: (v) => (r().background = v), changed });
-  shadowControls(p, r, changed);
 }
 
 /** The map sizes offered (any size the scene gives is offered too). */
@@ -36,9 +40,9 @@ const MAP_SIZES = [256, 512, 1024, 2048, 4096];
 function shadowControls(p, r, changed) {
   select(p, { id: 'shadows', label: 'shadows', get: () => r().shadows ?? 'none', set: (v) => (r().shadows = v), changed,
     options: [['none', 'none'], ['map', 'shadow maps'], ['ray', 'ray (CPU reference; WebGL draws maps)']] });
-  select(p, { id: 'shadow-filter', label: 'shadow filter', get: () => r().shadow_filter ?? 'pcf',
+  select(p, { id: 'shadow-filter', label: 'filter', get: () => r().shadow_filter ?? 'pcf',
     set: (v) => (r().shadow_filter = v), changed, options: [['pcf', 'PCF (4×4 kernel)'], ['hard', 'hard']] });
-  select(p, { id: 'shadow-map-size', label: 'shadow map size', get: () => String(r().shadow_map_size ?? 2048),
+  select(p, { id: 'shadow-map-size', label: 'map size', get: () => String(r().shadow_map_size ?? 2048),
     set: (v) => (r().shadow_map_size = Number(v)), changed,
     options: () => [...new Set([...MAP_SIZES, r().shadow_map_size ?? 2048])].sort((a, b) => a - b).map((n) => [String(n), `${n}²`]) });
 }
@@ -138,6 +142,7 @@ export function frameObject(app, o, mesh) {
 export function buildPanels(app, deps) {
   const changed = () => app.changed();
   viewPanel(app, document.getElementById('view-panel'), deps, changed);
+  shadowControls(document.getElementById('shadow-panel'), () => app.scene.render, changed);
   cameraPanel(app, document.getElementById('camera-panel'), changed);
   materialPanel(app, document.getElementById('material-panel'), changed);
   ambientPanel(app, document.getElementById('ambient-panel'), changed);

@@ -55,6 +55,6 @@ export async function compare(scene, view, glImage, panel) {
   show(panel.querySelector('#ref-cpu'), cpu);
   show(panel.querySelector('#ref-diff'), difference(glImage, cpu));
   panel.querySelector('#psnr').value = Number.isFinite(value) ? `${value.toFixed(2)} dB` : '∞ (identical)';
-  panel.hidden = false;
+  panel.open = true;
   return { png, cpu, psnr: value };
 }

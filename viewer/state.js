@@ -3,7 +3,7 @@
 
 /** The page's own settings, with their defaults. */
 export function defaultUi() {
-  return { view: 'final', split: false, wire: false, rotate: false, object: 0 };
+  return { view: 'final', split: false, wire: false, rotate: false, object: 0, fit: false };
 }
 
 function toBase64Url(text) {

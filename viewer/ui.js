@@ -116,6 +116,7 @@ export function select(parent, { id, label, options, get, set, changed }) {
 /** A checkbox. */
 export function checkbox(parent, { id, label, get, set, changed }) {
   const div = row(parent, id, label);
+  div.classList.add('check');
   const input = Object.assign(document.createElement('input'), { type: 'checkbox', id });
   div.append(input);
   input.addEventListener('change', () => {
@@ -124,6 +125,16 @@ export function checkbox(parent, { id, label, get, set, changed }) {
   });
   register(input, () => (input.checked = get()));
   return input;
+}
+
+/** A foldable group of controls, open unless `isOpen()` says otherwise; `toggled(open)` is
+ * told when it folds or unfolds. */
+export function group(parent, { className, title, isOpen = () => true, toggled = () => {} }) {
+  const box = Object.assign(document.createElement('details'), { className, open: isOpen() });
+  box.append(Object.assign(document.createElement('summary'), { textContent: title }));
+  box.addEventListener('toggle', () => toggled(box.open));
+  parent.append(box);
+  return box;
 }
 
 /** A button. */

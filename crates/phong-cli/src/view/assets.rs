@@ -49,6 +49,7 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
         JS,
         include_bytes!("../../../../viewer/panels.js"),
     ),
+    ("/fit.js", JS, include_bytes!("../../../../viewer/fit.js")),
     (
         "/phong.vert",
         GLSL,
