@@ -69,6 +69,8 @@ export class Renderer {
     this.program = null;
     this.wire = this.link(WIRE_VERT, WIRE_FRAG);
     this.meshes = new Map();
+    /** Per object index, the key of the mesh it was last drawn with (see shownMesh). */
+    this.shown = [];
     this.sceneTextures = new Map();
     this.maxSamples = gl.getParameter(gl.MAX_SAMPLES);
     this.msaa = null;
@@ -277,6 +279,20 @@ export class Renderer {
     return texture;
   }
 
+  /** The mesh object `i` (`o`) is drawn with, as {key, mesh}: its own once loaded; until
+   * then the one it was last drawn with, so that an object whose new mesh is still being
+   * fetched (another simplification, another model) stays on screen. Null when it has none. */
+  shownMesh(i, o) {
+    const key = meshKey(o);
+    const mesh = this.meshes.get(key);
+    if (mesh) {
+      this.shown[i] = key;
+      return { key, mesh };
+    }
+    const old = this.shown[i];
+    return old && this.meshes.has(old) ? { key: old, mesh: this.meshes.get(old) } : null;
+  }
+
   attrib(index, buffer, size = 3) {
     const gl = this.gl;
     if (!buffer) {
@@ -460,12 +476,12 @@ export function objectMaterial(r, o) {
   return resolveMaterial(o.material, first === null ? null : mesh.materials[first]);
 }
 
-/** Draws one object with the Phong program, each run of faces with its material. */
-function drawObject(r, o, shading, srgb) {
+/** Draws object `i` (`o`) with the Phong program, each run of faces with its material. */
+function drawObject(r, o, i, shading, srgb) {
   const gl = r.gl;
-  const key = meshKey(o);
-  const mesh = r.meshes.get(key);
-  if (!mesh) return;
+  const shown = r.shownMesh(i, o);
+  if (!shown) return;
+  const { key, mesh } = shown;
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
   gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
@@ -504,9 +520,10 @@ function drawWire(r, scene, clipFromWorld, view) {
   gl.useProgram(r.wire);
   const color = view === 'depth' || view === 'normal' ? [0, 0, 0] : [1, 1, 1];
   gl.uniform3fv(gl.getUniformLocation(r.wire, 'u_color'), color);
-  for (const o of scene.objects) {
-    const mesh = r.meshes.get(meshKey(o));
-    if (!mesh) continue;
+  for (const [i, o] of scene.objects.entries()) {
+    const shown = r.shownMesh(i, o);
+    if (!shown) continue;
+    const { mesh } = shown;
     const m = mul(clipFromWorld, worldFromObject(o.translate, o.rotate, o.scale));
     gl.uniformMatrix4fv(gl.getUniformLocation(r.wire, 'u_clip_from_object'), false, f32(m));
     r.attrib(0, mesh.positions);
@@ -536,7 +553,7 @@ function drawView(r, scene, rect, { view, shading, wire, flip }) {
   gl.enable(gl.POLYGON_OFFSET_FILL);
   gl.polygonOffset(wire ? 1 : 0, wire ? 1 : 0);
   const srgb = scene.render.encoding === 'srgb';
-  for (const o of scene.objects) drawObject(r, o, shading, srgb);
+  scene.objects.forEach((o, i) => drawObject(r, o, i, shading, srgb));
   gl.disable(gl.POLYGON_OFFSET_FILL);
   if (wire) drawWire(r, scene, clipFromWorld, view);
 }
@@ -563,10 +580,9 @@ export function drawFrame(r, scene, { view, split, wire }) {
   if (!r.program) return;
   // The shadow maps first: they draw into their own framebuffer and viewport.
   const placed = [];
-  for (const o of scene.objects) {
-    const key = meshKey(o);
-    const mesh = r.meshes.get(key);
-    if (mesh) placed.push({ key, mesh, worldFromObject: worldFromObject(o.translate, o.rotate, o.scale) });
+  for (const [i, o] of scene.objects.entries()) {
+    const shown = r.shownMesh(i, o);
+    if (shown) placed.push({ ...shown, worldFromObject: worldFromObject(o.translate, o.rotate, o.scale) });
   }
   r.shadowFrame = r.shadows.update(scene, placed);
   const ms = frameTarget(r, scene);

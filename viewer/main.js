@@ -11,6 +11,7 @@ import { decodeHash, defaultUi, encodeHash } from './state.js';
 import { buildPanels, frameObject } from './panels.js';
 import { boxImageSize, fitCanvas, watchBox } from './fit.js';
 import { refreshAll } from './ui.js';
+import { FrameScheduler } from './frames.js';
 
 const app = {
   scene: null,
@@ -18,7 +19,6 @@ const app = {
   uploads: [],
   frames: 0,
   pending: 0,
-  scheduled: false,
   lastTime: null,
   frameNote: '',
   changed: () => {},
@@ -29,45 +29,63 @@ function status(text) {
   document.getElementById('status').textContent = text;
 }
 
-/** Loads the vertex data of every object whose mesh the renderer lacks, and the textures the
- * objects' materials name. */
-async function loadMeshes() {
-  const todo = app.scene.objects.filter((o) => !app.renderer.meshes.has(meshKey(o)));
-  const keys = [...new Set(todo.map(meshKey))];
-  const textures = [...new Set(app.scene.objects.map((o) => o.material && o.material.texture)
-    .filter((t) => typeof t === 'string' && t !== 'none' && !app.renderer.sceneTextures.has(t)))];
-  const loadTextures = textures.map(async (name) => {
+/** Objects (by index) and mesh keys whose vertex data is being fetched, and keys whose fetch
+ * failed since the last change. One fetch at a time per object: a slider that changes an
+ * object's mesh many times (triangles %) waits for the fetch in flight, then fetches only the
+ * latest; until it arrives the object is drawn with its old mesh (Renderer.shownMesh). */
+const fetching = { objects: new Set(), keys: new Set(), failed: new Set() };
+
+/** Starts fetching the vertex data of every object whose mesh the renderer lacks (as above),
+ * and the textures the objects' materials name. */
+function loadMeshes() {
+  app.scene.objects.forEach((o, i) => {
+    const key = meshKey(o);
+    const skip = app.renderer.meshes.has(key) || fetching.objects.has(i) || fetching.keys.has(key) || fetching.failed.has(key);
+    if (skip) return;
+    fetching.objects.add(i);
+    fetching.keys.add(key);
     app.pending++;
-    try {
-      app.renderer.addSceneTexture(name, await fetchTexture(name));
-    } catch (e) {
-      status(`cannot load texture ${name}: ${e.message}`);
-    } finally {
-      app.pending--;
-    }
+    fetchObjectMesh(o)
+      .then((mesh) => app.renderer.addMesh(key, mesh))
+      .catch((e) => {
+        fetching.failed.add(key);
+        status(`cannot load ${key}: ${e.message}`);
+      })
+      .finally(() => {
+        fetching.objects.delete(i);
+        fetching.keys.delete(key);
+        app.pending--;
+        loadMeshes();
+        requestFrame();
+      });
   });
-  await Promise.all([...loadTextures, ...keys.map(async (key) => {
-    const o = todo.find((x) => meshKey(x) === key);
+  const textures = new Set(app.scene.objects.map((o) => o.material && o.material.texture)
+    .filter((t) => typeof t === 'string' && t !== 'none' && !app.renderer.sceneTextures.has(t)));
+  for (const name of textures) {
+    if (fetching.keys.has(`texture:${name}`) || fetching.failed.has(`texture:${name}`)) continue;
+    fetching.keys.add(`texture:${name}`);
     app.pending++;
-    try {
-      app.renderer.addMesh(key, await fetchObjectMesh(o));
-    } catch (e) {
-      status(`cannot load ${key}: ${e.message}`);
-    } finally {
-      app.pending--;
-    }
-  })]);
-  requestFrame();
+    fetchTexture(name)
+      .then((data) => app.renderer.addSceneTexture(name, data))
+      .catch((e) => {
+        fetching.failed.add(`texture:${name}`);
+        status(`cannot load texture ${name}: ${e.message}`);
+      })
+      .finally(() => {
+        fetching.keys.delete(`texture:${name}`);
+        app.pending--;
+        requestFrame();
+      });
+  }
 }
 
+/** Asks for a frame of the latest state (see frames.js). */
 function requestFrame() {
-  if (app.scheduled) return;
-  app.scheduled = true;
-  requestAnimationFrame(frame);
+  app.scheduler.request();
 }
 
+/** Draws the state as it is now (called by the scheduler). */
 function frame(time) {
-  app.scheduled = false;
   if (!app.scene) return;
   if (app.ui.rotate) {
     if (app.lastTime !== null) orbit(app.scene.camera, ((time - app.lastTime) / 1000) * 0.5, 0);
@@ -120,6 +138,7 @@ app.followBox = followBox;
 let hashTimer = null;
 /** Called after every change: redraw, load what is missing, update the URL (debounced). */
 function changed() {
+  fetching.failed.clear();
   loadMeshes();
   requestFrame();
   clearTimeout(hashTimer);
@@ -129,7 +148,7 @@ app.changed = changed;
 
 /** Resolves once every mesh is loaded and a frame after the last change is drawn. */
 app.settle = async () => {
-  for (let i = 0; i < 600 && (app.pending > 0 || app.scheduled); i++) {
+  for (let i = 0; i < 600 && (app.pending > 0 || app.scheduler.busy); i++) {
     await new Promise((r) => setTimeout(r, 10));
   }
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
@@ -216,6 +235,7 @@ function compileShaders() {
 async function main() {
   const canvas = document.getElementById('gl');
   app.renderer = new Renderer(canvas);
+  app.scheduler = new FrameScheduler(app.renderer.gl, frame);
   const [vert, frag] = await Promise.all(['/phong.vert', '/phong.frag'].map(async (u) => (await fetch(u)).text()));
   document.getElementById('vert-src').value = vert;
   document.getElementById('frag-src').value = frag;

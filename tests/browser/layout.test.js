@@ -126,11 +126,7 @@ test('"size follows the window" makes the image the view box in device pixels, a
   const { page, errors } = await openPage(chrome.browser, server.url, hashFor(scene));
   await page.setViewportSize({ width: 1280, height: 720 });
   await settle(page);
-  await page.evaluate(() => window.phongViewer.setControl?.('fit', true) ?? (() => {
-    const el = document.getElementById('fit');
-    el.checked = true;
-    el.dispatchEvent(new Event('change'));
-  })());
+  await page.check('#fit');
   await settle(page);
   const box = await page.evaluate(() => {
     const b = document.getElementById('view-box');
