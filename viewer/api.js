@@ -54,6 +54,14 @@ export async function fetchScene() {
   return (await check(await fetch('/api/scene'))).json();
 }
 
+/** The scene checked by the server's scene rules (POST /api/check): {scene, warnings} with
+ * every key filled in, or {error} with the message the CLI prints for it. */
+export async function checkScene(scene) {
+  const res = await fetch('/api/check', { method: 'POST', body: JSON.stringify(scene, null, 1) });
+  const verdict = await (await check(res)).json();
+  return verdict.error ? { error: verdict.error.trim() } : verdict;
+}
+
 /** The `simplify` query parameter for an object's `simplify` key (a ratio or {triangles}). */
 export function simplifyParam(s) {
   if (s === undefined || s === null) return '';

@@ -2,14 +2,15 @@
 // shaders; builds the panels; draws on demand (when something changes, or while auto-rotating);
 // keeps the hash current; CPU reference, PNG save, TOML export, mesh upload.
 
-import { fetchObjectMesh, fetchScene, fetchTexture, toToml, uploadMesh } from './api.js';
+import { fetchObjectMesh, fetchTexture, toToml, uploadMesh } from './api.js';
 import { attachControls, orbit } from './camera.js';
 import { Renderer, SAMPLE_COUNTS, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
 import { buildLights } from './lights.js';
 import { compare } from './reference.js';
-import { decodeHash, defaultUi, encodeHash } from './state.js';
+import { defaultUi, encodeHash } from './state.js';
+import { openState } from './hashcheck.js';
 import { buildPanels, frameObject } from './panels.js';
-import { boxImageSize, fitCanvas, watchBox } from './fit.js';
+import { MAX_SIDE, MIN_SIDE, boxImageSize, fitCanvas, watchBox } from './fit.js';
 import { refreshAll } from './ui.js';
 import { FrameScheduler } from './frames.js';
 
@@ -25,8 +26,11 @@ const app = {
 };
 window.phongViewer = app;
 
-function status(text) {
-  document.getElementById('status').textContent = text;
+/** Says `text` in the status line (in the error colour when `error`). */
+function status(text, error = false) {
+  const line = document.getElementById('status');
+  line.textContent = text;
+  line.classList.toggle('error', error);
 }
 
 /** Objects (by index) and mesh keys whose vertex data is being fetched, and keys whose fetch
@@ -247,9 +251,12 @@ async function main() {
       timer = setTimeout(compileShaders, 200);
     });
   }
-  const fromHash = decodeHash(location.hash);
-  app.scene = fromHash ? fromHash.scene : await fetchScene();
-  app.ui = fromHash ? fromHash.ui : defaultUi();
+  const gl = app.renderer.gl;
+  const maxSide = Math.min(MAX_SIDE, gl.getParameter(gl.MAX_RENDERBUFFER_SIZE), ...gl.getParameter(gl.MAX_VIEWPORT_DIMS));
+  const sides = { views: VIEWS, minSide: MIN_SIDE, maxSide };
+  const opened = await openState(location.hash, sides);
+  app.scene = opened.scene;
+  app.ui = opened.ui;
   app.refresh = buildPanels(app, { SHADINGS, VIEWS, SAMPLE_COUNTS, buildLights });
   attachControls(canvas, () => app.scene.camera, changed);
   watchBox(document.getElementById('view-box'), () => {
@@ -264,16 +271,21 @@ async function main() {
   document.getElementById('open-mesh').addEventListener('change', (e) => {
     if (e.target.files[0]) app.openMesh(e.target.files[0]);
   });
-  window.addEventListener('hashchange', () => {
-    const s = decodeHash(location.hash);
-    if (!s) return;
-    Object.assign(app, { scene: s.scene, ui: s.ui });
-    app.refresh();
-    changed();
+  // A link pasted into the address bar: opened like the first one, but a state that is
+  // refused leaves the page as it is (and says why).
+  window.addEventListener('hashchange', async () => {
+    const next = await openState(location.hash, sides);
+    if (!next.refused) {
+      Object.assign(app, { scene: next.scene, ui: next.ui });
+      app.refresh();
+      changed();
+    }
+    status(next.messages.join('; ') || 'ready', next.refused);
   });
   changed();
   app.ready = true;
-  status('ready');
+  app.openMessages = opened.messages;
+  status(opened.messages.join('; ') || 'ready', opened.refused);
 }
 
 main().catch((e) => status(`error: ${e.message}`));

@@ -8,6 +8,8 @@ import { objectMaterial } from './gl.js';
 import { MAX_SIDE, MIN_SIDE } from './fit.js';
 
 const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
+/** What the object and material panel shows when the scene has no objects. */
+const NO_OBJECT = { primitive: 'sphere', material: {} };
 const names = (list) => list.map((v) => [v, v]);
 
 function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
@@ -73,7 +75,8 @@ function setModel(o, value) {
 }
 
 function materialPanel(app, p, changed) {
-  const o = () => app.scene.objects[Math.min(app.ui.object, app.scene.objects.length - 1)];
+  // A scene without objects shows (and edits) a stand-in that is never drawn.
+  const o = () => app.scene.objects[Math.min(app.ui.object, app.scene.objects.length - 1)] ?? NO_OBJECT;
   // The object's own keys (what a slider sets: a key given replaces it on every face, SPEC §6),
   // shown over the material of its first faces where the object does not give a key.
   const m = () => o().material;

@@ -23,14 +23,33 @@ export function encodeHash(state) {
   return `#v=${toBase64Url(JSON.stringify({ scene: state.scene, ui: state.ui }))}`;
 }
 
-/** The state in `hash`, or null when there is none (or it does not parse). */
-export function decodeHash(hash) {
+/** The state in `hash`: null when the hash holds none (no `#v=`), else {state: {scene, ui}}
+ * or, when it cannot be read (not base64url, not JSON, no scene object), {error: why}. The
+ * scene is as the link wrote it: check it (hashcheck.js) before building on it. */
+export function readHash(hash) {
+  if (!hash.startsWith('#v=')) return null;
   const m = hash.match(/^#v=([A-Za-z0-9_-]+)$/);
-  if (!m) return null;
+  if (!m) return { error: 'it is not base64url' };
+  let v;
   try {
-    const v = JSON.parse(fromBase64Url(m[1]));
-    return v && v.scene ? { scene: v.scene, ui: { ...defaultUi(), ...v.ui } } : null;
-  } catch {
-    return null;
+    v = JSON.parse(fromBase64Url(m[1]));
+  } catch (e) {
+    return { error: `it is not base64url JSON (${e.message})` };
   }
+  if (!v || typeof v !== 'object' || !v.scene || typeof v.scene !== 'object' || Array.isArray(v.scene)) {
+    return { error: 'it holds no scene object' };
+  }
+  return { state: { scene: v.scene, ui: v.ui && typeof v.ui === 'object' ? v.ui : {} } };
+}
+
+/** The page's settings `ui` (from a link) made valid: each known setting of its type and range,
+ * else its default; `views` are the images offered, `objects` the scene's object count. */
+export function saneUi(ui, views, objects) {
+  const d = defaultUi();
+  const bool = (k) => (typeof ui[k] === 'boolean' ? ui[k] : d[k]);
+  const object = Number.isInteger(ui.object) && ui.object >= 0 && ui.object < objects ? ui.object : 0;
+  return {
+    ...d, view: views.includes(ui.view) ? ui.view : d.view, split: bool('split'), wire: bool('wire'),
+    rotate: bool('rotate'), fit: bool('fit'), object,
+  };
 }

@@ -268,7 +268,7 @@ fn bad_scenes_and_meshes_get_400_with_the_cli_message() {
 }
 
 #[test]
-fn check_answers_the_scene_with_every_key_or_the_cli_message() {
+fn check_answers_the_scene_with_every_key_or_the_cli_message_as_its_verdict() {
     let dir = tempfile::tempdir().unwrap();
     let server = start(dir.path(), &[]);
     // Scenes a URL hash may hold that the rules refuse: the page shows this message.
@@ -284,8 +284,10 @@ fn check_answers_the_scene_with_every_key_or_the_cli_message() {
         std::fs::write(dir.path().join("scene.json"), &scene).unwrap();
         let expected = cli_error(dir.path(), &["render", "scene.json"]);
         let (status, body) = post(&server, "/api/check", scene.as_bytes());
-        assert_eq!(status, 400, "{scene}");
-        assert_eq!(String::from_utf8_lossy(&body).trim(), expected);
+        assert_eq!(status, 200, "{scene}");
+        let answer: serde_json::Value = serde_json::from_slice(&body).unwrap();
+        assert_eq!(answer["error"].as_str().unwrap().trim(), expected);
+        assert!(answer.get("scene").is_none());
     }
     // Within the renderer's limits but over the viewer's: refused as /api/render refuses it.
     let (status, body) = post(
@@ -293,8 +295,14 @@ fn check_answers_the_scene_with_every_key_or_the_cli_message() {
         "/api/check",
         b"{\"render\": {\"width\": 16384, \"height\": 16384}}",
     );
-    assert_eq!(status, 400);
-    assert!(String::from_utf8_lossy(&body).contains("at most 16777216 pixels"));
+    assert_eq!(status, 200);
+    let answer: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert!(
+        answer["error"]
+            .as_str()
+            .unwrap()
+            .contains("at most 16777216 pixels")
+    );
     // An empty scene passes, with every key filled in and the CLI's two warnings.
     let (status, body) = post(&server, "/api/check", b"{}");
     assert_eq!(status, 200);

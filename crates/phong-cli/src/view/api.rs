@@ -262,14 +262,19 @@ pub fn render(state: &State, query: &str, body: &[u8]) -> Reply {
 
 /// `POST /api/check`: the posted scene checked by the rules `POST /api/render` applies (the
 /// library's parsing and validation, then the viewer's own: meshes it may read, an image it
-/// may render). A scene that passes is answered with every key filled in (the serializer's
-/// JSON, as `GET /api/scene` gives it) and the CLI's warnings for likely mistakes:
-/// `{"scene": {...}, "warnings": ["warning: ..."]}`; one that fails gets 400 with the message
-/// the CLI prints. The page checks a scene from its URL hash this way before building on it.
+/// may render). The verdict is the answer, 200 either way: a scene that passes gets every key
+/// filled in (the serializer's JSON, as `GET /api/scene` gives it) and the CLI's warnings for
+/// likely mistakes, `{"scene": {...}, "warnings": ["warning: ..."]}`; one that fails gets
+/// `{"error": "error: ..."}`, the message the CLI prints. The page checks a scene from its URL
+/// hash this way before building on it.
 pub fn check(state: &State, body: &[u8]) -> Reply {
     let scene = match parse_scene(body).and_then(|s| check_renderable(state, &s).map(|()| s)) {
         Ok(scene) => scene,
-        Err(reply) => return reply,
+        Err(refused) => {
+            let message = String::from_utf8_lossy(&refused.body).into_owned();
+            let answer = serde_json::json!({ "error": message });
+            return Reply::ok("application/json", answer.to_string().into_bytes());
+        }
     };
     let mut warnings = Vec::new();
     if scene.lights.is_empty() {

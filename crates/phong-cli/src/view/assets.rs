@@ -51,6 +51,11 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
     ),
     ("/fit.js", JS, include_bytes!("../../../../viewer/fit.js")),
     (
+        "/hashcheck.js",
+        JS,
+        include_bytes!("../../../../viewer/hashcheck.js"),
+    ),
+    (
         "/frames.js",
         JS,
         include_bytes!("../../../../viewer/frames.js"),
