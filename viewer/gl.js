@@ -11,8 +11,8 @@
 import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
   perspective } from './mat.js';
 import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
+import { expandVertex, locateLog } from './shaders.js';
 
-const INCLUDE = /^#include "phong\.frag" model\s*$/m;
 /** Texels a row of a corner texture (phong.frag's CORNER_TEXELS_PER_ROW; WebGL2 guarantees
  * textures this wide). */
 const CORNER_ROW = 2048;
@@ -45,17 +45,6 @@ export function resolveMaterial(over = {}, file = null) {
   };
 }
 const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
-
-/** The fragment shader's model region (the GLSL port of shading/phong.rs). */
-export function modelRegion(frag) {
-  const m = frag.match(/\/\/ #region model\n([\s\S]*?)\/\/ #endregion model/);
-  return m ? m[1] : '';
-}
-
-/** The vertex shader with the model pasted in (line numbers of errors refer to this text). */
-export function expandVertex(vert, frag) {
-  return vert.replace(INCLUDE, () => modelRegion(frag));
-}
 
 /** sRGB transfer function, as target.rs's srgb_encode. */
 export const srgbEncode = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055);
@@ -90,6 +79,8 @@ export class Renderer {
     return this.msaa;
   }
 
+  /** Compiles one shader; throws an Error whose `stage` is 'vertex' or 'fragment' and whose
+   * `log` is the compiler's. */
   compile(type, source) {
     const gl = this.gl;
     const shader = gl.createShader(type);
@@ -98,7 +89,8 @@ export class Renderer {
     if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) {
       const log = gl.getShaderInfoLog(shader);
       gl.deleteShader(shader);
-      throw new Error(`${type === gl.VERTEX_SHADER ? 'phong.vert' : 'phong.frag'}: ${log}`);
+      const stage = type === gl.VERTEX_SHADER ? 'vertex' : 'fragment';
+      throw Object.assign(new Error(`${stage === 'vertex' ? 'phong.vert' : 'phong.frag'}: ${log}`), { stage, log });
     }
     return shader;
   }
@@ -120,9 +112,20 @@ export class Renderer {
     return program;
   }
 
-  /** Compiles the Phong program; throws with the compiler's log (the old program stays). */
+  /** Compiles the Phong program from the texts shown in the editor; the old program stays when
+   * it fails, and the Error thrown says the compiler's messages with the files and lines of
+   * the shown texts (`lines`: [{file, line}], the lines named). */
   setShaders(vert, frag) {
-    const program = this.link(expandVertex(vert, frag), frag);
+    const expanded = expandVertex(vert, frag);
+    let program;
+    try {
+      program = this.link(expanded.source, frag);
+    } catch (e) {
+      if (!e.stage) throw e;
+      const origin = e.stage === 'vertex' ? expanded.origin : (n) => ({ file: 'phong.frag', line: n });
+      const { text, lines } = locateLog(e.log, origin);
+      throw Object.assign(new Error(`${e.stage === 'vertex' ? 'phong.vert' : 'phong.frag'}: ${text}`), { lines });
+    }
     const gl = this.gl;
     // The shadow maps' matrices come from uniform buffer binding 0 (an edited shader may
     // have dropped the block).

@@ -13,6 +13,7 @@ import { buildPanels, frameObject } from './panels.js';
 import { MAX_SIDE, MIN_SIDE, boxImageSize, fitCanvas, watchBox } from './fit.js';
 import { refreshAll } from './ui.js';
 import { FrameScheduler } from './frames.js';
+import { setUpEditor } from './editor.js';
 
 const app = {
   scene: null,
@@ -222,35 +223,20 @@ app.openMesh = async (file) => {
   changed();
 };
 
-/** Compiles the shader sources in the editors; shows the compiler's errors. */
-function compileShaders() {
-  const errors = document.getElementById('shader-errors');
-  try {
-    app.renderer.setShaders(document.getElementById('vert-src').value, document.getElementById('frag-src').value);
-    errors.textContent = '';
-    app.shaderError = null;
-  } catch (e) {
-    errors.textContent = e.message;
-    app.shaderError = e.message;
-  }
-  requestFrame();
-}
-
 async function main() {
   const canvas = document.getElementById('gl');
   app.renderer = new Renderer(canvas);
   app.scheduler = new FrameScheduler(app.renderer.gl, frame);
   const [vert, frag] = await Promise.all(['/phong.vert', '/phong.frag'].map(async (u) => (await fetch(u)).text()));
-  document.getElementById('vert-src').value = vert;
-  document.getElementById('frag-src').value = frag;
-  compileShaders();
-  let timer = null;
-  for (const id of ['vert-src', 'frag-src']) {
-    document.getElementById(id).addEventListener('input', () => {
-      clearTimeout(timer);
-      timer = setTimeout(compileShaders, 200);
-    });
-  }
+  setUpEditor({
+    shipped: { vert, frag },
+    compile: (v, f) => app.renderer.setShaders(v, f),
+    status,
+    compiled: (failure) => {
+      app.shaderError = failure ? failure.message : null;
+      requestFrame();
+    },
+  });
   const gl = app.renderer.gl;
   const maxSide = Math.min(MAX_SIDE, gl.getParameter(gl.MAX_RENDERBUFFER_SIZE), ...gl.getParameter(gl.MAX_VIEWPORT_DIMS));
   const sides = { views: VIEWS, minSide: MIN_SIDE, maxSide };

@@ -51,6 +51,16 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
     ),
     ("/fit.js", JS, include_bytes!("../../../../viewer/fit.js")),
     (
+        "/editor.js",
+        JS,
+        include_bytes!("../../../../viewer/editor.js"),
+    ),
+    (
+        "/shaders.js",
+        JS,
+        include_bytes!("../../../../viewer/shaders.js"),
+    ),
+    (
         "/hashcheck.js",
         JS,
         include_bytes!("../../../../viewer/hashcheck.js"),
