@@ -17,7 +17,10 @@ import { expandVertex, locateLog } from './shaders.js';
  * textures this wide). */
 const CORNER_ROW = 2048;
 export const SHADINGS = ['flat', 'gouraud', 'phong'];
-export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth', 'shadow'];
+/** The images, in phong.frag's VIEW_* order. */
+export const VIEWS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth', 'shadow', 'depth_linear'];
+/** The images of one term of the model, which may be shown brighter (exposure). */
+export const TERM_VIEWS = ['ambient', 'diffuse', 'specular'];
 export const SAMPLE_COUNTS = [1, 4, 8, 16];
 const LIGHT_KINDS = { point: 0, directional: 1, spot: 2 };
 /** SPEC §5's default material (scene/format.rs). */
@@ -60,6 +63,8 @@ export class Renderer {
     this.meshes = new Map();
     /** Per object index, the key of the mesh it was last drawn with (see shownMesh). */
     this.shown = [];
+    /** The factor term images are drawn at (see exposure.js). */
+    this.exposure = 1;
     this.sceneTextures = new Map();
     this.maxSamples = gl.getParameter(gl.MAX_SAMPLES);
     this.msaa = null;
@@ -379,8 +384,8 @@ void main() { frag_color = vec4(u_color, 1.0); }`;
 const f32 = (m) => Float32Array.from(m);
 
 /** Background clear colour of `view` for the scene (encoded like the CPU's output). */
-function clearColor(scene, view) {
-  if (view === 'depth' || view === 'shadow') return [1, 1, 1];
+export function clearColor(scene, view) {
+  if (view === 'depth' || view === 'depth_linear' || view === 'shadow') return [1, 1, 1];
   const bg = scene.render.background.map((c) => Math.min(Math.max(c, 0), 1));
   return scene.render.encoding === 'srgb' ? bg.map(srgbEncode) : bg;
 }
@@ -398,6 +403,8 @@ function setSceneUniforms(r, scene, view, shading) {
   gl.uniform1i(r.loc('u_view'), VIEWS.indexOf(view));
   gl.uniform1i(r.loc('u_shading'), SHADINGS.indexOf(shading));
   gl.uniform1i(r.loc('u_srgb'), scene.render.encoding === 'srgb' ? 1 : 0);
+  gl.uniform2f(r.loc('u_depth_range'), scene.camera.near, scene.camera.far);
+  gl.uniform1f(r.loc('u_exposure'), TERM_VIEWS.includes(view) ? r.exposure : 1);
   setShadowUniforms(r, lights.length);
 }
 
@@ -521,7 +528,7 @@ function drawObject(r, o, i, shading, srgb) {
 function drawWire(r, scene, clipFromWorld, view) {
   const gl = r.gl;
   gl.useProgram(r.wire);
-  const color = view === 'depth' || view === 'normal' ? [0, 0, 0] : [1, 1, 1];
+  const color = ['depth', 'depth_linear', 'normal'].includes(view) ? [0, 0, 0] : [1, 1, 1];
   gl.uniform3fv(gl.getUniformLocation(r.wire, 'u_color'), color);
   for (const [i, o] of scene.objects.entries()) {
     const shown = r.shownMesh(i, o);

@@ -4,7 +4,8 @@
 
 import { fetchObjectMesh, fetchTexture, toToml, uploadMesh } from './api.js';
 import { attachControls, orbit } from './camera.js';
-import { Renderer, SAMPLE_COUNTS, SHADINGS, VIEWS, drawFrame, meshKey, readImage } from './gl.js';
+import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, clearColor, drawFrame, meshKey, readImage } from './gl.js';
+import { brightest, nextAutoFactor, stopsFactor } from './exposure.js';
 import { buildLights } from './lights.js';
 import { compare } from './reference.js';
 import { defaultUi, encodeHash } from './state.js';
@@ -23,6 +24,8 @@ const app = {
   pending: 0,
   lastTime: null,
   frameNote: '',
+  /** The factor auto-normalise found last (see exposure.js). */
+  autoExposure: 1,
   changed: () => {},
 };
 window.phongViewer = app;
@@ -100,7 +103,19 @@ function frame(time) {
     app.lastTime = null;
   }
   resize();
-  drawFrame(app.renderer, app.scene, app.ui);
+  const r = app.renderer;
+  const normalizing = app.ui.normalize && TERM_VIEWS.includes(app.ui.view);
+  r.exposure = normalizing ? app.autoExposure : stopsFactor(app.ui.exposure);
+  drawFrame(r, app.scene, app.ui);
+  if (normalizing) {
+    // Drawn at the last factor found; a frame more when this image asks for another.
+    const bg = clearColor(app.scene, app.ui.view).map((c) => Math.round(c * 255));
+    const next = nextAutoFactor(r.exposure, brightest(readImage(r), bg));
+    if (next !== r.exposure) {
+      app.autoExposure = next;
+      requestFrame();
+    }
+  }
   showNotes();
   app.frames++;
 }
@@ -111,7 +126,9 @@ function frame(time) {
 function showNotes() {
   const { asked, drawn, max } = app.renderer.samples;
   const samples = drawn !== asked ? `${asked} samples asked, ${drawn} drawn (MAX_SAMPLES ${max})` : '';
-  const note = [samples, app.renderer.shadowFrame.note].filter(Boolean).join('; ');
+  const r = app.renderer;
+  const exposure = TERM_VIEWS.includes(app.ui.view) && r.exposure !== 1 ? `${app.ui.view} shown ×${Number(r.exposure.toPrecision(3))}` : '';
+  const note = [samples, r.shadowFrame.note, exposure].filter(Boolean).join('; ');
   if (note === app.frameNote) return;
   app.frameNote = note;
   status(note || `${drawn} sample${drawn === 1 ? '' : 's'}`);
@@ -171,6 +188,8 @@ app.cpuScene = () => {
 /** Renders the current view on the CPU and compares it with a fresh WebGL frame. */
 app.reference = async () => {
   status('rendering on the CPU…');
+  // As the CPU writes the image: one view, term images at their own brightness.
+  app.renderer.exposure = 1;
   drawFrame(app.renderer, app.scene, { ...app.ui, split: false });
   const glImage = readImage(app.renderer);
   requestFrame();

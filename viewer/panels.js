@@ -6,6 +6,7 @@ import { button, checkbox, color, number, refreshAll, select, slider } from './u
 import { length, sub, transformPoint, worldFromObject } from './mat.js';
 import { objectMaterial } from './gl.js';
 import { MAX_SIDE, MIN_SIDE } from './fit.js';
+import { EXPOSURE_STOPS } from './exposure.js';
 
 const PRIMITIVES = ['sphere', 'cube', 'torus', 'plane'];
 /** What the object and material panel shows when the scene has no objects. */
@@ -17,6 +18,10 @@ function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
   const r = () => app.scene.render;
   select(p, { id: 'shading', label: 'shading', options: names(SHADINGS), get: () => r().shading, set: (v) => (r().shading = v), changed });
   select(p, { id: 'view', label: 'image', options: names(VIEWS), get: () => ui().view, set: (v) => (ui().view = v), changed });
+  // Term images (ambient, diffuse, specular) shown brighter: by stops, or normalised.
+  slider(p, { id: 'exposure', label: 'term exposure', min: EXPOSURE_STOPS[0], max: EXPOSURE_STOPS[1], step: 0.5,
+    get: () => ui().exposure, set: (v) => (ui().exposure = v), changed });
+  checkbox(p, { id: 'normalize', label: 'auto-normalise terms', get: () => ui().normalize, set: (v) => (ui().normalize = v), changed });
   select(p, { id: 'specular', label: 'specular', options: [['phong', 'Phong (V·R)'], ['blinn', 'Blinn-Phong (n·H)']],
     get: () => r().specular, set: (v) => (r().specular = v), changed });
   checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui().split, set: (v) => (ui().split = v), changed });

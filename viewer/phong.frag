@@ -39,6 +39,7 @@ const int VIEW_UNLIT = 4;
 const int VIEW_NORMAL = 5;
 const int VIEW_DEPTH = 6;
 const int VIEW_SHADOW = 7;
+const int VIEW_DEPTH_LINEAR = 8;
 // Shading
 const int FLAT = 0;
 const int GOURAUD = 1;
@@ -443,9 +444,22 @@ float srgb_encode(float c) {
   return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 
+uniform vec2 u_depth_range;  // the camera's near and far planes
+uniform float u_exposure;    // the factor a term image is shown at (1: as the CPU writes it)
+
+/// The distance along the view axis of window depth `z`, from the near plane (0) to the far
+/// plane (1), as target.rs's linear_depth: z_ndc = 2z − 1, d = 2nf / (f + n − z_ndc·(f − n)).
+float linear_depth(float z) {
+  float n = u_depth_range.x;
+  float f = u_depth_range.y;
+  float d = 2.0 * n * f / (f + n - (2.0 * z - 1.0) * (f - n));
+  return clamp((d - n) / (f - n), 0.0, 1.0);
+}
+
 void main() {
-  if (u_view == VIEW_DEPTH) {
-    frag_color = vec4(vec3(gl_FragCoord.z), 1.0);
+  if (u_view == VIEW_DEPTH || u_view == VIEW_DEPTH_LINEAR) {
+    float z = u_view == VIEW_DEPTH ? gl_FragCoord.z : linear_depth(gl_FragCoord.z);
+    frag_color = vec4(vec3(z), 1.0);
     return;
   }
   // Two-sided lighting: a back-facing fragment uses −n.
@@ -476,7 +490,8 @@ void main() {
     frag_color = vec4(vec3(shadow), 1.0);
     return;
   }
-  c = clamp(c, 0.0, 1.0);
+  // Term images may be brightened (u_exposure is 1 for every other image).
+  c = clamp(c * u_exposure, 0.0, 1.0);
   if (u_srgb) c = vec3(srgb_encode(c.r), srgb_encode(c.g), srgb_encode(c.b));
   frag_color = vec4(c, 1.0);
 }
