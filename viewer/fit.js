@@ -19,6 +19,11 @@ export function fitCanvas(canvas, box) {
   Object.assign(canvas.style, { width: `${w}px`, height: `${h}px`, left: `${Math.floor((boxW - w) / 2)}px`, top: '0px' });
 }
 
+/** Places `overlay` exactly over `canvas` (both in the view box). */
+export function coverCanvas(overlay, canvas) {
+  for (const k of ['left', 'top', 'width', 'height']) overlay.style[k] = canvas.style[k];
+}
+
 /** The image size that fills `box` pixel for pixel: its size in device pixels, each side
  * within [MIN_SIDE, MAX_SIDE]. */
 export function boxImageSize(box) {

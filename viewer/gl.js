@@ -12,6 +12,7 @@ import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObjec
   perspective } from './mat.js';
 import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
 import { expandVertex, locateLog } from './shaders.js';
+import { framedCamera, worldBox } from './framing.js';
 
 /** Texels a row of a corner texture (phong.frag's CORNER_TEXELS_PER_ROW; WebGL2 guarantees
  * textures this wide). */
@@ -580,12 +581,28 @@ function frameTarget(r, scene) {
   return ms;
 }
 
+/** The pixel columns [x0, x1) of third `i` of an image `width` wide (side by side). */
+export function splitColumns(width, i) {
+  return [Math.round((i * width) / 3), Math.round(((i + 1) * width) / 3)];
+}
+
+/** The scene as a third of the side-by-side view shows it: the camera framing the selected
+ * object `object` (when it is drawn) in a view of width / height `aspect`; the eye moves with
+ * it, so each third is lit as seen from where it looks. */
+function splitScene(r, scene, object, aspect) {
+  const o = scene.objects[object];
+  const shown = o && r.shownMesh(object, o);
+  if (!shown) return scene;
+  const box = worldBox(shown.mesh.source.positions, worldFromObject(o.translate, o.rotate, o.scale));
+  return { ...scene, camera: framedCamera(scene.camera, box, aspect) };
+}
+
 /** Draws a frame: the scene's shading, or flat | Gouraud | Phong side by side. With more than
  * one sample it draws into the multisampled target and resolves that into the canvas. The
  * target is drawn upside down (front faces then wind clockwise): drivers report the standard
  * sample positions with y up, the CPU reads them with y down (SPEC §8), and the flip makes the
  * two patterns the same in the image. */
-export function drawFrame(r, scene, { view, split, wire }) {
+export function drawFrame(r, scene, { view, split, wire, object = 0 }) {
   const gl = r.gl;
   if (!r.program) return;
   // The shadow maps first: they draw into their own framebuffer and viewport.
@@ -608,9 +625,8 @@ export function drawFrame(r, scene, { view, split, wire }) {
     drawView(r, scene, [0, 0, width, height], { view, shading: scene.render.shading, wire, flip });
   } else {
     SHADINGS.forEach((s, i) => {
-      const x0 = Math.round((i * width) / 3);
-      const x1 = Math.round(((i + 1) * width) / 3);
-      drawView(r, scene, [x0, 0, x1 - x0, height], { view, shading: s, wire, flip });
+      const [x0, x1] = splitColumns(width, i);
+      drawView(r, splitScene(r, scene, object, (x1 - x0) / height), [x0, 0, x1 - x0, height], { view, shading: s, wire, flip });
     });
   }
   if (flip) resolve(gl, ms);

@@ -4,14 +4,14 @@
 
 import { fetchObjectMesh, fetchTexture, toToml, uploadMesh } from './api.js';
 import { attachControls, orbit } from './camera.js';
-import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, clearColor, drawFrame, meshKey, readImage } from './gl.js';
+import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, clearColor, drawFrame, meshKey, readImage, splitColumns } from './gl.js';
 import { brightest, nextAutoFactor, stopsFactor } from './exposure.js';
 import { buildLights } from './lights.js';
 import { compare } from './reference.js';
 import { defaultUi, encodeHash } from './state.js';
 import { openState } from './hashcheck.js';
 import { buildPanels, frameObject } from './panels.js';
-import { MAX_SIDE, MIN_SIDE, boxImageSize, fitCanvas, watchBox } from './fit.js';
+import { MAX_SIDE, MIN_SIDE, boxImageSize, coverCanvas, fitCanvas, watchBox } from './fit.js';
 import { refreshAll } from './ui.js';
 import { FrameScheduler } from './frames.js';
 import { setUpEditor } from './editor.js';
@@ -143,6 +143,21 @@ function resize() {
     c.height = height;
   }
   fitCanvas(c, document.getElementById('view-box'));
+  showSplitLabels();
+}
+
+/** Side by side: the three labels and the dividers between them, each over its third (the
+ * image's columns of splitColumns). */
+function showSplitLabels() {
+  const labels = document.getElementById('split-labels');
+  labels.hidden = !app.ui.split;
+  if (!app.ui.split) return;
+  const c = app.renderer.canvas;
+  coverCanvas(labels, c);
+  [...labels.children].forEach((span, i) => {
+    const [x0, x1] = splitColumns(c.width, i);
+    Object.assign(span.style, { left: `${(100 * x0) / c.width}%`, width: `${(100 * (x1 - x0)) / c.width}%` });
+  });
 }
 
 /** With "size follows the window", makes the image the view box's size in device pixels. */
@@ -266,6 +281,7 @@ async function main() {
   attachControls(canvas, () => app.scene.camera, changed);
   watchBox(document.getElementById('view-box'), () => {
     fitCanvas(canvas, document.getElementById('view-box'));
+    showSplitLabels();
     followBox();
   });
   canvas.addEventListener('dragover', (e) => e.preventDefault());

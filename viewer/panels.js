@@ -3,7 +3,8 @@
 // menu, ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
-import { length, sub, transformPoint, worldFromObject } from './mat.js';
+import { worldFromObject } from './mat.js';
+import { framedCamera, worldBox } from './framing.js';
 import { objectMaterial } from './gl.js';
 import { MAX_SIDE, MIN_SIDE } from './fit.js';
 import { EXPOSURE_STOPS } from './exposure.js';
@@ -124,26 +125,10 @@ function actions(app) {
 /** Points the camera at object `o` (with vertex data `mesh`), framing its bounding sphere like
  * scene::mesh_scene does for a bare mesh. */
 export function frameObject(app, o, mesh) {
-  const m = worldFromObject(o.translate, o.rotate, o.scale);
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < mesh.positions.length; i += 3) {
-    const w = transformPoint(m, [mesh.positions[i], mesh.positions[i + 1], mesh.positions[i + 2]]);
-    for (let k = 0; k < 3; k++) {
-      lo[k] = Math.min(lo[k], w[k]);
-      hi[k] = Math.max(hi[k], w[k]);
-    }
-  }
-  const centre = lo.map((v, k) => (v + hi[k]) / 2);
-  const radius = Math.max(length(sub(hi, lo)) / 2, 1e-6);
+  const box = worldBox(mesh.positions, worldFromObject(o.translate, o.rotate, o.scale));
   const c = app.scene.camera;
-  const dir = sub(c.position, c.target);
-  const d = radius / Math.sin((c.fov_y * Math.PI) / 360) * 1.05;
-  const l = length(dir) || 1;
-  c.target = centre;
-  c.position = centre.map((v, k) => v + (dir[k] / l) * d);
-  c.near = Math.max((d - radius) * 0.5, d * 1e-3);
-  c.far = d + radius * 2;
+  const framed = framedCamera(c, box, 1);
+  for (const k of ['target', 'position', 'near', 'far']) c[k] = framed[k];
 }
 
 /** Builds every panel; returns a function that re-reads them all from the state. */

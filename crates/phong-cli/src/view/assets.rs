@@ -51,6 +51,11 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
     ),
     ("/fit.js", JS, include_bytes!("../../../../viewer/fit.js")),
     (
+        "/framing.js",
+        JS,
+        include_bytes!("../../../../viewer/framing.js"),
+    ),
+    (
         "/exposure.js",
         JS,
         include_bytes!("../../../../viewer/exposure.js"),
