@@ -49,6 +49,12 @@ export async function fetchTexture(name) {
   return parseTexture(await (await check(await fetch(`/api/texture/${encodeURIComponent(name)}`))).arrayBuffer());
 }
 
+/** What the server accepts (GET /api/limits): {upload_bytes, scene_bytes, max_pixels,
+ * max_image_side}. */
+export async function fetchLimits() {
+  return (await check(await fetch('/api/limits'))).json();
+}
+
 /** The opened scene (SPEC §5 keys). */
 export async function fetchScene() {
   return (await check(await fetch('/api/scene'))).json();
@@ -85,6 +91,28 @@ export async function fetchObjectMesh(o) {
 /** Uploads a mesh file; the server keeps it under `name` for CPU renders. */
 export async function uploadMesh(name, bytes) {
   const res = await fetch(`/api/upload/${encodeURIComponent(name)}`, { method: 'POST', body: bytes });
+  return parseVertexData(await (await check(res)).arrayBuffer());
+}
+
+/** Uploads mesh file `name` with the files it names (`files`: [[name, ArrayBuffer]…], the mesh
+ * among them) as one body: u32 count, then per file u32 name length, the name (UTF-8), u32 size,
+ * the bytes, little-endian (see crates/phong-cli/src/view/upload_set.rs). */
+export async function uploadMeshSet(name, files) {
+  const encoded = files.map(([n, bytes]) => [new TextEncoder().encode(n), new Uint8Array(bytes)]);
+  const size = 4 + encoded.reduce((sum, [n, b]) => sum + 8 + n.length + b.length, 0);
+  const body = new Uint8Array(size);
+  const view = new DataView(body.buffer);
+  view.setUint32(0, files.length, true);
+  let at = 4;
+  for (const [n, b] of encoded) {
+    view.setUint32(at, n.length, true);
+    body.set(n, at + 4);
+    at += 4 + n.length;
+    view.setUint32(at, b.length, true);
+    body.set(b, at + 4);
+    at += 4 + b.length;
+  }
+  const res = await fetch(`/api/upload-set/${encodeURIComponent(name)}`, { method: 'POST', body });
   return parseVertexData(await (await check(res)).arrayBuffer());
 }
 

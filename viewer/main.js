@@ -2,7 +2,7 @@
 // shaders; builds the panels; draws on demand (when something changes, or while auto-rotating);
 // keeps the hash current; CPU reference, PNG save, TOML export, mesh upload.
 
-import { fetchObjectMesh, fetchTexture, toToml, uploadMesh } from './api.js';
+import { fetchLimits, fetchObjectMesh, fetchTexture, toToml, uploadMesh, uploadMeshSet } from './api.js';
 import { attachControls, orbit } from './camera.js';
 import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, clearColor, drawFrame, meshKey, readImage, splitColumns } from './gl.js';
 import { brightest, nextAutoFactor, stopsFactor } from './exposure.js';
@@ -234,13 +234,38 @@ function download(blob, name) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-/** Uploads a mesh file, makes it the selected object's model and frames it. */
-app.openMesh = async (file) => {
+/** `bytes` in MiB, as the server's messages say it. */
+const mib = (bytes) => `${Number((bytes / 2 ** 20).toFixed(1))} MiB`;
+
+/** The mesh files the page opens, by extension; the others go with them (MTL, textures,
+ * glTF buffers). */
+const MESH_FILE = /\.(obj|ply|stl|gltf|glb)$/i;
+
+/** Uploads a mesh file, with the files it names when several are picked or dropped together
+ * (an OBJ with its MTL and textures keeps its materials), makes it the selected object's model
+ * and frames it. A set larger than the server takes is refused here, before it is sent. */
+app.openFiles = async (list) => {
+  const files = [...list];
+  const meshes = files.filter((f) => MESH_FILE.test(f.name));
+  if (meshes.length === 0) {
+    status(`no mesh file among ${files.map((f) => f.name).join(', ')}: open an OBJ, PLY, STL, glTF or GLB`, true);
+    return;
+  }
+  const file = meshes[0];
+  const size = files.reduce((sum, f) => sum + f.size, 0);
+  const limit = app.limits.upload_bytes;
+  if (size > limit) {
+    const what = files.length > 1 ? `these ${files.length} files are larger together` : `${file.name} is larger`;
+    status(`${what} than the ${mib(limit)} the server takes (${size} bytes): not sent`, true);
+    return;
+  }
   const taken = app.scene.objects.some((o) => o.mesh === file.name);
   const name = taken ? `upload-${file.name}` : file.name;
-  status(`uploading ${file.name}…`);
+  status(`uploading ${files.map((f) => f.name).join(', ')}…`);
   try {
-    const mesh = await uploadMesh(file.name, await file.arrayBuffer());
+    const mesh = files.length === 1
+      ? await uploadMesh(file.name, await file.arrayBuffer())
+      : await uploadMeshSet(file.name, await Promise.all(files.map(async (f) => [f.name, await f.arrayBuffer()])));
     app.renderer.addMesh(`mesh:${name}`, mesh);
     if (!app.uploads.includes(name)) app.uploads.push(name);
     const o = app.scene.objects[app.ui.object];
@@ -249,9 +274,11 @@ app.openMesh = async (file) => {
     delete o.simplify;
     o.mesh = name;
     frameObject(app, o, mesh);
-    status(`opened ${name}: ${mesh.indices.length / 3} triangles`);
+    const others = meshes.length > 1 ? ` (the other mesh files were not opened: ${meshes.slice(1).map((f) => f.name).join(', ')})` : '';
+    const materials = mesh.materials.length ? `, ${mesh.materials.length} material${mesh.materials.length === 1 ? '' : 's'}` : '';
+    status(`opened ${name}: ${mesh.indices.length / 3} triangles${materials}${others}`);
   } catch (e) {
-    status(e.message);
+    status(e.message, true);
   }
   app.refresh();
   changed();
@@ -261,6 +288,8 @@ async function main() {
   const canvas = document.getElementById('gl');
   app.renderer = new Renderer(canvas);
   app.scheduler = new FrameScheduler(app.renderer.gl, frame);
+  app.limits = await fetchLimits();
+  document.getElementById('upload-limit').textContent = mib(app.limits.upload_bytes);
   const [vert, frag] = await Promise.all(['/phong.vert', '/phong.frag'].map(async (u) => (await fetch(u)).text()));
   setUpEditor({
     shipped: { vert, frag },
@@ -287,10 +316,10 @@ async function main() {
   canvas.addEventListener('dragover', (e) => e.preventDefault());
   canvas.addEventListener('drop', (e) => {
     e.preventDefault();
-    if (e.dataTransfer.files[0]) app.openMesh(e.dataTransfer.files[0]);
+    if (e.dataTransfer.files.length) app.openFiles(e.dataTransfer.files);
   });
   document.getElementById('open-mesh').addEventListener('change', (e) => {
-    if (e.target.files[0]) app.openMesh(e.target.files[0]);
+    if (e.target.files.length) app.openFiles(e.target.files);
   });
   // A link pasted into the address bar: opened like the first one, but a state that is
   // refused leaves the page as it is (and says why).

@@ -343,6 +343,114 @@ fn uploads_are_drawn_and_rendered() {
     assert_eq!(&png[1..4], b"PNG");
 }
 
+/// A `POST /api/upload-set/` body: the files one after another (see view/upload_set.rs).
+fn upload_set_body(files: &[(&str, &[u8])]) -> Vec<u8> {
+    let mut out = u32::try_from(files.len()).unwrap().to_le_bytes().to_vec();
+    for (name, bytes) in files {
+        out.extend(u32::try_from(name.len()).unwrap().to_le_bytes());
+        out.extend(name.as_bytes());
+        out.extend(u32::try_from(bytes.len()).unwrap().to_le_bytes());
+        out.extend(*bytes);
+    }
+    out
+}
+
+/// The PHM2 vertex data's material JSON and texture count.
+fn materials_of(data: &[u8]) -> (serde_json::Value, u32) {
+    let word =
+        |i: usize| u32::from_le_bytes(data[4 + 4 * i..8 + 4 * i].try_into().unwrap()) as usize;
+    let (nv, nt, ng, json_len) = (word(0), word(1), word(2), word(3));
+    let textures = word(4) as u32;
+    let at = 24 + 4 * (nv * 3 + nv * 3 + nv * 2 + nt * 3 + ng * 3);
+    (
+        serde_json::from_slice(&data[at..at + json_len]).unwrap(),
+        textures,
+    )
+}
+
+#[test]
+fn a_mesh_uploaded_with_its_mtl_and_texture_keeps_its_materials() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(dir.path(), &[]);
+    let spot = assets().join("spot");
+    let obj = std::fs::read(spot.join("spot_triangulated.obj")).unwrap();
+    let mtl = std::fs::read(spot.join("spot.mtl")).unwrap();
+    let png = std::fs::read(spot.join("spot_texture.png")).unwrap();
+    // Alone, the OBJ's MTL is not there: no materials.
+    let (status, alone) = post(&server, "/api/upload/spot_triangulated.obj", &obj);
+    assert_eq!(status, 200);
+    assert_eq!(materials_of(&alone).1, 0);
+    let set = upload_set_body(&[
+        ("spot_triangulated.obj", &obj),
+        ("spot.mtl", &mtl),
+        ("spot_texture.png", &png),
+    ]);
+    let (status, data) = post(&server, "/api/upload-set/spot_triangulated.obj", &set);
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&data));
+    let (materials, textures) = materials_of(&data);
+    assert_eq!(textures, 1);
+    assert_eq!(materials[0]["name"], "Spot");
+    // Kept for CPU renders like a single upload, and its scratch folder is gone.
+    assert_eq!(get(&server, "/api/mesh/spot_triangulated.obj").0, 200);
+    let pid = server.child.id();
+    let left = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(Result::ok)
+        .filter(|e| {
+            e.file_name()
+                .to_string_lossy()
+                .starts_with(&format!("phong-view-{pid}-"))
+        })
+        .count();
+    assert_eq!(left, 0, "scratch folders left behind");
+    // Files named by a path, names that are paths, a set without its mesh: 400, named.
+    let outside = b"newmtl Spot\nmap_Kd ../../../etc/secret.png\n";
+    for (target, body, says) in [
+        (
+            "/api/upload-set/spot_triangulated.obj",
+            upload_set_body(&[("spot_triangulated.obj", &obj), ("spot.mtl", outside)]),
+            "spot.mtl names '../../../etc/secret.png', a path",
+        ),
+        (
+            "/api/upload-set/m.obj",
+            upload_set_body(&[(
+                "m.obj",
+                b"mtllib /etc/m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            )]),
+            "a path",
+        ),
+        (
+            "/api/upload-set/spot_triangulated.obj",
+            upload_set_body(&[("spot_triangulated.obj", &obj), ("../spot.mtl", &mtl)]),
+            "'../spot.mtl' is not a file name",
+        ),
+        (
+            "/api/upload-set/other.obj",
+            upload_set_body(&[("spot.mtl", &mtl)]),
+            "other.obj is not among the uploaded files",
+        ),
+        (
+            "/api/upload-set/x.obj",
+            upload_set_body(&[("x.obj", b"v 0 0 0\n"), ("run.sh", b"")]),
+            "run.sh: only meshes",
+        ),
+    ] {
+        let (status, reply) = post(&server, target, &body);
+        assert_eq!(status, 400, "{says}");
+        let reply = String::from_utf8_lossy(&reply);
+        assert!(
+            reply.starts_with("error: ") && reply.contains(says),
+            "{reply}"
+        );
+    }
+    let head = format!(
+        "POST /api/upload-set/big.obj HTTP/1.1\r\nHost: x\r\nContent-Length: {}\r\n\r\n",
+        (64 << 20) + 1
+    );
+    assert_eq!(request(&server, &head, b"").0, 413);
+    assert_eq!(get(&server, "/").0, 200, "still serving");
+}
+
 #[test]
 fn oversized_bodies_get_413_without_being_read() {
     let dir = tempfile::tempdir().unwrap();

@@ -5,7 +5,7 @@
 use super::http::{SCENE_LIMIT, UPLOAD_LIMIT};
 use super::reply::{Reply, query_value};
 use super::state::{State, lock};
-use super::vertex;
+use super::{upload_set, vertex};
 use phong::mesh::corner_normals::{DEFAULT_CREASE_ANGLE, NoFileNormals, NormalsMode};
 use phong::mesh::{Mesh, MeshFormat, load_mesh_bytes};
 use phong::scene::{Primitive, Scene, SimplifyDef, primitive_mesh, simplified};
@@ -168,22 +168,36 @@ pub fn upload(state: &State, name: &str, body: &[u8]) -> Reply {
     let Some(file) = file.filter(|f| f == name && !f.contains('\\')) else {
         return Reply::text(400, format!("error: '{name}' is not a file name"));
     };
-    let file = if state.is_scene_mesh(&file) {
-        format!("upload-{file}")
-    } else {
-        file
-    };
     match parse_mesh(body, &file) {
-        Ok(mesh) if mesh.indices.is_empty() => {
-            Reply::text(400, format!("error: {file}: the mesh has no triangles"))
-        }
-        Ok(mesh) => {
-            let bytes = vertex::encode(&mesh);
-            state.add_upload(&file, mesh);
-            Reply::ok(BINARY, bytes)
-        }
+        Ok(mesh) => keep_upload(state, &file, mesh),
         Err(message) => Reply::text(400, format!("error: {message}")),
     }
+}
+
+/// `POST /api/upload-set/<mesh>`: a mesh with the files it names, uploaded together (see
+/// `upload_set`); answered and kept as `POST /api/upload/<mesh>` answers and keeps one file.
+pub fn upload_set(state: &State, name: &str, body: &[u8]) -> Reply {
+    let loaded = upload_set::parse(body).and_then(|files| upload_set::load(name, &files));
+    match loaded {
+        Ok(mesh) => keep_upload(state, name, mesh),
+        Err(message) => Reply::text(400, format!("error: {message}")),
+    }
+}
+
+/// Keeps uploaded mesh `mesh` under its file name `name` (renamed `upload-<name>` if the
+/// scene uses that name) and answers its vertex data.
+fn keep_upload(state: &State, name: &str, mesh: Mesh) -> Reply {
+    let file = if state.is_scene_mesh(name) {
+        format!("upload-{name}")
+    } else {
+        name.to_string()
+    };
+    if mesh.indices.is_empty() {
+        return Reply::text(400, format!("error: {file}: the mesh has no triangles"));
+    }
+    let bytes = vertex::encode(&mesh);
+    state.add_upload(&file, mesh);
+    Reply::ok(BINARY, bytes)
 }
 
 /// Parses and checks posted scene JSON; errors read as the CLI prints them.

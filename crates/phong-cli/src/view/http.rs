@@ -52,7 +52,9 @@ fn read_body(incoming: &mut Incoming, limit: usize) -> Result<Vec<u8>, Reply> {
 /// The largest body route `method path` reads (0 for those that read none).
 pub fn body_limit(method: &str, path: &str) -> usize {
     match (method, path) {
-        ("POST", p) if p.starts_with("/api/upload/") => UPLOAD_LIMIT,
+        ("POST", p) if p.starts_with("/api/upload/") || p.starts_with("/api/upload-set/") => {
+            UPLOAD_LIMIT
+        }
         ("POST", "/api/render" | "/api/toml" | "/api/check") => SCENE_LIMIT,
         _ => 0,
     }
@@ -83,6 +85,10 @@ fn route(state: &State, method: &str, url: &str, incoming: &mut Incoming) -> Rep
         ("POST", p) if p.starts_with("/api/upload/") => {
             let name = &p["/api/upload/".len()..];
             post(UPLOAD_LIMIT, &|body| api::upload(state, name, &body))
+        }
+        ("POST", p) if p.starts_with("/api/upload-set/") => {
+            let name = &p["/api/upload-set/".len()..];
+            post(UPLOAD_LIMIT, &|body| api::upload_set(state, name, &body))
         }
         ("POST", "/api/render") => post(SCENE_LIMIT, &|body| api::render(state, query, &body)),
         ("POST", "/api/toml") => post(SCENE_LIMIT, &|body| api::toml(&body)),

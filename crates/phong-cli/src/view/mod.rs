@@ -13,6 +13,7 @@ mod http;
 mod reply;
 mod server;
 mod state;
+mod upload_set;
 mod vertex;
 
 use clap::Args;
