@@ -28,7 +28,7 @@ for target in "${targets[@]}"; do
     -runs="$runs" -max_total_time="$max_seconds" -max_len="$max_len" \
     -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     >"logs/$target.log" 2>&1 || status=$?
-  grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|panicked|SUMMARY|Test unit written" \
+  grep -aE "^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|panicked|SUMMARY|Test unit written" \
     "logs/$target.log" | tail -6
   echo "   corpus: $(find "corpus/$target" -type f | wc -l) files; exit $status"
 done
