@@ -5,7 +5,7 @@
 use crate::errors::value_error;
 use numpy::ndarray::{Array2, Array3};
 use numpy::prelude::*;
-use numpy::{PyArray2, PyArray3, PyReadonlyArray2, PyUntypedArray};
+use numpy::{PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArray};
 use pyo3::prelude::*;
 
 /// `obj` as a NumPy array of `rows × columns` (any number of rows), after checking its
@@ -100,6 +100,29 @@ pub fn index_rows(
         out.push(face);
     }
     Ok(out)
+}
+
+/// A one-dimensional integer array (any integer dtype) as `i64` values.
+pub fn int_list(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<i64>> {
+    let numpy = obj.py().import("numpy")?;
+    let array = numpy.call_method1("asarray", (obj,))?;
+    let untyped = array
+        .cast::<PyUntypedArray>()
+        .map_err(|_| value_error(format!("{what} must be a NumPy array")))?;
+    if untyped.ndim() != 1 {
+        return Err(value_error(format!(
+            "{what} must have shape (M,), got {}",
+            shape_text(untyped.shape())
+        )));
+    }
+    if !b"iu".contains(&untyped.dtype().kind()) {
+        let got = untyped.dtype().str()?.to_string();
+        return Err(value_error(format!(
+            "{what} must be an integer array, got dtype {got}"
+        )));
+    }
+    let array: PyReadonlyArray1<'_, i64> = array.call_method1("astype", ("int64",))?.extract()?;
+    Ok(array.as_array().to_vec())
 }
 
 /// Rows of `K` values as an `(N, K)` array (one copy, into the array's own buffer).

@@ -1,12 +1,14 @@
 //! `phong.Mesh`: a triangle mesh, from a file (OBJ, PLY, STL, glTF, GLB, with its materials)
 //! or from NumPy arrays, with its data as arrays.
 
-use crate::arrays::{float_rows, index_rows, rows_to_array};
+use crate::arrays::{float_rows, index_rows, int_list, rows_to_array};
 use crate::errors::{input_error, mesh_error, value_error};
-use crate::materials::{face_material_indices, material_dict};
+use crate::materials::{
+    face_material_indices, face_materials_from, material_dict, material_from_dict,
+};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use phong::glam::{Vec2, Vec3};
-use phong::mesh::{load_mesh, mesh_info, save_mesh};
+use phong::mesh::{FileMaterial, load_mesh, mesh_info, save_mesh};
 use pyo3::exceptions::{PyImportError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -51,21 +53,28 @@ impl PyMesh {
 
 #[pymethods]
 impl PyMesh {
-    /// Mesh(vertices, faces, normals=None, uvs=None)
+    /// Mesh(vertices, faces, normals=None, uvs=None, materials=None, face_materials=None)
     ///
     /// `vertices`: (N, 3) floats; `faces`: (M, 3) integer indices into the vertices,
     /// counter-clockwise seen from the front; `normals`: (N, 3) floats, one per vertex (None:
     /// smoothed by the renderer, creased at 60°); `uvs`: (N, 2) texture coordinates. float32
     /// and int32 arrays are used as they are; other float and integer dtypes are converted.
-    /// Raises ValueError for a wrong shape or dtype, a NaN or infinite value, or an index
-    /// outside the vertices.
+    /// `materials`: the mesh's own materials, dicts as `Mesh.materials` gives them (keys left
+    /// out keep an MTL entry's defaults; a texture's `texels` an (H, W, 3) uint8 array, row 0
+    /// at the top, its `wrap` two of repeat, clamp_to_edge, mirrored_repeat); `face_materials`:
+    /// (M,) integers, each face's index into them or -1 for none (may be left out with one
+    /// material: every face has it). Raises ValueError for a wrong shape or dtype, a NaN or
+    /// infinite value, an index outside the vertices or the materials, an unknown material
+    /// key or a value out of range.
     #[new]
-    #[pyo3(signature = (vertices, faces, normals=None, uvs=None))]
+    #[pyo3(signature = (vertices, faces, normals=None, uvs=None, materials=None, face_materials=None))]
     fn new(
         vertices: &Bound<'_, PyAny>,
         faces: &Bound<'_, PyAny>,
         normals: Option<&Bound<'_, PyAny>>,
         uvs: Option<&Bound<'_, PyAny>>,
+        materials: Option<&Bound<'_, PyAny>>,
+        face_materials: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyMesh> {
         let positions: Vec<Vec3> = float_rows::<3>(vertices, "vertices")?
             .into_iter()
@@ -94,13 +103,56 @@ impl PyMesh {
                 )));
             }
         }
+        let materials: Vec<FileMaterial> = match materials {
+            Some(list) => (list.try_iter()?.enumerate())
+                .map(|(i, m)| material_from_dict(&m?, i))
+                .collect::<PyResult<_>>()?,
+            None => Vec::new(),
+        };
+        let face_materials = match face_materials {
+            Some(given) => {
+                let given = int_list(given, "face_materials")?;
+                if given.len() != indices.len() {
+                    return Err(value_error(format!(
+                        "face_materials must have one entry per face ({}), got {}",
+                        indices.len(),
+                        given.len()
+                    )));
+                }
+                face_materials_from(&given, materials.len())?
+            }
+            None if materials.is_empty() => Vec::new(),
+            None if materials.len() == 1 => vec![0; indices.len()],
+            None => {
+                return Err(value_error(
+                    "face_materials is needed with more than one material (each face's index)",
+                ));
+            }
+        };
         Ok(PyMesh::in_memory(phong::Mesh {
             positions,
             normals,
             indices,
             uvs,
-            ..phong::Mesh::default()
+            materials,
+            face_materials,
         }))
+    }
+
+    /// The mesh a pickle holds: [`PyMesh::new`]'s arguments and the file it was loaded from.
+    #[staticmethod]
+    #[pyo3(signature = (vertices, faces, normals, uvs, materials, face_materials, source))]
+    fn _unpickle(
+        vertices: &Bound<'_, PyAny>,
+        faces: &Bound<'_, PyAny>,
+        normals: Option<&Bound<'_, PyAny>>,
+        uvs: Option<&Bound<'_, PyAny>>,
+        materials: Option<&Bound<'_, PyAny>>,
+        face_materials: Option<&Bound<'_, PyAny>>,
+        source: Option<PathBuf>,
+    ) -> PyResult<PyMesh> {
+        let mesh = PyMesh::new(vertices, faces, normals, uvs, materials, face_materials)?;
+        Ok(PyMesh::new_from(mesh.mesh, source))
     }
 
     /// Mesh.load(path) -> Mesh
@@ -136,7 +188,7 @@ impl PyMesh {
         let uv = mesh.getattr("visual")?.getattr("uv").ok();
         let vertex_count: usize = vertices.len()?;
         let uv = uv.filter(|uv| !uv.is_none() && uv.len().ok() == Some(vertex_count));
-        PyMesh::new(&vertices, &faces, None, uv.as_ref())
+        PyMesh::new(&vertices, &faces, None, uv.as_ref(), None, None)
     }
 
     /// (N, 3) float32 vertex positions (a copy).
@@ -239,27 +291,24 @@ impl PyMesh {
         })
     }
 
-    /// Pickled as its arrays; a mesh with file materials as its file (it is reloaded from the
-    /// same path, which must then exist where it is unpickled).
+    /// Pickled by value, materials and textures included: its arrays, its material
+    /// dictionaries and the file it came from (which need not exist where it is unpickled).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let this = slf.get();
-        let class = slf.get_type();
-        if !this.mesh.materials.is_empty() {
-            return match &this.source {
-                Some(path) => (class.getattr("load")?, (path.clone(),)).into_pyobject(py),
-                None => Err(PyTypeError::new_err(
-                    "a mesh with file materials that was not loaded from a file cannot be pickled: save it (mesh.save) and load the file",
-                )),
-            };
-        }
+        let materials = (!this.mesh.materials.is_empty())
+            .then(|| this.materials(py))
+            .transpose()?;
         let args = (
             this.vertices(py),
             this.faces(py)?,
             this.normals(py),
             this.uvs(py),
+            materials,
+            this.face_materials(py),
+            this.source.clone(),
         );
-        (class, args).into_pyobject(py)
+        (slf.get_type().getattr("_unpickle")?, args).into_pyobject(py)
     }
 
     fn __repr__(&self) -> String {

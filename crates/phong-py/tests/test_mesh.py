@@ -116,10 +116,82 @@ def test_pickled_mesh_is_equal(assets):
     mesh = phong.Mesh(QUAD_VERTICES, QUAD_FACES)
     copy = pickle.loads(pickle.dumps(mesh))
     assert np.array_equal(copy.vertices, mesh.vertices) and np.array_equal(copy.faces, mesh.faces)
-    cube = pickle.loads(pickle.dumps(phong.Mesh.load(assets / "six_materials.obj")))
-    assert [m["name"] for m in cube.materials][:2] == ["red_matte", "green_glossy"] and len(cube.materials) == 6
-    with pytest.raises(TypeError, match="cannot be pickled"):
-        pickle.dumps(phong.simplify(phong.Mesh.load(assets / "six_materials.obj"), 0.9))
+    loaded = phong.Mesh.load(assets / "six_materials.obj")
+    cube = pickle.loads(pickle.dumps(loaded))
+    assert cube.materials == loaded.materials and cube.source == loaded.source
+    assert np.array_equal(cube.face_materials, loaded.face_materials)
+
+
+def _drawn(mesh: phong.Mesh) -> np.ndarray:
+    scene = phong.Scene.default()
+    scene.add_object(mesh, scale=0.6, translate=(0, 1.2, 0))
+    return np.asarray(phong.render(scene, width=96, height=64, samples=1))
+
+
+def test_a_mesh_with_materials_made_in_memory_pickles_by_value(assets, tmp_path):
+    # Simplified, it has the file's materials but no file: pickled by its arrays and dicts,
+    # texture included, and drawn the same after.
+    texels = (np.arange(4 * 5 * 3, dtype=np.uint8) * 4).reshape(4, 5, 3)
+    (tmp_path / "t.png").write_bytes(phong.Image(texels).png())
+    (tmp_path / "m.mtl").write_text("newmtl textured\nmap_Kd t.png\nnewmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\n")
+    (tmp_path / "m.obj").write_text(
+        "mtllib m.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+        "usemtl textured\nf 1/1 2/2 3/3\nusemtl red\nf 1/1 3/3 4/4\n"
+    )
+    for mesh in [phong.Mesh.load(tmp_path / "m.obj"), phong.simplify(phong.Mesh.load(assets / "six_materials.obj"), 0.9)]:
+        copy = pickle.loads(pickle.dumps(mesh))
+        assert copy.materials[0]["name"] == mesh.materials[0]["name"]
+        for mine, theirs in zip(copy.materials, mesh.materials):
+            texture = mine.pop("texture")
+            original = theirs.pop("texture")
+            assert mine == theirs
+            assert (texture is None) == (original is None)
+            if texture is not None:
+                assert np.array_equal(texture["texels"], original["texels"]) and texture["wrap"] == ["repeat", "repeat"]
+        assert np.array_equal(_drawn(copy), _drawn(mesh))
+        scene = phong.Scene.default()
+        scene.add_object(mesh, scale=0.6, translate=(0, 1.2, 0))
+        # A scene holding it pickles too (what phong.batch hands to its workers).
+        assert np.array_equal(np.asarray(phong.render(pickle.loads(pickle.dumps(scene)), width=96, height=64, samples=1)), _drawn(mesh))
+
+
+def test_materials_given_as_dicts_are_drawn_per_face():
+    red = {"name": "red", "color": [1, 0, 0], "ks": 0.0}
+    blue = {"name": "blue", "color": [0, 0, 1], "ks": 0.0}
+    two = phong.Mesh(QUAD_VERTICES, QUAD_FACES, materials=[red, blue], face_materials=[0, 1])
+    assert [m["name"] for m in two.materials] == ["red", "blue"] and two.face_materials.tolist() == [0, 1]
+    image = _drawn(two).astype(int)
+    lit = image.sum(axis=2) > 60
+    reddish = lit & (image[..., 0] > image[..., 2])
+    bluish = lit & (image[..., 2] > image[..., 0])
+    assert reddish.sum() > 50 and bluish.sum() > 50  # both faces drawn, each in its colour
+    one = phong.Mesh(QUAD_VERTICES, QUAD_FACES, materials=[red])
+    assert one.face_materials.tolist() == [0, 0]
+    texels = np.zeros((2, 2, 3), np.uint8)
+    textured = phong.Mesh(QUAD_VERTICES, QUAD_FACES, materials=[{"texture": {"texels": texels, "wrap": ["clamp_to_edge", "repeat"]}}])
+    assert textured.materials[0]["texture"]["wrap"] == ["clamp_to_edge", "repeat"]
+    assert textured.materials[0]["name"] == "material0" and textured.materials[0]["ka"] == 1.0
+
+
+@pytest.mark.parametrize(
+    "materials, face_materials, message",
+    [
+        ([{"colour": [1, 0, 0]}], None, r"materials\[0\]: unknown key 'colour'"),
+        ([{"ka": 1.5}], None, r"materials\[0\]\.ka must be in \[0, 1\], got 1.5"),
+        ([{"color": [1, float("nan"), 0]}], None, r"materials\[0\]\.color must be finite and >= 0"),
+        ([{"shininess": -1}], None, r"materials\[0\]\.shininess must be finite and >= 0"),
+        ([{}, {}], None, "face_materials is needed with more than one material"),
+        ([{}], [0, 1], r"face_materials\[1\] is 1: must be -1 \(none\) or in \[0, 1\)"),
+        ([{}], [0], r"face_materials must have one entry per face \(2\), got 1"),
+        ([{"texture": {"texels": np.zeros((2, 2), np.uint8)}}], None, r"materials\[0\]\.texture\.texels must have shape \(H, W, 3\)"),
+        ([{"texture": {"texels": np.zeros((2, 2, 3), np.float32)}}], None, r"texels must be a uint8 array"),
+        ([{"texture": {"texels": np.zeros((2, 2, 3), np.uint8), "wrap": ["clamp", "repeat"]}}], None, "unknown mode 'clamp'"),
+        ([{"texture": {"texels": np.zeros((2, 2, 3), np.uint8), "width": 3}}], None, r"texture\.width is 3 but the texels' is 2"),
+    ],
+)
+def test_bad_materials_are_value_errors(materials, face_materials, message):
+    with pytest.raises(ValueError, match=message):
+        phong.Mesh(QUAD_VERTICES, QUAD_FACES, materials=materials, face_materials=face_materials)
 
 
 def test_loader_warnings_are_python_warnings(tmp_path, cli):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Optional, Union
+from typing import Any, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -24,10 +24,15 @@ class Mesh:
         faces: npt.ArrayLike,
         normals: Optional[npt.ArrayLike] = None,
         uvs: Optional[npt.ArrayLike] = None,
+        materials: Optional[Sequence[dict[str, Any]]] = None,
+        face_materials: Optional[npt.ArrayLike] = None,
     ) -> None:
         """`vertices` (N, 3) floats, `faces` (M, 3) integer indices (counter-clockwise seen
-        from the front), optional `normals` (N, 3) and `uvs` (N, 2). ValueError for a wrong
-        shape or dtype, a NaN or infinite value, or an index outside the vertices."""
+        from the front), optional `normals` (N, 3) and `uvs` (N, 2); optional `materials`
+        (dicts as `Mesh.materials` gives them) and `face_materials` (M,) indices into them, -1
+        for none (optional with one material). ValueError for a wrong shape or dtype, a NaN or
+        infinite value, an index outside the vertices or the materials, an unknown material
+        key or a value out of range."""
     @staticmethod
     def load(path: _Path) -> Mesh:
         """Reads an OBJ (+MTL), PLY, STL, glTF or GLB file (FileNotFoundError, ValueError)."""
@@ -49,7 +54,7 @@ class Mesh:
     @property
     def materials(self) -> list[dict[str, Any]]:
         """The file's materials: name, color, ambient_color, specular_color, ka, kd, ks,
-        shininess, texture (None or source, width, height, texels (H, W, 3) uint8)."""
+        shininess, texture (None or source, width, height, texels (H, W, 3) uint8, wrap)."""
     @property
     def face_materials(self) -> Optional[npt.NDArray[np.int32]]:
         """(M,) int32 index into `materials` per face, -1 for none; None when no face has one."""
