@@ -19,5 +19,5 @@ if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   export PHONG_MESHES="$meshes"
 fi
 cd tests/browser
-[ $# -gt 0 ] || set -- page.test.js parity.test.js
+[ $# -gt 0 ] || set -- *.test.js
 node --test --test-concurrency=1 "$@"
