@@ -2,7 +2,6 @@
 //! uploads, CPU renders of a posted scene (any term) as PNG, and scene JSON → TOML with the
 //! serializer the CLI reads.
 
-use super::http::{SCENE_LIMIT, UPLOAD_LIMIT};
 use super::reply::{Reply, query_value};
 use super::state::{State, lock};
 use super::{upload_set, vertex};
@@ -25,6 +24,11 @@ pub fn scene(state: &State) -> Reply {
         state.scene.to_json_string().into_bytes(),
     )
 }
+
+/// The largest mesh upload accepted (64 MiB), alone or as a set of files.
+pub const UPLOAD_LIMIT: usize = 64 << 20;
+/// The largest scene JSON accepted (4 MiB).
+pub const SCENE_LIMIT: usize = 4 << 20;
 
 /// `GET /api/limits`: what the server accepts, so the page can refuse before sending:
 /// `{"upload_bytes", "scene_bytes", "max_pixels", "max_image_side"}` (the body limits of

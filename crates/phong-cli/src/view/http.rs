@@ -1,7 +1,7 @@
 //! Requests in, replies out: routing, bodies read with a size limit, and a handler that turns
 //! a panic into a 500 so a bad request never takes the server down.
 
-use super::api;
+use super::api::{self, SCENE_LIMIT, UPLOAD_LIMIT};
 use super::assets::asset;
 use super::reply::{Reply, percent_decode};
 use super::state::State;
@@ -25,11 +25,6 @@ impl Incoming<'_> {
         }
     }
 }
-
-/// The largest mesh upload accepted (64 MiB).
-pub const UPLOAD_LIMIT: usize = 64 << 20;
-/// The largest scene JSON accepted (4 MiB).
-pub const SCENE_LIMIT: usize = 4 << 20;
 
 /// The body, refusing (413) one whose `Content-Length` is over `limit` (the server has not
 /// read it), and never past `Content-Length`.
