@@ -233,6 +233,7 @@ def general_program(ctx, head, plan, viewer_dir):
     set_uniform(prog, "u_view", 0)
     set_uniform(prog, "u_shading", {"gouraud": 1, "phong": 2}[head["shading"]])
     set_uniform(prog, "u_srgb", head["encoding"] == "srgb")
+    set_uniform(prog, "u_exposure", 1.0)  # the viewer's term exposure: images as the CPU writes them
     lights = head["lights"]
     set_uniform(prog, "u_light_count", len(lights))
     models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}

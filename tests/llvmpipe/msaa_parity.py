@@ -68,6 +68,7 @@ class GlWorld:
         set_uniform(prog, "u_shading", {"gouraud": 1, "phong": 2}[head["shading"]])
         # Linear values into the framebuffer: the resolve averages them, then they are encoded.
         set_uniform(prog, "u_srgb", False)
+        set_uniform(prog, "u_exposure", 1.0)  # the viewer's term exposure: images as the CPU writes them
         models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}
         types = {"point": 0, "directional": 1, "spot": 2}
         for i, light in enumerate(head["lights"]):
