@@ -49,8 +49,8 @@ async function sweep(page, id, values) {
 }
 
 test('30 slider moves draw far fewer than 30 frames, the last of them the final state', async () => {
-  // The default scene at its own size (960x540, shadow maps), one sample: SwiftShader takes
-  // longer than the moves' 50 ms to draw it.
+  // The default scene at its own size (960x540, shadow maps), one sample: a frame that costs
+  // more than the spacing of the moves, so moves arrive while a frame is being drawn.
   const scene = await (await fetch(`${server.url}api/scene`)).json();
   scene.render.samples = 1;
   const { page, errors } = await openPage(chrome.browser, server.url, hashFor(scene));
@@ -113,8 +113,9 @@ test('a run of triangles % moves fetches far fewer meshes than moves, ending on 
   const scene = await smallDefaultScene(server.url, 320, 180);
   scene.render.samples = 1;
   const { page, errors } = await openPage(chrome.browser, server.url, hashFor(scene));
-  // Each simplified mesh takes 300 ms to arrive (a big mesh, a busy server): 30 moves at 20 Hz
-  // would fetch 30 meshes if each move fetched its own.
+  // The route below holds each simplified mesh back for longer than the spacing of the moves
+  // (a big mesh, a busy server), so moves arrive while a fetch is in flight; if each move
+  // fetched its own, 30 moves would fetch 30 meshes.
   const urls = [];
   await page.route(/\/api\/primitive\/.*simplify=/, async (route) => {
     urls.push(route.request().url());
