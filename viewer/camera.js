@@ -1,5 +1,6 @@
 // camera.js: orbit (left drag or arrow keys), pan (right / shift drag), zoom (wheel or +/-)
-// about the camera's target; the camera stays the scene's [camera] (position, target, up).
+// about the camera's target; the camera stays the scene's [camera] (position, target, up). A
+// left press on a light's handle drags the light instead (gizmodrag.js).
 
 import { add, cross, length, normalize, scale, sub } from './mat.js';
 
@@ -47,17 +48,32 @@ function rotate(v, k, angle) {
   return [0, 1, 2].map((i) => v[i] * c + kxv[i] * s + k[i] * kv * (1 - c));
 }
 
-/** Wires mouse and keyboard on `canvas`; `changed()` is called after each move. */
-export function attachControls(canvas, getCamera, changed) {
+/** Wires mouse and keyboard on `canvas`; `changed()` is called after each move. `handles`
+ * (gizmodrag.js) may take a left press first: `grab(e)` returns a drag ({move(e)}) that gets
+ * the moves instead of the camera, or null; `over(e)` says whether a press there would grab
+ * (the cursor shows it). */
+export function attachControls(canvas, getCamera, changed, handles = { grab: () => null, over: () => false }) {
   let drag = null;
   canvas.addEventListener('contextmenu', (e) => e.preventDefault());
   canvas.addEventListener('pointerdown', (e) => {
-    drag = { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey };
+    const held = e.button === 0 && !e.shiftKey ? handles.grab(e) : null;
+    drag = held ? { held } : { x: e.clientX, y: e.clientY, pan: e.button !== 0 || e.shiftKey };
+    if (held) canvas.style.cursor = 'grabbing';
     canvas.setPointerCapture(e.pointerId);
   });
-  canvas.addEventListener('pointerup', () => (drag = null));
+  canvas.addEventListener('pointerup', (e) => {
+    drag = null;
+    canvas.style.cursor = handles.over(e) ? 'grab' : '';
+  });
   canvas.addEventListener('pointermove', (e) => {
-    if (!drag) return;
+    if (!drag) {
+      canvas.style.cursor = handles.over(e) ? 'grab' : '';
+      return;
+    }
+    if (drag.held) {
+      drag.held.move(e);
+      return;
+    }
     const dx = (e.clientX - drag.x) / canvas.clientHeight;
     const dy = (e.clientY - drag.y) / canvas.clientHeight;
     drag.x = e.clientX;

@@ -14,7 +14,11 @@ function withGutter(area) {
   editor.append(gutter, area);
   area.wrap = 'off';
   let shown = '';
+  // The editor's group folded, the gutter is not drawn (measuring the text area would lay out
+  // what is hidden); it is drawn when the group unfolds.
+  const folded = () => !area.closest('details').open;
   const redraw = (bad = new Set()) => {
+    if (folded()) return;
     const count = area.value.split('\n').length;
     const key = `${count}|${[...bad].join(',')}`;
     if (key !== shown) {
@@ -30,6 +34,7 @@ function withGutter(area) {
   };
   area.addEventListener('scroll', () => (gutter.scrollTop = area.scrollTop));
   new ResizeObserver(() => redraw(lastBad.get(area) ?? new Set())).observe(area);
+  area.closest('details').addEventListener('toggle', () => redraw(lastBad.get(area) ?? new Set()));
   return redraw;
 }
 

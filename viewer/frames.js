@@ -1,17 +1,24 @@
-// frames.js: draws only the latest state. A change asks for a frame; the frame is drawn at the
-// next animation frame, and only once the GPU has finished the frame before it (a fence), so
-// the changes that come in while a frame is being drawn fold into the next one: however many
+// frames.js: draws only the latest state, and shows a frame only once the GPU has drawn it.
+// A change asks for a frame; the frame is drawn (into the renderer's image) at the next
+// animation frame, and only once the GPU has finished the frame before it (a fence), so the
+// changes that come in while a frame is being drawn fold into the next one: however many
 // slider moves arrive, the page draws the state as it is when the GPU is free, never a queue
-// of the states in between.
+// of the states in between. A drawn frame is presented (copied to the canvas, with what is
+// drawn over it) in a later animation frame, once its fence has passed: showing a canvas waits
+// for every command given before it, so presenting in the task that drew a frame would hold
+// the page's thread for as long as the GPU draws; a task that presents draws nothing else.
 
 export class FrameScheduler {
-  /** `draw(time)` draws the current state; it may call `request()` to ask for another frame
-   * (auto-rotation). */
-  constructor(gl, draw) {
+  /** `draw(time)` draws the current state (it may call `request()` to ask for another frame:
+   * auto-rotation); `present()` shows the last frame drawn. */
+  constructor(gl, draw, present) {
     this.gl = gl;
     this.draw = draw;
+    this.present = present;
     /** A change has not been drawn yet. */
     this.dirty = false;
+    /** A frame drawn, or what is drawn over it, has not been shown yet. */
+    this.stale = false;
     /** An animation frame callback is pending. */
     this.scheduled = false;
     /** The fence after the last frame's commands; null once the GPU has passed it. */
@@ -24,9 +31,15 @@ export class FrameScheduler {
     this.schedule();
   }
 
-  /** Whether a change is still to be drawn. */
+  /** Asks for the last frame to be shown again (what is drawn over it changed). */
+  requestPresent() {
+    this.stale = true;
+    this.schedule();
+  }
+
+  /** Whether a change is still to be drawn or shown. */
   get busy() {
-    return this.dirty;
+    return this.dirty || this.stale;
   }
 
   schedule() {
@@ -47,15 +60,24 @@ export class FrameScheduler {
 
   run(time) {
     this.scheduled = false;
-    if (!this.dirty) return;
+    if (!this.dirty && !this.stale) return;
     if (!this.previousDone()) {
       this.schedule();
       return;
     }
+    if (this.stale) {
+      this.stale = false;
+      this.present();
+      if (this.dirty) this.schedule();
+      return;
+    }
     this.dirty = false;
-    this.draw(time);
+    // `draw` returns false when it drew nothing (what it needs is still being built).
+    if (this.draw(time) === false) return;
     const gl = this.gl;
     this.fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
     gl.flush();
+    this.stale = true;
+    this.schedule();
   }
 }

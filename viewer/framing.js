@@ -3,7 +3,7 @@
 // the narrower of the two fields of view (scene::mesh_scene frames a bare mesh so). The
 // near and far planes widen to hold the sphere.
 
-import { length, sub, transformPoint } from './mat.js';
+import { length, sub } from './mat.js';
 
 /** Bounds already found, per mesh, by placement. */
 const found = new WeakMap();
@@ -17,11 +17,14 @@ export function worldBox(positions, worldFromObject) {
   if (byPlacement.has(id)) return byPlacement.get(id);
   const lo = [Infinity, Infinity, Infinity];
   const hi = [-Infinity, -Infinity, -Infinity];
+  // mat.js's transformPoint, written out: no array per vertex (meshes have a million).
+  const m = worldFromObject;
   for (let i = 0; i < positions.length; i += 3) {
-    const w = transformPoint(worldFromObject, [positions[i], positions[i + 1], positions[i + 2]]);
+    const [x, y, z] = [positions[i], positions[i + 1], positions[i + 2]];
     for (let k = 0; k < 3; k++) {
-      lo[k] = Math.min(lo[k], w[k]);
-      hi[k] = Math.max(hi[k], w[k]);
+      const w = m[k] * x + m[4 + k] * y + m[8 + k] * z + m[12 + k];
+      if (w < lo[k]) lo[k] = w;
+      if (w > hi[k]) hi[k] = w;
     }
   }
   const box = { lo, hi };

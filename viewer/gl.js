@@ -6,13 +6,16 @@
 // its material (the mesh file's, with the object's keys over it: SPEC §6) and texture
 // (mipmapped, trilinear), a wireframe overlay, one or three viewports, multisampling (SPEC §8)
 // and shadow maps (SPEC §7, drawn by shadow.js before the frame when the lights or the objects
-// changed).
+// changed). Each frame is drawn into the renderer's own image (imageTarget), which is what is
+// read back, compared and saved; presenting copies it to the canvas, where gizmos may be drawn
+// over it (see present).
 
-import { cross, normalize, sub, transformPoint, worldFromObject, normalFromObject, mul, lookAt,
+import { normalize, worldFromObject, normalFromObject, mul, lookAt,
   perspective } from './mat.js';
 import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
 import { expandVertex, locateLog } from './shaders.js';
 import { framedCamera, worldBox } from './framing.js';
+import { uploadBuffers } from './bufferupload.js';
 
 /** Texels a row of a corner texture (phong.frag's CORNER_TEXELS_PER_ROW; WebGL2 guarantees
  * textures this wide). */
@@ -49,19 +52,32 @@ export function resolveMaterial(over = {}, file = null) {
   };
 }
 const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
+/** The most triangles a mesh may have for its wireframe to be drawn: past this the edges
+ * (about 1.5 lines a triangle) cost more to draw than the shaded mesh by far, and a software
+ * GPU takes many seconds a frame; such an object is drawn without its wireframe (wireSkipped
+ * says which, and the page says why). */
+export const WIRE_MAX_TRIANGLES = 300000;
 
 /** sRGB transfer function, as target.rs's srgb_encode. */
 export const srgbEncode = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055);
 
 export class Renderer {
-  constructor(canvas) {
+  /** `builder` builds what a mesh is drawn with off the page's thread (meshclient.js). */
+  constructor(canvas, builder) {
     this.canvas = canvas;
     const gl = canvas.getContext('webgl2', { antialias: false, preserveDrawingBuffer: true });
     if (!gl) throw new Error('WebGL2 is not available');
     this.gl = gl;
     this.program = null;
     this.wire = this.link(WIRE_VERT, WIRE_FRAG);
+    this.builder = builder;
     this.meshes = new Map();
+    /** Per-corner buffers being built, by mesh key and placement (see cornerBuffers), and a
+     * function told when one is ready or failed (key, error). */
+    this.building = new Map();
+    this.built = () => {};
+    /** The single-sample image every frame ends in (see imageTarget). */
+    this.image = null;
     /** Per object index, the key of the mesh it was last drawn with (see shownMesh). */
     this.shown = [];
     /** The factor term images are drawn at (see exposure.js). */
@@ -149,12 +165,22 @@ export class Renderer {
     return this.locations.get(name);
   }
 
-  buffer(target, data) {
+  /** The frame's image at the canvas size: an RGBA8 colour and a depth buffer, one sample. A
+   * one-sample frame is drawn into it, a multisampled one resolved into it. Rebuilt when the
+   * canvas size changes. */
+  imageTarget() {
     const gl = this.gl;
-    const b = gl.createBuffer();
-    gl.bindBuffer(target, b);
-    gl.bufferData(target, data, gl.STATIC_DRAW);
-    return b;
+    const { width, height } = this.canvas;
+    const t = this.image;
+    if (t && t.width === width && t.height === height) return t;
+    if (t) deleteTarget(gl, t);
+    const color = renderbuffer(gl, 1, gl.RGBA8, width, height);
+    const depth = renderbuffer(gl, 1, gl.DEPTH_COMPONENT24, width, height);
+    this.image = {
+      width, height, buffers: [color, depth],
+      draw: framebuffer(gl, [[gl.COLOR_ATTACHMENT0, color], [gl.DEPTH_ATTACHMENT, depth]]),
+    };
+    return this.image;
   }
 
   /** Keeps the texture `data` ({width, height, texels}) that the scene names `name`. */
@@ -184,71 +210,57 @@ export class Renderer {
     return t;
   }
 
-  /** Uploads a mesh ({positions, normals, uvs, indices, groups, materials, textures}) under
-   * `key`. */
-  addMesh(key, mesh) {
+  /** Uploads a mesh decoded by the builder ({mesh: {positions, normals, uvs, indices, groups,
+   * materials, textures}, edges: its unique edges}) under `key`; it is drawn once every buffer
+   * is filled (bufferupload.js: a piece per task). */
+  async addMesh(key, { mesh, edges }) {
     const gl = this.gl;
-    const edges = new Uint32Array(mesh.indices.length * 2);
-    for (let t = 0; t < mesh.indices.length; t += 3) {
-      for (let k = 0; k < 3; k++) {
-        edges[(t + k) * 2] = mesh.indices[t + k];
-        edges[(t + k) * 2 + 1] = mesh.indices[t + ((k + 1) % 3)];
-      }
-    }
+    const vertices = await uploadBuffers(gl, gl.ARRAY_BUFFER,
+      { positions: mesh.positions, normals: mesh.normals, uvs: mesh.uvs });
+    const lines = await uploadBuffers(gl, gl.ELEMENT_ARRAY_BUFFER, { indices: mesh.indices, edges });
     this.meshes.set(key, {
       source: mesh,
-      positions: this.buffer(gl.ARRAY_BUFFER, mesh.positions),
-      normals: this.buffer(gl.ARRAY_BUFFER, mesh.normals),
-      uvs: this.buffer(gl.ARRAY_BUFFER, mesh.uvs),
-      indices: this.buffer(gl.ELEMENT_ARRAY_BUFFER, mesh.indices),
+      ...vertices,
+      ...lines,
       groups: mesh.groups,
       materials: mesh.materials,
       textures: mesh.textures.map((data) => ({ data, gl: new Map() })),
-      edges: this.buffer(gl.ELEMENT_ARRAY_BUFFER, edges),
+      edgeCount: edges.length,
       count: mesh.indices.length,
       corners: new Map(),
     });
   }
 
-  /** The buffers of mesh `key` placed by `m` with one vertex per triangle corner, each
-   * carrying its vertex normal and the triangle's world centroid and unit face normal (as
-   * flat.rs's flat_sample computes them, in world space): flat shading, and Phong and
-   * Gouraud shading with shadows (the lookup takes the triangle's face normal, SPEC §7). */
+  /** The buffers of mesh `key` placed by `m` with one vertex per triangle corner (meshbuild.js's
+   * cornerArrays: flat shading, and Phong and Gouraud shading with shadows), or null when they
+   * are not built (see needCorners). */
   cornerBuffers(key, m) {
+    return this.meshes.get(key).corners.get(Array.from(m).join(',')) ?? null;
+  }
+
+  /** Whether the per-corner buffers of mesh `key` placed by `m` are still to come: the first
+   * call asks the builder for them, uploads them and tells `built(key)` (or `built(key,
+   * error)`: a placement whose buffers failed is not asked for again, and is drawn without). */
+  needCorners(key, m) {
     const mesh = this.meshes.get(key);
     const id = Array.from(m).join(',');
-    if (mesh.corners.has(id)) return mesh.corners.get(id);
-    const { positions, normals, indices, uvs } = mesh.source;
-    const n = indices.length;
-    const pos = new Float32Array(n * 3);
-    const nor = new Float32Array(n * 3);
-    const uv = new Float32Array(n * 2);
-    const cen = new Float32Array(n * 3);
-    const face = new Float32Array(n * 3);
-    const at = (i) => [positions[i * 3], positions[i * 3 + 1], positions[i * 3 + 2]];
-    for (let t = 0; t < n; t += 3) {
-      const p = [0, 1, 2].map((k) => at(indices[t + k]));
-      const w = p.map((q) => transformPoint(m, q).map(Math.fround));
-      const c = [0, 1, 2].map((a) => (w[0][a] + w[1][a] + w[2][a]) / 3);
-      const f = normalize(cross(sub(w[1], w[0]), sub(w[2], w[0])));
-      for (let k = 0; k < 3; k++) {
-        uv.set(uvs.subarray(indices[t + k] * 2, indices[t + k] * 2 + 2), (t + k) * 2);
-        pos.set(p[k], (t + k) * 3);
-        nor.set(normals.subarray(indices[t + k] * 3, indices[t + k] * 3 + 3), (t + k) * 3);
-        cen.set(c, (t + k) * 3);
-        face.set(f, (t + k) * 3);
-      }
+    if (mesh.corners.has(id)) return false;
+    const job = `${key}@${id}`;
+    if (!this.building.has(job)) {
+      const gl = this.gl;
+      const done = this.builder.corners(key, m)
+        .then((arrays) => uploadBuffers(gl, gl.ARRAY_BUFFER, arrays))
+        .then((bufs) => {
+          mesh.corners.set(id, bufs);
+          this.built(key);
+        }, (e) => {
+          mesh.corners.set(id, null);
+          this.built(key, e);
+        })
+        .finally(() => this.building.delete(job));
+      this.building.set(job, { key, triangles: mesh.count / 3, done });
     }
-    const gl = this.gl;
-    const bufs = {
-      positions: this.buffer(gl.ARRAY_BUFFER, pos),
-      normals: this.buffer(gl.ARRAY_BUFFER, nor),
-      uvs: this.buffer(gl.ARRAY_BUFFER, uv),
-      centroids: this.buffer(gl.ARRAY_BUFFER, cen),
-      faces: this.buffer(gl.ARRAY_BUFFER, face),
-    };
-    mesh.corners.set(id, bufs);
-    return bufs;
+    return true;
   }
 
   /** Mesh `key`'s triangles for Gouraud shading under shadows, which lights each triangle's
@@ -358,16 +370,16 @@ function deleteTarget(gl, t) {
   for (const rb of t.buffers) gl.deleteRenderbuffer(rb);
 }
 
-/** Averages the samples into the resolve buffer, then copies that to the canvas upside down
+/** Averages the samples into the resolve buffer, then copies that into `image` upside down
  * (a multisample resolve must keep the rectangle as it is; a single-sample blit may mirror). */
-function resolve(gl, t) {
+function resolve(gl, t, image) {
   const { width: w, height: h } = t;
   gl.disable(gl.SCISSOR_TEST);
   gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.draw);
   gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, t.resolve);
   gl.blitFramebuffer(0, 0, w, h, 0, 0, w, h, gl.COLOR_BUFFER_BIT, gl.NEAREST);
   gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.resolve);
-  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, image.draw);
   gl.blitFramebuffer(0, 0, w, h, 0, h, w, 0, gl.COLOR_BUFFER_BIT, gl.NEAREST);
   gl.bindFramebuffer(gl.FRAMEBUFFER, null);
 }
@@ -487,12 +499,15 @@ export function objectMaterial(r, o) {
   return resolveMaterial(o.material, first === null ? null : mesh.materials[first]);
 }
 
-/** Draws object `i` (`o`) with the Phong program, each run of faces with its material. */
-function drawObject(r, o, i, shading, srgb) {
+/** Draws object `i` (`o`) with the Phong program, each run of faces with its material; pushed
+ * back in depth when its wireframe is drawn over it (`wire`), so the edges win the depth test. */
+function drawObject(r, o, i, shading, srgb, wire) {
   const gl = r.gl;
   const shown = r.shownMesh(i, o);
   if (!shown) return;
   const { key, mesh } = shown;
+  const offset = wire && mesh.count / 3 <= WIRE_MAX_TRIANGLES ? 1 : 0;
+  gl.polygonOffset(offset, offset);
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
   gl.uniformMatrix3fv(r.loc('u_normal_from_object'), false, f32(normalFromObject(m)));
@@ -502,8 +517,9 @@ function drawObject(r, o, i, shading, srgb) {
   gl.activeTexture(gl.TEXTURE2);
   gl.bindTexture(gl.TEXTURE_2D, shading === 'gouraud' && r.shadowFrame.on ? r.cornerTexture(key) : null);
   gl.activeTexture(gl.TEXTURE0);
+  const b = perCorner ? r.cornerBuffers(key, m) : null;
+  if (perCorner && !b) return;
   if (perCorner) {
-    const b = r.cornerBuffers(key, m);
     r.attrib(0, b.positions);
     r.attrib(1, shading === 'flat' ? null : b.normals);
     r.attrib(2, b.centroids);
@@ -525,7 +541,8 @@ function drawObject(r, o, i, shading, srgb) {
   }
 }
 
-/** Draws every object's edges over the image. */
+/** Draws every object's edges over the image, but those of meshes with more than
+ * WIRE_MAX_TRIANGLES triangles. */
 function drawWire(r, scene, clipFromWorld, view) {
   const gl = r.gl;
   gl.useProgram(r.wire);
@@ -535,11 +552,12 @@ function drawWire(r, scene, clipFromWorld, view) {
     const shown = r.shownMesh(i, o);
     if (!shown) continue;
     const { mesh } = shown;
+    if (mesh.count / 3 > WIRE_MAX_TRIANGLES) continue;
     const m = mul(clipFromWorld, worldFromObject(o.translate, o.rotate, o.scale));
     gl.uniformMatrix4fv(gl.getUniformLocation(r.wire, 'u_clip_from_object'), false, f32(m));
     r.attrib(0, mesh.positions);
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, mesh.edges);
-    gl.drawElements(gl.LINES, mesh.count * 2, gl.UNSIGNED_INT, 0);
+    gl.drawElements(gl.LINES, mesh.edgeCount, gl.UNSIGNED_INT, 0);
   }
 }
 
@@ -562,9 +580,8 @@ function drawView(r, scene, rect, { view, shading, wire, flip }) {
   gl.uniformMatrix4fv(r.loc('u_clip_from_world'), false, f32(clipFromWorld));
   setSceneUniforms(r, scene, view, shading);
   gl.enable(gl.POLYGON_OFFSET_FILL);
-  gl.polygonOffset(wire ? 1 : 0, wire ? 1 : 0);
   const srgb = scene.render.encoding === 'srgb';
-  scene.objects.forEach((o, i) => drawObject(r, o, i, shading, srgb));
+  scene.objects.forEach((o, i) => drawObject(r, o, i, shading, srgb, wire));
   gl.disable(gl.POLYGON_OFFSET_FILL);
   if (wire) drawWire(r, scene, clipFromWorld, view);
 }
@@ -613,8 +630,9 @@ export function drawFrame(r, scene, { view, split, wire, object = 0 }) {
   }
   r.shadowFrame = r.shadows.update(scene, placed);
   const ms = frameTarget(r, scene);
+  const image = r.imageTarget();
   const flip = ms !== null;
-  gl.bindFramebuffer(gl.FRAMEBUFFER, flip ? ms.draw : null);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, flip ? ms.draw : image.draw);
   gl.frontFace(flip ? gl.CW : gl.CCW);
   gl.enable(gl.DEPTH_TEST);
   gl.depthFunc(gl.LESS);
@@ -629,17 +647,69 @@ export function drawFrame(r, scene, { view, split, wire, object = 0 }) {
       drawView(r, splitScene(r, scene, object, (x1 - x0) / height), [x0, 0, x1 - x0, height], { view, shading: s, wire, flip });
     });
   }
-  if (flip) resolve(gl, ms);
+  if (flip) resolve(gl, ms, image);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
 }
 
-/** The canvas (the resolved image when multisampled) as RGBA bytes, row 0 at the top (like
- * the CPU's PNG). */
-export function readImage(r) {
+/** Whether every buffer a frame of `scene` drawn with `split` needs is there. The per-corner
+ * buffers (flat shading; any shading under shadows) are built off the page's thread: those
+ * missing are asked for (Renderer.needCorners), and the frame waits for them rather than
+ * being drawn with objects left out. */
+export function frameReady(r, scene, { split }) {
+  const shadings = split ? SHADINGS : [scene.render.shading];
+  const perCorner = shadings.includes('flat') || (scene.render.shadows ?? 'none') !== 'none';
+  if (!perCorner) return true;
+  let ready = true;
+  scene.objects.forEach((o, i) => {
+    const shown = r.shownMesh(i, o);
+    if (shown && r.needCorners(shown.key, worldFromObject(o.translate, o.rotate, o.scale))) ready = false;
+  });
+  return ready;
+}
+
+/** The objects drawn without their wireframe (more than WIRE_MAX_TRIANGLES triangles):
+ * [{name, triangles}]. */
+export function wireSkipped(r, scene) {
+  const out = [];
+  scene.objects.forEach((o, i) => {
+    const shown = r.shownMesh(i, o);
+    if (shown && shown.mesh.count / 3 > WIRE_MAX_TRIANGLES) out.push({ name: o.mesh || o.primitive, triangles: shown.mesh.count / 3 });
+  });
+  return out;
+}
+
+/** Copies the frame's image to the canvas (what the page shows; gizmos are drawn over it
+ * there, never into the image). */
+export function present(r) {
   const gl = r.gl;
-  const { width, height } = r.canvas;
+  const t = r.image;
+  if (!t) return;
+  gl.disable(gl.SCISSOR_TEST);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.draw);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+  gl.blitFramebuffer(0, 0, t.width, t.height, 0, 0, t.width, t.height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+}
+
+/** The frame's image (resolved when multisampled; without the gizmos the canvas may show over
+ * it) as RGBA bytes, row 0 at the top (like the CPU's PNG). */
+export function readImage(r) {
+  const { width, height } = r.image ?? r.canvas;
+  return readRows(r.gl, r.image ? r.image.draw : null, width, height);
+}
+
+/** What the canvas shows (the image and what is drawn over it), as readImage gives the image. */
+export function readCanvas(r) {
+  return readRows(r.gl, null, r.canvas.width, r.canvas.height);
+}
+
+/** The pixels of `framebuffer` (null: the canvas), `width` × `height`, as ImageData with row 0
+ * at the top. */
+function readRows(gl, framebuffer, width, height) {
   const px = new Uint8Array(width * height * 4);
-  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, framebuffer);
   gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
   const out = new Uint8ClampedArray(px.length);
   const row = width * 4;
   for (let y = 0; y < height; y++) out.set(px.subarray((height - 1 - y) * row, (height - y) * row), y * row);

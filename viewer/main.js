@@ -1,10 +1,15 @@
-// main.js: the page. Loads the scene (from the URL hash, else the server), the meshes and the
-// shaders; builds the panels; draws on demand (when something changes, or while auto-rotating);
-// keeps the hash current; CPU reference, PNG save, TOML export, mesh upload.
+// main.js: the page. Loads the scene (from the URL hash, else the server), the meshes (decoded
+// and built by mesh-worker.js) and the shaders; builds the panels; draws on demand (when
+// something changes, or while auto-rotating); keeps the hash current; CPU reference, PNG save,
+// TOML export, mesh upload.
 
 import { fetchLimits, fetchObjectMesh, fetchTexture, toToml, uploadMesh, uploadMeshSet } from './api.js';
 import { attachControls, orbit } from './camera.js';
-import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, clearColor, drawFrame, meshKey, readImage, splitColumns } from './gl.js';
+import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, WIRE_MAX_TRIANGLES, clearColor, drawFrame, frameReady, meshKey,
+  present, readCanvas, readImage, splitColumns, wireSkipped } from './gl.js';
+import { MeshClient } from './meshclient.js';
+import { GizmoLayer } from './gizmos.js';
+import { gizmoPointer } from './gizmodrag.js';
 import { brightest, nextAutoFactor, stopsFactor } from './exposure.js';
 import { buildLights } from './lights.js';
 import { compare } from './reference.js';
@@ -54,7 +59,8 @@ function loadMeshes() {
     fetching.keys.add(key);
     app.pending++;
     fetchObjectMesh(o)
-      .then((mesh) => app.renderer.addMesh(key, mesh))
+      .then((bytes) => app.builder.decode(key, bytes))
+      .then((decoded) => app.renderer.addMesh(key, decoded))
       .catch((e) => {
         fetching.failed.add(key);
         status(`cannot load ${key}: ${e.message}`);
@@ -87,14 +93,32 @@ function loadMeshes() {
   }
 }
 
+/** What the status line said before it said which buffers are being built; null when it does
+ * not say so. */
+let beforeBuilding = null;
+
+/** Says in the status line which per-corner buffers a frame waits for (`jobs`, see
+ * Renderer.needCorners); with none, puts back what the line said before. */
+function sayBuilding(jobs) {
+  const line = document.getElementById('status');
+  if (jobs.length === 0) {
+    if (beforeBuilding) status(beforeBuilding.text, beforeBuilding.error);
+    beforeBuilding = null;
+    return;
+  }
+  beforeBuilding ??= { text: line.textContent, error: line.classList.contains('error') };
+  status(`building the per-corner buffers of ${jobs.map((j) => `${j.key} (${j.triangles} triangles)`).join(', ')}…`);
+}
+
 /** Asks for a frame of the latest state (see frames.js). */
 function requestFrame() {
   app.scheduler.request();
 }
 
-/** Draws the state as it is now (called by the scheduler). */
+/** Draws the state as it is now (called by the scheduler); false when nothing was drawn (no
+ * scene yet, or buffers it needs are still being built: the canvas keeps the last frame). */
 function frame(time) {
-  if (!app.scene) return;
+  if (!app.scene) return false;
   if (app.ui.rotate) {
     if (app.lastTime !== null) orbit(app.scene.camera, ((time - app.lastTime) / 1000) * 0.5, 0);
     app.lastTime = time;
@@ -104,6 +128,11 @@ function frame(time) {
   }
   resize();
   const r = app.renderer;
+  if (!frameReady(r, app.scene, app.ui)) {
+    sayBuilding([...r.building.values()]);
+    return false;
+  }
+  sayBuilding([]);
   const normalizing = app.ui.normalize && TERM_VIEWS.includes(app.ui.view);
   r.exposure = normalizing ? app.autoExposure : stopsFactor(app.ui.exposure);
   drawFrame(r, app.scene, app.ui);
@@ -128,10 +157,21 @@ function showNotes() {
   const samples = drawn !== asked ? `${asked} samples asked, ${drawn} drawn (MAX_SAMPLES ${max})` : '';
   const r = app.renderer;
   const exposure = TERM_VIEWS.includes(app.ui.view) && r.exposure !== 1 ? `${app.ui.view} shown ×${Number(r.exposure.toPrecision(3))}` : '';
-  const note = [samples, r.shadowFrame.note, exposure].filter(Boolean).join('; ');
+  const note = [samples, r.shadowFrame.note, exposure, wireNote()].filter(Boolean).join('; ');
   if (note === app.frameNote) return;
   app.frameNote = note;
   status(note || `${drawn} sample${drawn === 1 ? '' : 's'}`);
+}
+
+/** With the wireframe on, which objects are drawn without it and why; the checkbox's label
+ * says the same. */
+function wireNote() {
+  const skipped = app.ui.wire ? wireSkipped(app.renderer, app.scene) : [];
+  const note = skipped.length === 0 ? '' : `wireframe not drawn for ${skipped.map((s) => `${s.name} (${s.triangles} triangles)`).join(', ')}: over ${WIRE_MAX_TRIANGLES} triangles`;
+  const label = document.querySelector('label[for=wire]');
+  label.textContent = skipped.length === 0 ? 'wireframe' : `wireframe (not for meshes over ${WIRE_MAX_TRIANGLES} triangles)`;
+  label.title = note;
+  return note;
 }
 
 /** Gives the canvas the image's size and shows it fitted to the view box. */
@@ -173,19 +213,45 @@ function followBox() {
 app.followBox = followBox;
 
 let hashTimer = null;
-/** Called after every change: redraw, load what is missing, update the URL (debounced). */
+/** Updates the URL (debounced). */
+function keepHash() {
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(() => history.replaceState(null, '', encodeHash(app)), 250);
+}
+
+/** Called after every change: redraw, load what is missing, update the URL. */
 function changed() {
   fetching.failed.clear();
   loadMeshes();
   requestFrame();
-  clearTimeout(hashTimer);
-  hashTimer = setTimeout(() => history.replaceState(null, '', encodeHash(app)), 250);
+  keepHash();
 }
 app.changed = changed;
 
+/** Whether the light gizmos are drawn (and can be grabbed): on, and the view single (each
+ * third of side by side has a camera of its own). */
+const gizmosShown = () => Boolean(app.scene && app.ui.gizmos && !app.ui.split);
+
+/** Called when only what is drawn over the image changed (the gizmos shown or hidden): the
+ * last frame is shown again, not redrawn. */
+app.overlayChanged = () => {
+  app.scheduler.requestPresent();
+  keepHash();
+};
+
+/** Shows the last frame drawn: its image on the canvas, the gizmos over it. */
+function show() {
+  present(app.renderer);
+  const canvas = app.renderer.canvas;
+  if (gizmosShown()) app.gizmos.draw(app.scene, canvas, canvas.getBoundingClientRect().width);
+}
+
+/** What the canvas shows (the image with the gizmos over it), as ImageData, row 0 at the top. */
+app.readShown = () => readCanvas(app.renderer);
+
 /** Resolves once every mesh is loaded and a frame after the last change is drawn. */
 app.settle = async () => {
-  for (let i = 0; i < 600 && (app.pending > 0 || app.scheduler.busy); i++) {
+  for (let i = 0; i < 600 && (app.pending > 0 || app.renderer.building.size > 0 || app.scheduler.busy); i++) {
     await new Promise((r) => setTimeout(r, 10));
   }
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
@@ -223,10 +289,19 @@ app.exportToml = async () => {
   return app.lastToml;
 };
 
-/** The canvas pixels as ImageData (row 0 at the top). */
+/** The frame's image as ImageData (row 0 at the top): what is compared and saved, without
+ * the gizmos. */
 app.readImage = () => readImage(app.renderer);
 
-app.savePng = () => app.renderer.canvas.toBlob((b) => download(b, 'phong-view.png'));
+/** The frame's image as PNG bytes (a Blob): the image alone, never what is drawn over it. */
+app.pngBlob = () => {
+  const image = readImage(app.renderer);
+  const c = new OffscreenCanvas(image.width, image.height);
+  c.getContext('2d').putImageData(image, 0, 0);
+  return c.convertToBlob({ type: 'image/png' });
+};
+
+app.savePng = async () => download(await app.pngBlob(), 'phong-view.png');
 
 function download(blob, name) {
   const a = Object.assign(document.createElement('a'), { href: URL.createObjectURL(blob), download: name });
@@ -263,10 +338,12 @@ app.openFiles = async (list) => {
   const name = taken ? `upload-${file.name}` : file.name;
   status(`uploading ${files.map((f) => f.name).join(', ')}…`);
   try {
-    const mesh = files.length === 1
+    const bytes = files.length === 1
       ? await uploadMesh(file.name, await file.arrayBuffer())
       : await uploadMeshSet(file.name, await Promise.all(files.map(async (f) => [f.name, await f.arrayBuffer()])));
-    app.renderer.addMesh(`mesh:${name}`, mesh);
+    const decoded = await app.builder.decode(`mesh:${name}`, bytes);
+    await app.renderer.addMesh(`mesh:${name}`, decoded);
+    const { mesh } = decoded;
     if (!app.uploads.includes(name)) app.uploads.push(name);
     const o = app.scene.objects[app.ui.object];
     delete o.primitive;
@@ -286,11 +363,19 @@ app.openFiles = async (list) => {
 
 async function main() {
   const canvas = document.getElementById('gl');
-  app.renderer = new Renderer(canvas);
-  app.scheduler = new FrameScheduler(app.renderer.gl, frame);
+  app.builder = new MeshClient();
+  // Fetched before the GL context is made: each wait ends a task, so the page's start is cut
+  // into tasks that each do one part.
   app.limits = await fetchLimits();
-  document.getElementById('upload-limit').textContent = mib(app.limits.upload_bytes);
   const [vert, frag] = await Promise.all(['/phong.vert', '/phong.frag'].map(async (u) => (await fetch(u)).text()));
+  app.renderer = new Renderer(canvas, app.builder);
+  app.renderer.built = (key, error) => {
+    if (error) status(`cannot build the buffers of ${key}: ${error.message}`, true);
+    requestFrame();
+  };
+  app.gizmos = new GizmoLayer(app.renderer.gl, (type, source) => app.renderer.compile(type, source));
+  app.scheduler = new FrameScheduler(app.renderer.gl, frame, show);
+  document.getElementById('upload-limit').textContent = mib(app.limits.upload_bytes);
   setUpEditor({
     shipped: { vert, frag },
     compile: (v, f) => app.renderer.setShaders(v, f),
@@ -307,10 +392,12 @@ async function main() {
   app.scene = opened.scene;
   app.ui = opened.ui;
   app.refresh = buildPanels(app, { SHADINGS, VIEWS, SAMPLE_COUNTS, buildLights });
-  attachControls(canvas, () => app.scene.camera, changed);
+  attachControls(canvas, () => app.scene.camera, changed, gizmoPointer(app, canvas, { shown: gizmosShown, refresh: refreshAll }));
   watchBox(document.getElementById('view-box'), () => {
     fitCanvas(canvas, document.getElementById('view-box'));
     showSplitLabels();
+    // The gizmos' marks keep their size in CSS pixels.
+    app.scheduler.requestPresent();
     followBox();
   });
   canvas.addEventListener('dragover', (e) => e.preventDefault());

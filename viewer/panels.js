@@ -1,5 +1,5 @@
 // panels.js: the side panels: view (shading, image, specular lobe, side by side, wireframe,
-// auto-rotate, size, samples, background), shadows (none / map / ray, filter, map size), camera (fov, near, far), object and material (model
+// light gizmos, auto-rotate, size, samples, background), shadows (none / map / ray, filter, map size), camera (fov, near, far), object and material (model
 // menu, ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
@@ -27,6 +27,9 @@ function viewPanel(app, p, { SHADINGS, VIEWS, SAMPLE_COUNTS }, changed) {
     get: () => r().specular, set: (v) => (r().specular = v), changed });
   checkbox(p, { id: 'split', label: 'flat | Gouraud | Phong', get: () => ui().split, set: (v) => (ui().split = v), changed });
   checkbox(p, { id: 'wire', label: 'wireframe', get: () => ui().wire, set: (v) => (ui().wire = v), changed });
+  // Drawn over the image only (never in what is saved or compared); grab a handle to move a light.
+  checkbox(p, { id: 'gizmos', label: 'light gizmos (drag to move a light)', get: () => ui().gizmos, set: (v) => (ui().gizmos = v),
+    changed: () => app.overlayChanged() });
   checkbox(p, { id: 'rotate', label: 'auto-rotate', get: () => ui().rotate, set: (v) => (ui().rotate = v), changed });
   // A size typed in is kept: it stops the size following the window.
   const size = (key) => (v) => { r()[key] = Math.round(v); ui().fit = false; refreshAll(); };

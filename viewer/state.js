@@ -3,7 +3,7 @@
 
 /** The page's own settings, with their defaults. */
 export function defaultUi() {
-  return { view: 'final', split: false, wire: false, rotate: false, object: 0, fit: false, exposure: 0, normalize: false };
+  return { view: 'final', split: false, wire: false, rotate: false, object: 0, fit: false, exposure: 0, normalize: false, gizmos: true };
 }
 
 function toBase64Url(text) {
@@ -50,7 +50,7 @@ export function saneUi(ui, views, objects) {
   const object = Number.isInteger(ui.object) && ui.object >= 0 && ui.object < objects ? ui.object : 0;
   return {
     ...d, view: views.includes(ui.view) ? ui.view : d.view, split: bool('split'), wire: bool('wire'),
-    rotate: bool('rotate'), fit: bool('fit'), normalize: bool('normalize'), object,
+    rotate: bool('rotate'), fit: bool('fit'), normalize: bool('normalize'), gizmos: bool('gizmos'), object,
     exposure: Number.isFinite(ui.exposure) && Math.abs(ui.exposure) <= 16 ? ui.exposure : d.exposure,
   };
 }

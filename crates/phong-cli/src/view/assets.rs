@@ -81,6 +81,46 @@ const ASSETS: &[(&str, &str, &[u8])] = &[
         include_bytes!("../../../../viewer/frames.js"),
     ),
     (
+        "/vertexdata.js",
+        JS,
+        include_bytes!("../../../../viewer/vertexdata.js"),
+    ),
+    (
+        "/meshbuild.js",
+        JS,
+        include_bytes!("../../../../viewer/meshbuild.js"),
+    ),
+    (
+        "/mesh-worker.js",
+        JS,
+        include_bytes!("../../../../viewer/mesh-worker.js"),
+    ),
+    (
+        "/meshclient.js",
+        JS,
+        include_bytes!("../../../../viewer/meshclient.js"),
+    ),
+    (
+        "/bufferupload.js",
+        JS,
+        include_bytes!("../../../../viewer/bufferupload.js"),
+    ),
+    (
+        "/gizmos.js",
+        JS,
+        include_bytes!("../../../../viewer/gizmos.js"),
+    ),
+    (
+        "/gizmodrag.js",
+        JS,
+        include_bytes!("../../../../viewer/gizmodrag.js"),
+    ),
+    (
+        "/gizmoshapes.js",
+        JS,
+        include_bytes!("../../../../viewer/gizmoshapes.js"),
+    ),
+    (
         "/phong.vert",
         GLSL,
         include_bytes!("../../../../viewer/phong.vert"),
@@ -120,6 +160,20 @@ mod tests {
             "main.js",
         ] {
             assert!(asset(bad).is_none(), "{bad}");
+        }
+    }
+
+    /// Every file of viewer/ is served (a module the page imports but the binary lacks
+    /// breaks the page with nothing but a 404).
+    #[test]
+    fn embeds_every_viewer_file() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../viewer");
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let name = entry.unwrap().file_name().into_string().unwrap();
+            assert!(
+                asset(&format!("/{name}")).is_some(),
+                "viewer/{name} is not embedded"
+            );
         }
     }
 }
