@@ -53,33 +53,32 @@ export async function fetchObjectMesh(o) {
   return (await check(await fetch(url))).arrayBuffer();
 }
 
-/** Uploads a mesh file; the server keeps it under `name` for CPU renders. Resolves with its
- * vertex data (bytes). */
-export async function uploadMesh(name, bytes) {
-  const res = await fetch(`/api/upload/${encodeURIComponent(name)}`, { method: 'POST', body: bytes });
+/** Uploads a mesh file (a File or Blob: sent from where it lies, never read into the page);
+ * the server keeps it under `name` for CPU renders. Resolves with its vertex data (bytes). */
+export async function uploadMesh(name, file) {
+  const res = await fetch(`/api/upload/${encodeURIComponent(name)}`, { method: 'POST', body: file });
   return (await check(res)).arrayBuffer();
 }
 
-/** Uploads mesh file `name` with the files it names (`files`: [[name, ArrayBuffer]…], the mesh
- * among them) as one body: u32 count, then per file u32 name length, the name (UTF-8), u32 size,
- * the bytes, little-endian (see crates/phong-cli/src/view/upload_set.rs). Resolves with the
- * mesh's vertex data (bytes). */
+/** A u32, little-endian. */
+const u32 = (v) => {
+  const b = new Uint8Array(4);
+  new DataView(b.buffer).setUint32(0, v, true);
+  return b;
+};
+
+/** Uploads mesh file `name` with the files it names (`files`: [[name, File or Blob]…], the
+ * mesh among them) as one body: u32 count, then per file u32 name length, the name (UTF-8),
+ * u32 size, the bytes, little-endian (see crates/phong-cli/src/view/upload_set.rs). The body is
+ * a Blob of the files themselves, so none is read into the page. Resolves with the mesh's
+ * vertex data (bytes). */
 export async function uploadMeshSet(name, files) {
-  const encoded = files.map(([n, bytes]) => [new TextEncoder().encode(n), new Uint8Array(bytes)]);
-  const size = 4 + encoded.reduce((sum, [n, b]) => sum + 8 + n.length + b.length, 0);
-  const body = new Uint8Array(size);
-  const view = new DataView(body.buffer);
-  view.setUint32(0, files.length, true);
-  let at = 4;
-  for (const [n, b] of encoded) {
-    view.setUint32(at, n.length, true);
-    body.set(n, at + 4);
-    at += 4 + n.length;
-    view.setUint32(at, b.length, true);
-    body.set(b, at + 4);
-    at += 4 + b.length;
+  const parts = [u32(files.length)];
+  for (const [n, file] of files) {
+    const encoded = new TextEncoder().encode(n);
+    parts.push(u32(encoded.length), encoded, u32(file.size), file);
   }
-  const res = await fetch(`/api/upload-set/${encodeURIComponent(name)}`, { method: 'POST', body });
+  const res = await fetch(`/api/upload-set/${encodeURIComponent(name)}`, { method: 'POST', body: new Blob(parts) });
   return (await check(res)).arrayBuffer();
 }
 

@@ -339,8 +339,8 @@ app.openFiles = async (list) => {
   status(`uploading ${files.map((f) => f.name).join(', ')}…`);
   try {
     const bytes = files.length === 1
-      ? await uploadMesh(file.name, await file.arrayBuffer())
-      : await uploadMeshSet(file.name, await Promise.all(files.map(async (f) => [f.name, await f.arrayBuffer()])));
+      ? await uploadMesh(file.name, file)
+      : await uploadMeshSet(file.name, files.map((f) => [f.name, f]));
     const decoded = await app.builder.decode(`mesh:${name}`, bytes);
     await app.renderer.addMesh(`mesh:${name}`, decoded);
     const { mesh } = decoded;

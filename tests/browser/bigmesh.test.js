@@ -1,15 +1,14 @@
-// A mesh of 1.2 million triangles (the shared bunny_1m.ply, given to `phong view`) in headless
-// Chromium: opening it (a link to its scene, followed in the open page: fetched, decoded,
-// uploaded to the GPU, drawn) and switching it to flat shading never hold the page's thread for
-// more than 200 ms at a time (PerformanceObserver long tasks: decoding and building the buffers
-// run in mesh-worker.js, GL uploads go a piece per task, frames are shown once the GPU has drawn
-// them); its wireframe is declined with a message (gl.js's WIRE_MAX_TRIANGLES) and the image
-// left as without it. The page itself is opened first, on the same scene with a sphere for the
-// bunny, and its own start is printed beside.
+// A mesh of 1.2 million triangles (the shared bunny_1m.ply) in headless Chromium: opening it
+// (the page's "open mesh": uploaded, decoded, uploaded to the GPU, framed, drawn) and switching
+// it to flat shading never hold the page's thread for more than 200 ms at a time
+// (PerformanceObserver long tasks: the file is sent as it lies, decoding and building the
+// buffers run in mesh-worker.js, GL uploads go a piece per task, frames are shown once the GPU
+// has drawn them); its wireframe is declined with a message (gl.js's WIRE_MAX_TRIANGLES) and
+// the image left as without it. The page's own start (a sphere) is printed beside.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { startServer, launch, openPage, settle, hashFor, smallDefaultScene, pixels } from './harness.js';
 
@@ -27,7 +26,7 @@ let errors;
 
 before(async () => {
   if (!MESHES) return;
-  server = await startServer([join(MESHES, 'bunny_1m.ply')]);
+  server = await startServer();
   chrome = await launch();
 });
 
@@ -60,19 +59,31 @@ async function assertNoLongTask(what, from = 0) {
 
 const now = () => page.evaluate(() => performance.now());
 
+/** Puts the file at `path` in the page as `window.testFile` (a File), fetched from a route this
+ * file answers: what the page does with a picked file is measured, not how the test hands it
+ * over (playwright's setInputFiles decodes the whole file in one of the page's tasks). */
+async function fileInPage(path) {
+  const name = path.split('/').pop();
+  await page.route('**/test-file', (route) => route.fulfill({ body: readFileSync(path), contentType: 'application/octet-stream' }));
+  await page.evaluate(async (n) => {
+    window.testFile = new File([await (await fetch('/test-file')).blob()], n);
+  }, name);
+  await page.unroute('**/test-file');
+}
+
 test('opening bunny_1m holds the page for no more than 200 ms at a time', { skip }, async () => {
-  // Small and one sample: the GPU's time per frame is not what is measured.
+  // Small and one sample: the GPU's time per frame is not what is measured. One object, so
+  // that the wireframe test sees only the bunny's.
   const scene = await smallDefaultScene(server.url, 160, 120);
   Object.assign(scene.render, { samples: 1, shadows: 'none' });
-  assert.equal(scene.objects[0].mesh, 'bunny_1m.ply');
-  const sphere = structuredClone(scene);
-  sphere.objects[0] = { ...sphere.objects[0], mesh: undefined, primitive: 'sphere' };
-  ({ page, errors } = await openPage(chrome.browser, server.url, hashFor(sphere)));
+  scene.objects = [scene.objects.find((o) => o.primitive === 'sphere')];
+  ({ page, errors } = await openPage(chrome.browser, server.url, hashFor(scene)));
   const start = await longTasks();
   console.log(`the page's start (a sphere): ${start.length} tasks over 50 ms, the longest ${Math.max(0, ...start.map((t) => t.duration))} ms`);
+  await fileInPage(join(MESHES, 'bunny_1m.ply'));
   const from = await now();
-  await page.evaluate((hash) => { location.hash = hash; }, hashFor(scene));
-  await page.waitForFunction(() => window.phongViewer.scene.objects[0].mesh === 'bunny_1m.ply', null, { timeout: 60000 });
+  await page.evaluate(() => window.phongViewer.openFiles([window.testFile]));
+  await page.waitForFunction(() => /^opened bunny_1m\.ply/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
   await settle(page);
   const triangles = await page.evaluate(() => window.phongViewer.renderer.meshes.get('mesh:bunny_1m.ply').count / 3);
   assert.ok(triangles > 1e6, `${triangles} triangles`);
@@ -85,17 +96,6 @@ test('opening bunny_1m holds the page for no more than 200 ms at a time', { skip
   await assertNoLongTask('opened', from);
 });
 
-test('switching bunny_1m to flat shading holds the page for no more than 200 ms at a time', { skip }, async () => {
-  const before = await pixels(page);
-  const from = await now();
-  await page.selectOption('#shading', 'flat');
-  await settle(page);
-  const after = await pixels(page);
-  assert.notDeepEqual(after.data, before.data, 'the flat image is the Phong image');
-  await assertNoLongTask('switched to flat', from);
-  assert.deepEqual(errors, []);
-});
-
 test('the wireframe of bunny_1m is declined with a message; the image is drawn as without it', { skip }, async () => {
   const without = await pixels(page);
   await page.check('#wire');
@@ -104,8 +104,18 @@ test('the wireframe of bunny_1m is declined with a message; the image is drawn a
   assert.match(status, /wireframe not drawn for bunny_1m\.ply \(\d+ triangles\): over 300000 triangles/);
   assert.equal(await page.textContent('label[for=wire]'), 'wireframe (not for meshes over 300000 triangles)');
   assert.deepEqual((await pixels(page)).data, without.data);
+  assert.deepEqual(errors, []);
+  // Off again (drawn with the next test's frame).
   await page.uncheck('#wire');
+});
+
+test('switching bunny_1m to flat shading holds the page for no more than 200 ms at a time', { skip }, async () => {
+  const before = await pixels(page);
+  const from = await now();
+  await page.selectOption('#shading', 'flat');
   await settle(page);
-  assert.equal(await page.textContent('label[for=wire]'), 'wireframe');
+  const after = await pixels(page);
+  assert.notDeepEqual(after.data, before.data, 'the flat image is the Phong image');
+  await assertNoLongTask('switched to flat', from);
   assert.deepEqual(errors, []);
 });
