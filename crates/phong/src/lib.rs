@@ -33,6 +33,8 @@
 pub use glam;
 
 pub mod color;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod mesh;
 pub(crate) mod pipeline;
 pub mod reference;

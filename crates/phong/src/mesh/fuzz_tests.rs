@@ -169,41 +169,8 @@ fn run_fuzz_target(target: &str, bytes: &[u8]) {
                 );
             }
         }
-        "scene" => run_scene(bytes),
+        "scene" => crate::fuzzing::render_scene_bytes(bytes),
         other => panic!("no fuzz target '{other}'"),
-    }
-}
-
-/// The scene target: parse both forms; build and render (at most 64 × 64) what has no mesh.
-fn run_scene(bytes: &[u8]) {
-    use crate::scene::{Primitive, Scene};
-    let Ok(text) = std::str::from_utf8(bytes) else {
-        return;
-    };
-    let scenes = [
-        Scene::from_toml_str(text, Path::new("fuzz.toml")),
-        Scene::from_json_str(text, Path::new("fuzz.json")),
-    ];
-    for mut scene in scenes.into_iter().flatten() {
-        if scene.objects.iter().any(|o| o.mesh.is_some()) {
-            continue;
-        }
-        // The fuzz target's sizes (fuzz/fuzz_targets/scene.rs): one tile, coarse primitives,
-        // small shadow maps; every key still parsed, checked and drawn.
-        scene.render.width = scene.render.width.min(64);
-        scene.render.height = scene.render.height.min(64);
-        scene.render.shadow_map_size = scene.render.shadow_map_size.min(64);
-        for o in &mut scene.objects {
-            o.resolution = match o.primitive {
-                Some(Primitive::Sphere | Primitive::Torus) => {
-                    Some(o.resolution.unwrap_or(64).min(16))
-                }
-                _ => o.resolution.map(|r| r.min(16)),
-            };
-        }
-        if let Ok(world) = scene.to_world(Path::new(".")) {
-            let _ = crate::render(&world, &crate::RenderOptions::default());
-        }
     }
 }
 
