@@ -14,6 +14,10 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 python3 scripts/check_cycles.py
 cargo test --workspace --locked
+# The binary that test built (for the CLI's tests) is what the later steps run: a `cargo build
+# -p phong-cli` of its own would select other packages' features (pyo3's, NumPy's) and so
+# rebuild the library and the CLI for nothing.
+export PHONG_BIN="$PWD/target/debug/phong"
 # The tests marked #[ignore = "needs the shared meshes"] run wherever the meshes are found
 # ($PHONG_MESHES, or shared/meshes above the checkout).
 if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then

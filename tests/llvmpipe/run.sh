@@ -7,10 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash scripts/install_test_tools.sh mesa llvmpipe
 venv=target/llvmpipe-venv
-cargo build --locked -q -p phong-cli
-# The dev-profile binary: the same bytes as a release build, and already built by the steps
-# before this one.
-args=(--phong target/debug/phong)
+# The dev-profile binary ($PHONG_BIN, built when unset): the same bytes as a release build.
+if [ -z "${PHONG_BIN:-}" ]; then
+  cargo build --locked -q -p phong-cli
+  PHONG_BIN=target/debug/phong
+fi
+args=(--phong "$PHONG_BIN")
 if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   args+=(--meshes "$meshes")
 fi
