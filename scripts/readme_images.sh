@@ -34,8 +34,9 @@ im.resize((im.width * 4, im.height * 4), Image.NEAREST).save(sys.argv[2])
 done
 rm -r "$tmp_aa"
 
-# The viewer's screenshots, taken by its browser test.
-PHONG_SCREENSHOTS="$PWD/$out" bash scripts/browser_test.sh --test-name-pattern='screenshots' page.test.js
+# The viewer's screenshots (installs chromium and the npm packages of tests/browser when missing).
+bash scripts/install_test_tools.sh chromium npm
+PHONG_BIN="$PWD/$phong" node tests/browser/screenshots.js "$out"
 
 # Simplification: the bunny at 100%, 10% and 1% of its triangles, in each shading mode.
 meshes=$(cargo run -q -p phong-testdata) || { echo "the shared meshes were not found (set PHONG_MESHES)" >&2; exit 1; }

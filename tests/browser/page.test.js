@@ -1,12 +1,11 @@
 // The page end to end in headless Chromium (WebGL2 on SwiftShader): loads cleanly, every control
 // changes the image, multisampling, lights and modes, shader editing, CPU reference, TOML export
-// reproduced by `phong render` byte for byte, mesh upload, slider-to-frame latency, the README's
-// screenshots.
+// reproduced by `phong render` byte for byte, mesh upload, slider-to-frame latency.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync, readFileSync, mkdirSync } from 'node:fs';
+import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { startServer, launch, openPage, settle, hashFor, smallDefaultScene, ROOT, PHONG } from './harness.js';
@@ -104,9 +103,15 @@ const CONTROLS = [
 
 test('every control changes the image', async () => {
   const unchanged = [];
+  // The image of each setup (the restored state with its steps), drawn once: every state is
+  // drawn deterministically, so a setup's image is the same each time it is restored.
+  const setupDigests = new Map();
   for (const [setup, id, value] of CONTROLS) {
+    const key = JSON.stringify(setup);
     await page.evaluate(() => window.phongViewer.restore());
-    const before = await digestAfter(setup);
+    if (!setupDigests.has(key)) setupDigests.set(key, await digestAfter(setup));
+    else for (const [i, v] of setup) await page.evaluate(([c, x]) => window.phongViewer.setControl(c, x), [i, v]);
+    const before = setupDigests.get(key);
     const afterChange = await digestAfter([[id, value]]);
     if (before === afterChange) unchanged.push(`${id}=${value}`);
   }
@@ -395,37 +400,4 @@ test('controls and the view work from the keyboard', async () => {
   await settle(page);
   assert.notEqual(await page.evaluate(() => window.phongViewer.digest()), base);
   await page.evaluate(() => window.phongViewer.restore());
-});
-
-// The README's screenshots: written to $PHONG_SCREENSHOTS (scripts/readme_images.sh sets it to
-// docs/images), else to a temporary folder, so a test run never rewrites tracked files.
-test('screenshots for the README', async () => {
-  const dir = process.env.PHONG_SCREENSHOTS || mkdtempSync(join(tmpdir(), 'phong-shots-'));
-  mkdirSync(dir, { recursive: true });
-  const scene = await smallDefaultScene(server.url, 640, 360);
-  await page.close();
-  ({ page } = await openPage(chrome.browser, server.url, hashFor(scene)));
-  await page.setViewportSize({ width: 1100, height: 760 });
-  await settle(page);
-  await page.screenshot({ path: join(dir, 'viewer.png') });
-  // flat | Gouraud | Phong on a coarse sphere (12 segments), with the wireframe over it.
-  await page.evaluate(() => {
-    const app = window.phongViewer;
-    app.scene.objects[1].resolution = 12;
-    Object.assign(app.ui, { split: true, wire: true });
-    app.refresh();
-    app.changed();
-  });
-  await settle(page);
-  await (await page.$('#gl')).screenshot({ path: join(dir, 'viewer-split.png') });
-  await page.evaluate(() => {
-    const app = window.phongViewer;
-    delete app.scene.objects[1].resolution;
-    Object.assign(app.ui, { split: false, wire: false });
-    app.refresh();
-    app.changed();
-  });
-  await settle(page);
-  await page.evaluate(() => window.phongViewer.reference());
-  await (await page.$('#reference')).screenshot({ path: join(dir, 'viewer-reference.png') });
 });
