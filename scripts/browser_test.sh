@@ -7,6 +7,11 @@
 # second, release build of the whole tree would only lengthen the run), unless PHONG_BIN names
 # one. Prints the WebGL-vs-CPU PSNR table and the slider-to-frame latency. With
 # arguments, runs those test files (and node --test flags) instead of all of them.
+#
+# Without arguments the files run two at a time (each starts its own server and browser, and
+# one SwiftShader GPU process keeps about one core busy, so two use the two cores), then the
+# files in ALONE one at a time with nothing beside them: those that hold the page to a time
+# (main-thread task lengths) which another browser on the same cores would lengthen.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_test_tools.sh chromium npm
@@ -19,5 +24,15 @@ if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   export PHONG_MESHES="$meshes"
 fi
 cd tests/browser
-[ $# -gt 0 ] || set -- *.test.js
-node --test --test-concurrency=1 "$@"
+if [ $# -gt 0 ]; then
+  exec node --test --test-concurrency=1 "$@"
+fi
+ALONE=()
+# The longest files start first, so that the two lanes end close together.
+FIRST=(parity.test.js page.test.js)
+shared=()
+for f in "${FIRST[@]}" *.test.js; do
+  case " ${ALONE[*]} ${shared[*]} " in *" $f "*) ;; *) shared+=("$f") ;; esac
+done
+node --test --test-concurrency=2 "${shared[@]}"
+[ ${#ALONE[@]} -eq 0 ] || node --test --test-concurrency=1 "${ALONE[@]}"
