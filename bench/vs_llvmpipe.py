@@ -218,13 +218,13 @@ def specialised_program(ctx, head, plan):
     return prog, lambda m: llvmpipe_glsl.material_uniforms(m, head["ambient"])
 
 
-def general_program(ctx, head, plan, viewer_dir):
-    """The viewer's program (from `viewer_dir`) with the scene's lights and (with a plan) its
-    shadow uniforms set, the maps' matrices in its ShadowMaps block; returns it, the material
-    setter, the blocks."""
-    vert, frag, _ = shader_sources(viewer_dir)
-    prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
-    blocks = back_uniform_blocks(ctx, prog)
+def set_scene_uniforms(prog, head, srgb):
+    """Sets the viewer GLSL's uniforms that the dumped world `head` (phong dump-world's header)
+    fixes: identity object transforms (the world is dumped in world space), the eye, the
+    ambient light, the specular model, the final image, the shading mode, the encoding (`srgb`:
+    encoded in the shader; False: linear values, encoded after a resolve), an exposure of 1 (term
+    images as the CPU writes them) and every light. Both llvmpipe harnesses (this benchmark and
+    tests/llvmpipe/msaa_parity.py) draw with it, so a uniform the viewer adds is set in one place."""
     set_uniform(prog, "u_world_from_object", tuple(np.identity(4, np.float32).flatten()))
     set_uniform(prog, "u_normal_from_object", tuple(np.identity(3, np.float32).flatten()))
     set_uniform(prog, "u_eye", tuple(head["camera"]["position"]))
@@ -232,8 +232,8 @@ def general_program(ctx, head, plan, viewer_dir):
     set_uniform(prog, "u_specular", 1 if head["specular"] == "blinn" else 0)
     set_uniform(prog, "u_view", 0)
     set_uniform(prog, "u_shading", {"gouraud": 1, "phong": 2}[head["shading"]])
-    set_uniform(prog, "u_srgb", head["encoding"] == "srgb")
-    set_uniform(prog, "u_exposure", 1.0)  # the viewer's term exposure: images as the CPU writes them
+    set_uniform(prog, "u_srgb", srgb)
+    set_uniform(prog, "u_exposure", 1.0)
     lights = head["lights"]
     set_uniform(prog, "u_light_count", len(lights))
     models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}
@@ -252,6 +252,16 @@ def general_program(ctx, head, plan, viewer_dir):
         set_uniform(prog, u + "linear", float(a.get("linear", 0.0)))
         set_uniform(prog, u + "quadratic", float(a.get("quadratic", 0.0)))
         set_uniform(prog, u + "radiance", tuple(light["radiance"]))
+
+
+def general_program(ctx, head, plan, viewer_dir):
+    """The viewer's program (from `viewer_dir`) with the scene's lights and (with a plan) its
+    shadow uniforms set, the maps' matrices in its ShadowMaps block; returns it, the material
+    setter, the blocks."""
+    vert, frag, _ = shader_sources(viewer_dir)
+    prog = ctx.program(vertex_shader=vert, fragment_shader=frag)
+    blocks = back_uniform_blocks(ctx, prog)
+    set_scene_uniforms(prog, head, srgb=head["encoding"] == "srgb")
     if plan is not None:
         set_uniform(prog, "u_shadows", True)
         set_uniform(prog, "u_shadow_size", plan["size"])

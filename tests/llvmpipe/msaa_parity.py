@@ -29,7 +29,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
-from vs_llvmpipe import back_uniform_blocks, look_at_rh, perspective_rh_gl, psnr, read_png_rgb, read_world, set_uniform, shader_sources  # noqa: E402
+from vs_llvmpipe import back_uniform_blocks, look_at_rh, perspective_rh_gl, psnr, read_png_rgb, read_world, set_scene_uniforms, set_uniform, shader_sources  # noqa: E402
 
 # Offsets from the pixel centre in 1/16 pixel, y down (pipeline/samples.rs).
 PATTERNS = {
@@ -59,33 +59,8 @@ class GlWorld:
         if head["shading"] == "flat":
             sys.exit("the harness draws phong or gouraud scenes (flat needs per-face data)")
         cam = head["camera"]
-        set_uniform(prog, "u_world_from_object", tuple(np.identity(4, np.float32).flatten()))
-        set_uniform(prog, "u_normal_from_object", tuple(np.identity(3, np.float32).flatten()))
-        set_uniform(prog, "u_eye", tuple(cam["position"]))
-        set_uniform(prog, "u_ambient", tuple(head["ambient"]))
-        set_uniform(prog, "u_specular", 1 if head["specular"] == "blinn" else 0)
-        set_uniform(prog, "u_view", 0)
-        set_uniform(prog, "u_shading", {"gouraud": 1, "phong": 2}[head["shading"]])
         # Linear values into the framebuffer: the resolve averages them, then they are encoded.
-        set_uniform(prog, "u_srgb", False)
-        set_uniform(prog, "u_exposure", 1.0)  # the viewer's term exposure: images as the CPU writes them
-        models = {"window": 0, "inverse_square": 1, "quadratic": 2, "none": 3}
-        types = {"point": 0, "directional": 1, "spot": 2}
-        for i, light in enumerate(head["lights"]):
-            a = light.get("attenuation", {"model": "none"})
-            u = f"u_lights[{i}]."
-            set_uniform(prog, u + "kind", types[light["type"]])
-            set_uniform(prog, u + "position", tuple(light.get("position", [0, 0, 0])))
-            set_uniform(prog, u + "direction", tuple(light.get("direction", [0, -1, 0])))
-            set_uniform(prog, u + "cos_inner", float(light.get("cos_inner", 1.0)))
-            set_uniform(prog, u + "cos_outer", float(light.get("cos_outer", 0.0)))
-            set_uniform(prog, u + "attenuation", models[a["model"]])
-            set_uniform(prog, u + "radius", float(a.get("radius", 1.0)))
-            set_uniform(prog, u + "constant", float(a.get("constant", 1.0)))
-            set_uniform(prog, u + "linear", float(a.get("linear", 0.0)))
-            set_uniform(prog, u + "quadratic", float(a.get("quadratic", 0.0)))
-            set_uniform(prog, u + "radiance", tuple(light["radiance"]))
-        set_uniform(prog, "u_light_count", len(head["lights"]))
+        set_scene_uniforms(prog, head, srgb=False)
         vbo = self.ctx.buffer(np.hstack([pos, nrm]).astype("f4").tobytes())
         ibo = self.ctx.buffer(idx.astype("u4").tobytes())
         self.vao = self.ctx.vertex_array(prog, [(vbo, "3f 3f", "a_position", "a_normal")], ibo)
