@@ -27,7 +27,7 @@ cd tests/browser
 if [ $# -gt 0 ]; then
   exec node --test --test-concurrency=1 "$@"
 fi
-ALONE=()
+ALONE=(bigmesh.test.js)
 # The longest files start first, so that the two lanes end close together.
 FIRST=(parity.test.js page.test.js)
 shared=()
