@@ -224,6 +224,9 @@ fn test_scenes_match_the_reference() {
     }
 }
 
+/// How bench/scenes/*.toml name the shared meshes folder (relative to the scene file).
+const SHARED_FROM_BENCH: &str = "../../../shared/meshes/";
+
 #[test]
 #[ignore = "needs the shared meshes"]
 fn shared_meshes_match_the_reference() {
@@ -234,6 +237,16 @@ fn shared_meshes_match_the_reference() {
             Scene::load(&dir.join(format!("{name}.toml"))).unwrap_or_else(|e| panic!("{e}"));
         scene.render.width = 480;
         scene.render.height = 270;
+        // The bench scenes name the shared meshes by their place beside a checkout; the test
+        // takes them from wherever the one helper finds them ($PHONG_MESHES included).
+        for o in &mut scene.objects {
+            let found = (o.mesh.as_deref())
+                .and_then(|m| m.strip_prefix(SHARED_FROM_BENCH))
+                .map(|file| phong_testdata::shared_mesh(file).display().to_string());
+            if found.is_some() {
+                o.mesh = found;
+            }
+        }
         assert_scene_equivalent(scene, &dir, name, &[1, 4]);
     }
 }
