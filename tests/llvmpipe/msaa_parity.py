@@ -146,6 +146,20 @@ def check_scene(phong, scene_args, name, tmp, size):
     return failures, gl.renderer
 
 
+# How bench/scenes/*.toml name the shared meshes folder (relative to the scene file: a
+# checkout beside it).
+SHARED_FROM_BENCH = "../../../shared/meshes/"
+
+
+def bench_scene_with_meshes(stem, meshes, tmp):
+    """bench/scenes/STEM.toml written into `tmp` with its shared meshes taken from `meshes`
+    (the folder the one helper found, which need not be beside the checkout)."""
+    text = (ROOT / "bench" / "scenes" / f"{stem}.toml").read_text()
+    out = tmp / f"{stem}.toml"
+    out.write_text(text.replace(f'"{SHARED_FROM_BENCH}', f'"{meshes.resolve().as_posix()}/'))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--phong", default=str(ROOT / "target" / "release" / "phong"))
@@ -153,14 +167,15 @@ def main():
     ap.add_argument("--meshes", help="the shared meshes folder (default: none, only the default scene)")
     a = ap.parse_args()
     size = tuple(int(v) for v in a.size.split("x"))
-    scenes = [("default", [])]
-    if a.meshes:
-        for stem in ("bunny_framed", "teapot", "bunny_close"):
-            scenes.append((stem, [str(ROOT / "bench" / "scenes" / f"{stem}.toml")]))
     print("| scene | samples | llvmpipe image | PSNR vs it | PSNR vs GL 1 sample | |")
     print("|---|---:|---|---:|---:|---|")
     failures, renderer = [], ""
     with tempfile.TemporaryDirectory() as tmp:
+        scenes = [("default", [])]
+        if a.meshes:
+            for stem in ("bunny_framed", "teapot", "bunny_close"):
+                scene = bench_scene_with_meshes(stem, Path(a.meshes), Path(tmp))
+                scenes.append((stem, [str(scene)]))
         for name, args in scenes:
             f, renderer = check_scene(a.phong, args, name, Path(tmp), size)
             failures += f
