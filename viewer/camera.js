@@ -2,7 +2,13 @@
 // about the camera's target; the camera stays the scene's [camera] (position, target, up). A
 // left press on a light's handle drags the light instead (gizmodrag.js).
 
-import { add, cross, length, normalize, scale, sub } from './mat.js';
+import { add, cross, length, lookAt, mul, normalize, perspective, scale, sub } from './mat.js';
+
+/** clip_from_world of `camera` for an image of `aspect` (width / height), in the canvas's own
+ * orientation (gl.js flips it for a multisampled target; the gizmos draw and pick with it). */
+export function clipFromWorld(camera, aspect) {
+  return mul(perspective(camera.fov_y, aspect, camera.near, camera.far), lookAt(camera.position, camera.target, camera.up));
+}
 
 /** Rotates the eye about the target: `yaw` about the up axis, `pitch` about the right axis. */
 export function orbit(cam, yaw, pitch) {

@@ -9,7 +9,7 @@
 
 import { add, cross, dot, normalize, scale, sub } from './mat.js';
 import { lightHandles } from './gizmoshapes.js';
-import { clipFromWorld } from './gizmos.js';
+import { clipFromWorld } from './camera.js';
 
 /** How near a handle a press must be to grab it (CSS pixels). */
 export const GRAB = 8;

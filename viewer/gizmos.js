@@ -6,7 +6,7 @@
 // are grabbed wherever they are on screen (gizmodrag.js picks by projected position alone); a
 // light inside or behind an object stays visible and reachable.
 
-import { lookAt, mul, perspective } from './mat.js';
+import { clipFromWorld } from './camera.js';
 import { gizmoColour, lightSegments } from './gizmoshapes.js';
 
 const VERT = `#version 300 es
@@ -34,12 +34,6 @@ void main() { frag_color = vec4(u_rim ? vec3(0.04) : v_color, 1.0); }`;
 /** Floats a vertex: position 3, offset 2, colour 3. */
 const STRIDE = 8;
 const RIM = [[1, 0], [-1, 0], [0, 1], [0, -1]];
-
-/** clip_from_world of `camera` for an image of `aspect` (width / height), unflipped (the
- * canvas's own orientation, as the frame's image is shown). */
-export function clipFromWorld(camera, aspect) {
-  return mul(perspective(camera.fov_y, aspect, camera.near, camera.far), lookAt(camera.position, camera.target, camera.up));
-}
 
 export class GizmoLayer {
   constructor(gl, compile) {

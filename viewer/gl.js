@@ -10,8 +10,8 @@
 // read back, compared and saved; presenting copies it to the canvas, where gizmos may be drawn
 // over it (see present).
 
-import { normalize, worldFromObject, normalFromObject, mul, lookAt,
-  perspective } from './mat.js';
+import { normalize, worldFromObject, normalFromObject, mul } from './mat.js';
+import { clipFromWorld as cameraClipFromWorld } from './camera.js';
 import { MAX_LIGHTS, ShadowMaps } from './shadow.js';
 import { expandVertex, locateLog } from './shaders.js';
 import { framedCamera, worldBox } from './framing.js';
@@ -57,6 +57,9 @@ const ATTENUATIONS = { window: 0, inverse_square: 1, quadratic: 2, none: 3 };
  * GPU takes many seconds a frame; such an object is drawn without its wireframe (wireSkipped
  * says which, and the page says why). */
 export const WIRE_MAX_TRIANGLES = 300000;
+
+/** Whether mesh `mesh` (a Renderer mesh) is drawn with its wireframe when one is asked for. */
+const wireDrawn = (mesh) => mesh.count / 3 <= WIRE_MAX_TRIANGLES;
 
 /** sRGB transfer function, as target.rs's srgb_encode. */
 export const srgbEncode = (c) => (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055);
@@ -506,7 +509,7 @@ function drawObject(r, o, i, shading, srgb, wire) {
   const shown = r.shownMesh(i, o);
   if (!shown) return;
   const { key, mesh } = shown;
-  const offset = wire && mesh.count / 3 <= WIRE_MAX_TRIANGLES ? 1 : 0;
+  const offset = wire && wireDrawn(mesh) ? 1 : 0;
   gl.polygonOffset(offset, offset);
   const m = worldFromObject(o.translate, o.rotate, o.scale);
   gl.uniformMatrix4fv(r.loc('u_world_from_object'), false, f32(m));
@@ -552,7 +555,7 @@ function drawWire(r, scene, clipFromWorld, view) {
     const shown = r.shownMesh(i, o);
     if (!shown) continue;
     const { mesh } = shown;
-    if (mesh.count / 3 > WIRE_MAX_TRIANGLES) continue;
+    if (!wireDrawn(mesh)) continue;
     const m = mul(clipFromWorld, worldFromObject(o.translate, o.rotate, o.scale));
     gl.uniformMatrix4fv(gl.getUniformLocation(r.wire, 'u_clip_from_object'), false, f32(m));
     r.attrib(0, mesh.positions);
@@ -573,9 +576,9 @@ function drawView(r, scene, rect, { view, shading, wire, flip }) {
   const bg = clearColor(scene, view);
   gl.clearColor(bg[0], bg[1], bg[2], 1);
   gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-  const c = scene.camera;
-  const projection = perspective(c.fov_y, w / h, c.near, c.far);
-  const clipFromWorld = mul(flip ? mul(FLIP_Y, projection) : projection, lookAt(c.position, c.target, c.up));
+  // FLIP_Y only negates the y row, so flipping after the product is exact.
+  const unflipped = cameraClipFromWorld(scene.camera, w / h);
+  const clipFromWorld = flip ? mul(FLIP_Y, unflipped) : unflipped;
   gl.useProgram(r.program);
   gl.uniformMatrix4fv(r.loc('u_clip_from_world'), false, f32(clipFromWorld));
   setSceneUniforms(r, scene, view, shading);
@@ -673,7 +676,7 @@ export function wireSkipped(r, scene) {
   const out = [];
   scene.objects.forEach((o, i) => {
     const shown = r.shownMesh(i, o);
-    if (shown && shown.mesh.count / 3 > WIRE_MAX_TRIANGLES) out.push({ name: o.mesh || o.primitive, triangles: shown.mesh.count / 3 });
+    if (shown && !wireDrawn(shown.mesh)) out.push({ name: o.mesh || o.primitive, triangles: shown.mesh.count / 3 });
   });
   return out;
 }

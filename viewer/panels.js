@@ -1,6 +1,7 @@
 // panels.js: the side panels: view (shading, image, specular lobe, side by side, wireframe,
-// light gizmos, auto-rotate, size, samples, background), shadows (none / map / ray, filter, map size), camera (fov, near, far), object and material (model
-// menu, ka, kd, ks, shininess, colours), ambient light, lights; and the action buttons.
+// light gizmos, auto-rotate, size, samples, background), shadows (none / map / ray, filter, map
+// size), camera (fov, near, far), object and material (model menu, ka, kd, ks, shininess,
+// colours), ambient light, lights; and the action buttons.
 
 import { button, checkbox, color, number, refreshAll, select, slider } from './ui.js';
 import { worldFromObject } from './mat.js';

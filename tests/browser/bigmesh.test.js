@@ -1,6 +1,6 @@
 // A mesh of 1.2 million triangles (the shared bunny_1m.ply) in headless Chromium: opening it
 // (the page's "open mesh": uploaded, decoded, uploaded to the GPU, framed, drawn) and switching
-// it to flat shading never hold the page's thread for more than 200 ms at a time
+// it to flat shading never hold the page's thread for longer than MAX_TASK at a time
 // (PerformanceObserver long tasks: the file is sent as it lies, decoding and building the
 // buffers run in mesh-worker.js, GL uploads go a piece per task, frames are shown once the GPU
 // has drawn them); its wireframe is declined with a message (gl.js's WIRE_MAX_TRIANGLES) and
