@@ -3,7 +3,7 @@
 // something changes, or while auto-rotating); keeps the hash current; CPU reference, PNG save,
 // TOML export, mesh upload.
 
-import { fetchLimits, fetchObjectMesh, fetchTexture, toToml, uploadMesh, uploadMeshSet } from './api.js';
+import { fetchLimits, fetchObjectMesh, fetchTexture, renderCpu, toToml, uploadMesh, uploadMeshSet } from './api.js';
 import { attachControls, orbit } from './camera.js';
 import { Renderer, SAMPLE_COUNTS, SHADINGS, TERM_VIEWS, VIEWS, WIRE_MAX_TRIANGLES, clearColor, drawFrame, frameReady, meshKey,
   present, readCanvas, readImage, splitColumns, wireSkipped } from './gl.js';
@@ -134,7 +134,7 @@ function frame(time) {
   }
   sayBuilding([]);
   const normalizing = app.ui.normalize && TERM_VIEWS.includes(app.ui.view);
-  r.exposure = normalizing ? app.autoExposure : stopsFactor(app.ui.exposure);
+  r.exposure = frameExposure();
   drawFrame(r, app.scene, app.ui);
   if (normalizing) {
     // Drawn at the last factor found; a frame more when this image asks for another.
@@ -147,6 +147,13 @@ function frame(time) {
   }
   showNotes();
   app.frames++;
+}
+
+/** The factor a frame scales a term image by: auto-normalise's last, or the exposure's stops;
+ * the final image is never scaled. */
+function frameExposure() {
+  if (!TERM_VIEWS.includes(app.ui.view)) return 1;
+  return app.ui.normalize ? app.autoExposure : stopsFactor(app.ui.exposure);
 }
 
 /** Says in the status line when the frame differs from what the scene asks: fewer samples
@@ -269,13 +276,19 @@ app.cpuScene = () => {
 /** Renders the current view on the CPU and compares it with a fresh WebGL frame. */
 app.reference = async () => {
   status('rendering on the CPU…');
+  // Asked first: the server renders while WebGL draws.
+  const cpuPng = renderCpu(app.cpuScene(), app.ui.view);
   // As the CPU writes the image: one view, term images at their own brightness.
-  app.renderer.exposure = 1;
-  drawFrame(app.renderer, app.scene, { ...app.ui, split: false });
-  const glImage = readImage(app.renderer);
-  requestFrame();
+  const r = app.renderer;
+  r.exposure = 1;
+  drawFrame(r, app.scene, { ...app.ui, split: false });
+  const glImage = readImage(r);
+  // The page's frame is this one unless it is side by side or scales a term image: then it is
+  // drawn again, else this one is shown.
+  if (app.ui.split || frameExposure() !== 1) requestFrame();
+  else app.scheduler.requestPresent();
   try {
-    app.lastReference = await compare(app.cpuScene(), app.ui.view, glImage, document.getElementById('reference'));
+    app.lastReference = await compare(cpuPng, glImage, document.getElementById('reference'));
     status(`PSNR ${app.lastReference.psnr.toFixed(2)} dB`);
   } catch (e) {
     status(e.message);

@@ -1,8 +1,6 @@
-// reference.js: the CPU reference. Renders the current view with the library's renderer
+// reference.js: the CPU reference. Takes the current view rendered by the library's renderer
 // (through the API, at the canvas size) and shows it beside the WebGL image with a difference
 // image (|a − b| × 4) and the PSNR between the two (8-bit RGB).
-
-import { renderCpu } from './api.js';
 
 /** PSNR in dB of two RGBA images over their RGB channels (Infinity when identical). */
 export function psnr(a, b) {
@@ -45,10 +43,10 @@ function show(canvas, image) {
   canvas.getContext('2d').putImageData(image, 0, 0);
 }
 
-/** Renders `scene` (already at the canvas size, one shading) on the CPU for `view` and compares
- * it with `glImage`; fills the reference panel and returns {png, cpu, psnr}. */
-export async function compare(scene, view, glImage, panel) {
-  const png = await renderCpu(scene, view);
+/** Compares the CPU's image (`pngBytes`: a promise of the PNG the server renders, api.js
+ * renderCpu) with `glImage`; fills the reference panel and returns {png, cpu, psnr}. */
+export async function compare(pngBytes, glImage, panel) {
+  const png = await pngBytes;
   const cpu = await decodePng(png);
   const value = psnr(glImage, cpu);
   show(panel.querySelector('#ref-gl'), glImage);
