@@ -49,14 +49,14 @@ async function sweep(page, id, values) {
 }
 
 test('30 slider moves draw far fewer than 30 frames, the last of them the final state', async () => {
-  // The default scene at its own size (960x540, shadow maps), one sample: a frame that costs
-  // more than the spacing of the moves, so moves arrive while a frame is being drawn.
-  const scene = await (await fetch(`${server.url}api/scene`)).json();
+  // The default scene (shadow maps) at 480x270, one sample: a frame that costs several times
+  // the spacing of the moves on SwiftShader, so moves arrive while a frame is being drawn.
+  const scene = await smallDefaultScene(server.url, 480, 270);
   scene.render.samples = 1;
   const { page, errors } = await openPage(chrome.browser, server.url, hashFor(scene));
   const values = Array.from({ length: 30 }, (_, i) => String((((i * 7) % 30) + 2) / 100));
   const { frames, ms } = await sweep(page, 'ka', values);
-  console.log(`30 ka moves at 20 Hz (960x540, 1 sample, shadow maps, SwiftShader): ${frames} frames drawn, ${ms.toFixed(0)} ms to the last`);
+  console.log(`30 ka moves at 20 Hz (480x270, 1 sample, shadow maps, SwiftShader): ${frames} frames drawn, ${ms.toFixed(0)} ms to the last`);
   assert.ok(frames <= 15, `${frames} frames drawn for 30 moves`);
   assert.ok(frames >= 1);
   const ka = await page.evaluate(() => window.phongViewer.scene.objects[0].material.ka);

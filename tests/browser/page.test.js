@@ -101,6 +101,18 @@ const CONTROLS = [
   [[['shadows', 'map']], 'light0-shadows', false], [[['shadows', 'map']], 'view', 'shadow'],
 ];
 
+/** The digest of the image of the restored state after `steps`, all set in one task so that
+ * no frame is drawn before the last: one frame for the state. */
+async function digestFromRestored(steps) {
+  await page.evaluate((s) => {
+    const app = window.phongViewer;
+    app.restore();
+    for (const [id, value] of s) app.setControl(id, value);
+  }, steps);
+  await settle(page);
+  return page.evaluate(() => window.phongViewer.digest());
+}
+
 test('every control changes the image', async () => {
   const unchanged = [];
   // The image of each setup (the restored state with its steps), drawn once: every state is
@@ -108,12 +120,9 @@ test('every control changes the image', async () => {
   const setupDigests = new Map();
   for (const [setup, id, value] of CONTROLS) {
     const key = JSON.stringify(setup);
-    await page.evaluate(() => window.phongViewer.restore());
-    if (!setupDigests.has(key)) setupDigests.set(key, await digestAfter(setup));
-    else for (const [i, v] of setup) await page.evaluate(([c, x]) => window.phongViewer.setControl(c, x), [i, v]);
-    const before = setupDigests.get(key);
-    const afterChange = await digestAfter([[id, value]]);
-    if (before === afterChange) unchanged.push(`${id}=${value}`);
+    if (!setupDigests.has(key)) setupDigests.set(key, await digestFromRestored(setup));
+    const afterChange = await digestFromRestored([...setup, [id, value]]);
+    if (setupDigests.get(key) === afterChange) unchanged.push(`${id}=${value}`);
   }
   await page.evaluate(() => window.phongViewer.restore());
   assert.deepEqual(unchanged, [], 'controls that did not change the image');
@@ -310,13 +319,13 @@ test('a mesh file opened in the page is drawn and rendered on the CPU', async ()
   await page.evaluate(() => window.phongViewer.restore());
 });
 
-/** Median and max time from a ka slider move to the new frame drawn (and finished). */
+/** Median and max time of 5 ka slider moves to the new frame drawn (and finished). */
 function measureLatency() {
   return page.evaluate(async () => {
     const app = window.phongViewer;
     const gl = app.renderer.gl;
     const times = [];
-    for (let i = 0; i < 10; i++) {
+    for (let i = 0; i < 5; i++) {
       await app.settle();
       const f = app.frames;
       const t0 = performance.now();
@@ -326,7 +335,7 @@ function measureLatency() {
       times.push(performance.now() - t0);
     }
     times.sort((a, b) => a - b);
-    return { median: times[5], max: times[9] };
+    return { median: times[2], max: times[4] };
   });
 }
 

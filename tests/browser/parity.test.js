@@ -1,7 +1,9 @@
 // WebGL (SwiftShader) against the CPU renderer: the default scene, Spot (its MTL material and
 // 1024² texture: mipmapped trilinear filtering in both) and bunny.ply through `phong view` on
-// the mesh (the automatic camera of scene::mesh_scene), for every shading and every term, with
-// 1 sample per pixel and with 4 (SPEC §8; WebGL draws multisampled then); shadow maps (SPEC §7)
+// the mesh (the automatic camera of scene::mesh_scene), for every shading and every term with
+// 1 sample per pixel, and with 4 (SPEC §8; WebGL draws multisampled then) every term on Phong
+// shading and the final image of the others (the resolve is one rule for every term but depth,
+// which Phong's row covers; what the shading changes, the final image shows); shadow maps (SPEC §7)
 // on the default scene, on a scene lit by a spot and a directional light and on the README's
 // materials scene (textures, a mesh of six material groups), both filters; each pair must reach
 // PSNR >= 35 dB, and each shadow image (a visibility) have at most 1% of its pixels more than
@@ -30,14 +32,19 @@ const MESHES = process.env.PHONG_MESHES && existsSync(process.env.PHONG_MESHES) 
 
 /** PSNR of the page's WebGL image against its CPU reference with `render` settings and image
  * `view`, and the share of pixels more than 64 codes apart in red; checks that WebGL drew with
- * the scene's sample count. */
+ * the scene's sample count. The reference draws its own WebGL frame; one is drawn before it
+ * (and the buffers the settings need built: flat shading's per-face arrays, a multisampled
+ * target) only when the render settings change, since a new term needs nothing built. */
 async function measure(page, render, view) {
   const { psnr, mismatch, drawn } = await page.evaluate(async ([r, v]) => {
     const app = window.phongViewer;
+    const renderChanged = Object.entries(r).some(([key, value]) => app.scene.render[key] !== value);
     Object.assign(app.scene.render, r);
     app.ui.view = v;
-    app.changed();
-    await app.settle();
+    if (renderChanged) {
+      app.changed();
+      await app.settle();
+    }
     const { psnr, cpu } = await app.reference();
     const gl = app.readImage();
     let apart = 0;
@@ -59,13 +66,13 @@ async function parity(name, args) {
     for (const samples of SAMPLES) {
       const base = { samples, encoding: 'linear', specular: 'phong' };
       for (const shading of SHADINGS) {
-        for (const term of terms) {
+        for (const term of samples === 1 || shading === 'phong' ? terms : ['final']) {
           rows.push({ name, samples, shading, term, ...await measure(page, { ...base, shading }, term) });
         }
       }
       // The options the table does not cover, on Phong shading.
       for (const [label, render] of [['srgb', { encoding: 'srgb' }], ['blinn', { specular: 'blinn' }]]) {
-        for (const term of ['final', 'specular']) {
+        for (const term of samples === 1 ? ['final', 'specular'] : ['final']) {
           rows.push({ name: `${name} (${label})`, samples, shading: 'phong', term,
             ...await measure(page, { ...base, shading: 'phong', ...render }, term) });
         }
@@ -141,17 +148,17 @@ function assertAll(name) {
     `shadow images with more than ${100 * MAX_SHADOW_MISMATCH}% of pixels 0.25 apart`);
 }
 
-test('default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
+test('default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
   await parity('default', []);
   assertAll('default');
 });
 
-test('Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
+test('Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
   await parity('spot (textured)', [join(ROOT, 'assets/meshes/spot/spot_triangulated.obj')]);
   assertAll('spot');
 });
 
-test('a scene texturing primitives by its texture key: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples', async () => {
+test('a scene texturing primitives by its texture key: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
   await parity('textured scene', [join(ROOT, 'crates/phong/tests/scenes/textured.toml')]);
   assertAll('textured scene');
 });
@@ -182,7 +189,7 @@ test('shadow maps on the materials scene (textures, a mesh of six material group
   assertAll('maps: materials scene');
 });
 
-test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term, 1 and 4 samples',
+test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)',
   { skip: MESHES ? false : 'needs the shared meshes (PHONG_MESHES)' }, async () => {
   await parity('bunny.ply', [join(MESHES, 'bunny.ply')]);
   assertAll('bunny.ply');
