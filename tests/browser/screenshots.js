@@ -43,6 +43,19 @@ try {
   await settle(page);
   await page.evaluate(() => window.phongViewer.reference());
   await (await page.$('#reference')).screenshot({ path: join(dir, 'viewer-reference.png') });
+  // Light gizmos: the first light made a spot in view, aimed at the middle sphere (its mark,
+  // aim line and cone), the second a directional light (its arrow).
+  await page.evaluate(() => {
+    const app = window.phongViewer;
+    app.scene.lights[0] = { type: 'spot', position: [-1.6, 3.0, 2.2], direction: [1.6, -2.0, -2.2],
+      inner_angle: 14, outer_angle: 22, color: [1, 0.85, 0.7], intensity: 1.6,
+      attenuation: { model: 'window', radius: 14 } };
+    app.scene.lights[1] = { type: 'directional', direction: [-0.5, -1, -0.4], color: [0.55, 0.7, 1], intensity: 0.5 };
+    app.refresh();
+    app.changed();
+  });
+  await settle(page);
+  await (await page.$('#gl')).screenshot({ path: join(dir, 'viewer-gizmos.png') });
 } finally {
   await chrome.close();
   server.stop();
