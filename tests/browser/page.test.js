@@ -60,10 +60,15 @@ after(async () => {
   server?.stop();
 });
 
-async function digestAfter(steps) {
-  for (const [id, value] of steps) await page.evaluate(([i, v]) => window.phongViewer.setControl(i, v), [id, value]);
+/** The digest of the image once the frame after the last change is drawn. */
+async function settledDigest() {
   await settle(page);
   return page.evaluate(() => window.phongViewer.digest());
+}
+
+async function digestAfter(steps) {
+  for (const [id, value] of steps) await page.evaluate(([i, v]) => window.phongViewer.setControl(i, v), [id, value]);
+  return settledDigest();
 }
 
 test('the page loads with no console errors and draws', async () => {
@@ -109,8 +114,7 @@ async function digestFromRestored(steps) {
     app.restore();
     for (const [id, value] of s) app.setControl(id, value);
   }, steps);
-  await settle(page);
-  return page.evaluate(() => window.phongViewer.digest());
+  return settledDigest();
 }
 
 test('every control changes the image', async () => {

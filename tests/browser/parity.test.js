@@ -19,6 +19,8 @@ const SHADINGS = ['flat', 'gouraud', 'phong'];
 const TERMS = ['final', 'ambient', 'diffuse', 'specular', 'unlit', 'normal', 'depth', 'shadow'];
 const SAMPLES = [1, 4];
 const MIN_PSNR = 35;
+/** What the parity tests of a scene measure (see measure and parity below). */
+const EVERY_TERM = 'for every shading and term (4 samples: every term on Phong, the final image of the others)';
 // The shadow image is a visibility, mostly 0 or 1: one texel decided the other way costs a
 // whole step, so PSNR says little there. It is held to SPEC §7's own measure instead: the share
 // of pixels whose values differ by more than 0.25 (64 codes).
@@ -148,17 +150,17 @@ function assertAll(name) {
     `shadow images with more than ${100 * MAX_SHADOW_MISMATCH}% of pixels 0.25 apart`);
 }
 
-test('default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
+test(`default scene: WebGL matches the CPU renderer (PSNR >= 35 dB) ${EVERY_TERM}`, async () => {
   await parity('default', []);
   assertAll('default');
 });
 
-test('Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
+test(`Spot, textured: WebGL matches the CPU renderer (PSNR >= 35 dB) ${EVERY_TERM}`, async () => {
   await parity('spot (textured)', [join(ROOT, 'assets/meshes/spot/spot_triangulated.obj')]);
   assertAll('spot');
 });
 
-test('a scene texturing primitives by its texture key: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)', async () => {
+test(`a scene texturing primitives by its texture key: WebGL matches the CPU renderer (PSNR >= 35 dB) ${EVERY_TERM}`, async () => {
   await parity('textured scene', [join(ROOT, 'crates/phong/tests/scenes/textured.toml')]);
   assertAll('textured scene');
 });
@@ -189,7 +191,7 @@ test('shadow maps on the materials scene (textures, a mesh of six material group
   assertAll('maps: materials scene');
 });
 
-test('bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) for every shading and term (4 samples: every term on Phong, the final image of the others)',
+test(`bunny.ply: WebGL matches the CPU renderer (PSNR >= 35 dB) ${EVERY_TERM}`,
   { skip: MESHES ? false : 'needs the shared meshes (PHONG_MESHES)' }, async () => {
   await parity('bunny.ply', [join(MESHES, 'bunny.ply')]);
   assertAll('bunny.ply');
