@@ -111,7 +111,8 @@ impl TileBuffers {
 /// does not depend on the order of `list`. Returns the sample fragments kept (overdraw
 /// included, counted in list order).
 ///
-/// Per triangle, the exact edge functions at the corners of its bounding box within the tile
+/// Per triangle (but a small one within the tile, whose edges are all taken as crossing), the
+/// exact edge functions at the corners of its bounding box within the tile
 /// (widened by the samples' offsets) decide each edge at once: outside everywhere (skip the
 /// triangle), inside everywhere (no test needed), or crossing. Crossing edges vary by less
 /// than 2³¹ over the tile unless an edge is hundreds of pixels tall, so their exact values fit
@@ -182,13 +183,19 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
         let mut lane0 = [0i32; 3];
         let mut sx = [0i32; 3];
         let mut sy = [0i32; 3];
+        // A small triangle within the tile: every edge value over the lane region fits `i32`
+        // (see `ScreenTri::is_small`), and each edge is taken as crossing, tested in every
+        // lane, without first bounding it over the region (what a dense mesh's many small
+        // triangles would mostly spend their time on). One that its bounds carry over a tile's
+        // border may miss this tile: its bounds reject it without walking its rows.
+        let small = [x0, y0, x1, y1] == t.bbox && t.is_small();
         for k in 0..3 {
-            let (lo, hi) = range(k, x0, x1);
+            let (lo, hi) = if small { (-1, 0) } else { range(k, x0, x1) };
             if hi < 0 {
                 rejected = true;
             } else if lo < 0 {
                 // Crossing: lanes carry the exact values, if every one fits in i32.
-                let (lo, hi) = range(k, cx0, cx1);
+                let (lo, hi) = if small { (0, 0) } else { range(k, cx0, cx1) };
                 fits &= lo >= i32::MIN as i64 && hi <= i32::MAX as i64;
                 crossing[k] = true;
                 lane0[k] = start[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;

@@ -16,6 +16,11 @@ use super::samples::Samples;
 use super::{SUBPIXEL_BITS, SUBPIXEL_ONE};
 use glam::{IVec2, Vec3, Vec4};
 
+/// The largest extent in pixels of a triangle that [`ScreenTri::is_small`]: small enough that
+/// bounding its edges over a tile before rasterising it costs more than it saves (a larger one
+/// may touch a tile with its bounds only, or cover chunks whole).
+pub const SMALL_EXTENT: i32 = 16;
+
 /// The image size in pixels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Viewport {
@@ -257,6 +262,18 @@ impl ScreenTri {
             }
         }
         false
+    }
+
+    /// Whether the triangle's vertices span at most [`SMALL_EXTENT`] pixels along x and along
+    /// y. Then at any point within 16 pixels of their bounds (every sample of the aligned
+    /// 8-pixel chunks that the rasteriser walks over the triangle, and the chunk after them)
+    /// each edge function is below `2 · ((SMALL_EXTENT + 16) · 256)² = 2²⁸` in magnitude: it
+    /// fits `i32`, and so does the sum of two of them.
+    #[inline(always)]
+    pub fn is_small(&self) -> bool {
+        let [a, b, c] = self.v;
+        let extent = a.max(b).max(c) - a.min(b).min(c);
+        extent.max_element() <= SMALL_EXTENT * SUBPIXEL_ONE as i32
     }
 
     /// Whether the fixed-point point `p` (a pixel centre or a sample) is inside, by the
