@@ -340,8 +340,9 @@ impl ShadePass<'_> {
     }
 
     /// Per-pixel Phong: the covered pixels of `row` as span packets where a run of [`LANES`]
-    /// shows at most two triangles, else gathered into `packet` (flushed when full, and by the
-    /// caller at the end of the tile); returns how many pixels were shaded.
+    /// shows at most two triangles, else gathered into `packet` up to the run's third triangle
+    /// (flushed when full, and by the caller at the end of the tile); returns how many pixels
+    /// were shaded.
     #[inline(always)]
     fn phong_row(
         &self,
@@ -363,17 +364,36 @@ impl ShadePass<'_> {
             let (px, py) = ((row.x0 + x) as i32, row.y as i32);
             // (No closures here: they would not be compiled for AVX2, nor inlined.)
             let run = match <&[u32; LANES]>::try_from(ids.get(x..x + LANES).unwrap_or(&[])) {
-                Ok(run) if self.spans => two_triangle_run(slot, run),
+                Ok(run) if self.spans => Some(two_triangle_run(slot, run)),
                 _ => None,
             };
-            if let Some(run) = run {
-                // Each triangle's planes are evaluated for every lane at once and kept where
-                // it won.
-                span.set_span(slot, run, row.line + x, px, py);
-                span.flush(&self.phong, &scratch.planes, seg);
-                shaded += run.covered.count_ones() as u64;
-                x += LANES;
-                continue;
+            match run {
+                Some(Ok(run)) => {
+                    // Each triangle's planes are evaluated for every lane at once and kept
+                    // where it won.
+                    span.set_span(slot, run, row.line + x, px, py);
+                    span.flush(&self.phong, &scratch.planes, seg);
+                    shaded += run.covered.count_ones() as u64;
+                    x += LANES;
+                    continue;
+                }
+                Some(Err(third)) => {
+                    // The pixels before the run's third triangle are gathered rather than each
+                    // tried as a run's first (every such run still reaches the third triangle,
+                    // so few of them would be spans).
+                    for (at, &id) in ids.iter().enumerate().skip(x).take(third) {
+                        if id != NO_TRIANGLE {
+                            packet.push(id, row.line + at, (row.x0 + at) as i32, py);
+                            if packet.count == LANES {
+                                packet.flush(&self.phong, &scratch.planes, seg);
+                            }
+                            shaded += 1;
+                        }
+                    }
+                    x += third;
+                    continue;
+                }
+                None => {}
             }
             packet.push(slot, row.line + x, px, py);
             if packet.count == LANES {

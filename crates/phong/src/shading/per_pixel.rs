@@ -113,21 +113,23 @@ pub(crate) struct TwoTriangleRun {
     second_lanes: u32,
 }
 
-/// For the run of plane slots `slots` whose first pixel shows `first`: the run's layout, if it
-/// shows no third triangle.
+/// For the run of plane slots `slots` whose first pixel shows `first`: the run's layout if it
+/// shows no third triangle, else the first lane that shows one.
 #[inline(always)]
-pub(crate) fn two_triangle_run(first: u32, slots: &[u32; LANES]) -> Option<TwoTriangleRun> {
+pub(crate) fn two_triangle_run(first: u32, slots: &[u32; LANES]) -> Result<TwoTriangleRun, usize> {
     let mut second = NO_TRIANGLE;
-    let (mut covered, mut second_lanes, mut third) = (0u32, 0u32, false);
+    let (mut covered, mut second_lanes) = (0u32, 0u32);
     for (k, &id) in slots.iter().enumerate() {
         if id != first && id != NO_TRIANGLE && second == NO_TRIANGLE {
             second = id;
         }
+        if id != first && id != second && id != NO_TRIANGLE {
+            return Err(k);
+        }
         covered |= ((id != NO_TRIANGLE) as u32) << k;
         second_lanes |= ((id == second && id != first) as u32) << k;
-        third |= id != first && id != second && id != NO_TRIANGLE;
     }
-    (!third).then_some(TwoTriangleRun {
+    Ok(TwoTriangleRun {
         covered,
         second,
         second_lanes,
