@@ -186,10 +186,12 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
         // A small triangle within the tile: every edge value over the lane region fits `i32`
         // (see `ScreenTri::is_small`), and each edge is taken as crossing, tested in every
         // lane, without first bounding it over the region (what a dense mesh's many small
-        // triangles would mostly spend their time on). One that its bounds carry over a tile's
-        // border may miss this tile: its bounds reject it without walking its rows.
+        // triangles would mostly spend their time on). A small one whose bounds cross the
+        // tile's border may not touch this tile at all: its bounds are taken, and reject it
+        // without walking its rows.
         let small = [x0, y0, x1, y1] == t.bbox && t.is_small();
         for k in 0..3 {
+            // (A small triangle's edges as crossing, and fitting.)
             let (lo, hi) = if small { (-1, 0) } else { range(k, x0, x1) };
             if hi < 0 {
                 rejected = true;
@@ -515,6 +517,56 @@ mod tests {
                 assert_eq!(n, count);
             }
         }
+    }
+
+    /// Triangles just within and just beyond `SMALL_EXTENT` pixels, inside one tile at every
+    /// alignment to the 8-pixel chunks, thin and steep as well as fat: the tile rasteriser
+    /// covers the samples of the scalar walk, whether it takes the small triangles' path or not.
+    fn small_triangles_match_scalar_walk<P: Pattern>() {
+        use crate::pipeline::setup::SMALL_EXTENT;
+        let samples = Samples::standard(P::N as u32).unwrap();
+        let vp = Viewport {
+            width: 64,
+            height: 64,
+        };
+        let clip = |x: f32, y: f32| Vec4::new(x / 32.0 - 1.0, 1.0 - y / 32.0, 0.5, 1.0);
+        let mut taken = [0; 2];
+        let e = SMALL_EXTENT as f32;
+        for (case, &[w, h]) in [[e, e], [e + 0.9, 3.0], [2.0, e + 1.5], [e - 0.3, 0.4]]
+            .iter()
+            .enumerate()
+        {
+            for shift in 0..24 {
+                let (x, y) = (3.0 + shift as f32 * 1.37, 5.0 + shift as f32 * 0.61);
+                let corners = [[x, y], [x + w, y + h * 0.3], [x + w * 0.4, y + h]];
+                let verts = [0, 1, 2].map(|i| ClipVertex {
+                    pos_clip: clip(corners[i][0], corners[i][1]),
+                    bary: Vec3::AXES[i],
+                });
+                let Some(t) = setup_triangle(0, verts, vp, &samples) else {
+                    continue;
+                };
+                taken[t.is_small() as usize] += 1;
+                let rect = [0, 0, 64, 64];
+                let mut buffers = TileBuffers::default();
+                buffers.clear(P::N);
+                raster_tile::<P, _, _>(crate::simd::Portable, rect, &[t][..], &[0], &mut buffers);
+                for (s, plane) in buffers.planes[..P::N].iter().enumerate() {
+                    let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
+                    for_each_fragment(&t, samples.offset(s), rect, |x, y, _| {
+                        want[y as usize * TILE + x as usize] = 0;
+                    });
+                    assert_eq!(&plane.shown[..], &want[..], "case {case}, shift {shift}");
+                }
+            }
+        }
+        assert!(taken[0] > 0 && taken[1] > 0, "both paths: {taken:?}");
+    }
+
+    #[test]
+    fn small_triangles_match_scalar_walk_at_1_and_4_samples() {
+        small_triangles_match_scalar_walk::<Single>();
+        small_triangles_match_scalar_walk::<Standard4>();
     }
 
     #[test]
