@@ -12,7 +12,7 @@
 //! that is how front faces are recognised (OpenGL's default `glFrontFace(GL_CCW)`).
 
 use super::clip::ClipVertex;
-use super::samples::Samples;
+use super::samples::{MAX_SAMPLES, Samples};
 use super::{SUBPIXEL_BITS, SUBPIXEL_ONE};
 use glam::{IVec2, Vec3, Vec4};
 
@@ -188,14 +188,7 @@ pub fn setup_window(
     // A small triangle whose few candidate samples all lie outside it draws nothing: drop it
     // here rather than bin and rasterise it (most of a dense mesh's triangles).
     let small = (bbox[2] - bbox[0] + 1) * (bbox[3] - bbox[1] + 1) <= 4;
-    let covers_any = || {
-        if samples.count() == 1 {
-            (bbox[1]..=bbox[3]).any(|y| (bbox[0]..=bbox[2]).any(|x| tri.covers(x, y)))
-        } else {
-            tri.covers_any_sample(samples)
-        }
-    };
-    if small && !covers_any() {
+    if small && !tri.covers_any_sample(samples) {
         return None;
     }
     tri.z_plane = depth_plane(&tri, z);
@@ -235,30 +228,45 @@ impl ScreenTri {
     }
 
     /// Whether any sample of any pixel of the bounds is inside, by the rasteriser's own rule:
-    /// the edge functions at the first centre, stepped exactly to each pixel and sample.
+    /// the edge functions at the first centre, stepped exactly from pixel to pixel, plus each
+    /// sample's constant offset (at one sample, the centre's own values).
+    #[inline(always)]
     fn covers_any_sample(&self, samples: &Samples) -> bool {
         let [a, b, c] = self.v;
         let edges = [(b, c), (c, a), (a, b)];
-        let mut first = self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1]));
-        // One fixed-point unit right / down steps E_pq by −(q.y − p.y) / (q.x − p.x).
-        let (mut du, mut dv) = ([0i64; 3], [0i64; 3]);
+        let mut row = self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1]));
+        // One pixel right / down steps E_pq by −(q.y − p.y)·256 / (q.x − p.x)·256; a sample's
+        // offset o (1/256 pixel) adds −(q.y − p.y)·o.x + (q.x − p.x)·o.y.
+        let (mut step_x, mut step_y) = ([0i64; 3], [0i64; 3]);
         for k in 0..3 {
             let (p, q) = edges[k];
-            first[k] += if is_top_left(p, q) { 0 } else { -1 };
-            du[k] = -((q.y - p.y) as i64);
-            dv[k] = (q.x - p.x) as i64;
+            row[k] += if is_top_left(p, q) { 0 } else { -1 };
+            step_x[k] = -((q.y - p.y) as i64) * SUBPIXEL_ONE;
+            step_y[k] = (q.x - p.x) as i64 * SUBPIXEL_ONE;
+        }
+        let offsets = samples.offsets();
+        let mut sample_steps = [[0i64; 3]; MAX_SAMPLES];
+        for (step, o) in sample_steps.iter_mut().zip(offsets) {
+            for k in 0..3 {
+                let (p, q) = edges[k];
+                step[k] = -((q.y - p.y) as i64) * o[0] as i64 + (q.x - p.x) as i64 * o[1] as i64;
+            }
         }
         let [x0, y0, x1, y1] = self.bbox;
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                for o in samples.offsets() {
-                    let ox = (x - x0) as i64 * SUBPIXEL_ONE + o[0] as i64;
-                    let oy = (y - y0) as i64 * SUBPIXEL_ONE + o[1] as i64;
-                    let e = [0, 1, 2].map(|k| first[k] + du[k] * ox + dv[k] * oy);
-                    if (e[0] | e[1] | e[2]) >= 0 {
+        for _ in y0..=y1 {
+            let mut e = row;
+            for _ in x0..=x1 {
+                for step in &sample_steps[..offsets.len()] {
+                    if (e[0] + step[0]) | (e[1] + step[1]) | (e[2] + step[2]) >= 0 {
                         return true;
                     }
                 }
+                for k in 0..3 {
+                    e[k] += step_x[k];
+                }
+            }
+            for k in 0..3 {
+                row[k] += step_y[k];
             }
         }
         false
@@ -425,6 +433,64 @@ mod tests {
             x = (x * 7.77 + 0.31) % 70000.0 - 35000.0;
             assert_eq!(round_to_i32(x), x.round() as i32, "{x}");
         }
+    }
+
+    /// Setup drops a triangle of a few pixels exactly when none of the image's samples is
+    /// inside it: checked against every sample of every pixel tested here from the edge
+    /// functions and the top-left rule, at every sample count, on tiny triangles at random
+    /// sub-pixel positions (many of which cover nothing).
+    #[test]
+    fn tiny_triangles_are_dropped_exactly_when_they_cover_no_sample() {
+        let mut seed = 5u64;
+        let mut r = || crate::mesh::test_support::lcg(&mut seed);
+        let mut seen = [0; 2];
+        for count in [1, 4, 8, 16] {
+            let samples = Samples::standard(count).unwrap();
+            for case in 0..3000 {
+                // Within a pixel or two of a point of the 8 × 8 viewport (4 px per NDC unit).
+                let (cx, cy) = (r() * 1.6 - 0.8, r() * 1.6 - 0.8);
+                let size = [0.1, 0.25, 0.5][case % 3];
+                let mut corner =
+                    || Vec4::new(cx + (r() - 0.5) * size, cy + (r() - 0.5) * size, 0.5, 1.0);
+                let tri = [corner(), corner(), corner()];
+                let mut v = tri.map(|p| to_window(p, VP).p_fixed);
+                match edge(v[0], v[1], v[2]) {
+                    0 => continue,
+                    area if area < 0 => v.swap(1, 2),
+                    _ => {}
+                }
+                let inside = |p: IVec2| {
+                    (0..3).all(|k| {
+                        let (a, b) = (v[(k + 1) % 3], v[(k + 2) % 3]);
+                        let e = edge(a, b, p);
+                        e > 0 || (e == 0 && is_top_left(a, b))
+                    })
+                };
+                let covered = (0..VP.height as i32).any(|y| {
+                    (0..VP.width as i32).any(|x| {
+                        let centre = ScreenTri::pixel_centre(x, y);
+                        samples
+                            .offsets()
+                            .iter()
+                            .any(|&o| inside(centre + IVec2::from_array(o)))
+                    })
+                });
+                let got = setup_triangle(0, unclipped(tri), VP, &samples);
+                if let Some(t) = got {
+                    let [x0, y0, x1, y1] = t.bbox;
+                    if (x1 - x0 + 1) * (y1 - y0 + 1) > 4 {
+                        continue; // not small: kept without the test
+                    }
+                }
+                assert_eq!(
+                    got.is_some(),
+                    covered,
+                    "{count} samples, case {case}: {v:?}"
+                );
+                seen[covered as usize] += 1;
+            }
+        }
+        assert!(seen[0] > 100 && seen[1] > 100, "dropped and kept: {seen:?}");
     }
 
     #[test]
