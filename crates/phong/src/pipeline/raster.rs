@@ -143,129 +143,152 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
         if x0 > x1 || y0 > y1 {
             continue;
         }
-        let [a, b, c] = t.v;
-        let edges = [(b, c), (c, a), (a, b)];
-        let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
-        let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
-        let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
-        // Each sample's edge values are the centre's plus a constant per edge.
-        // (Computed for the samples only: at one sample, nothing.)
-        let mut sample_step = [[0i64; 3]; MAX_SAMPLES];
-        let (mut step_lo, mut step_hi) = ([0i64; 3], [0i64; 3]);
-        if P::N > 1 {
-            for (s, step) in sample_step[..P::N].iter_mut().enumerate() {
-                let [ox, oy] = P::OFFSETS[s];
-                for (k, &(p, q)) in edges.iter().enumerate() {
-                    step[k] = -((q.y - p.y) as i64) * ox as i64 + (q.x - p.x) as i64 * oy as i64;
-                    step_lo[k] = step_lo[k].min(step[k]);
-                    step_hi[k] = step_hi[k].max(step[k]);
-                }
-            }
-        }
-        // Lanes span whole aligned chunks: [cx0, cx1] ⊇ [x0, x1].
-        let cx0 = rx + ((x0 - rx) & !(CHUNK as i32 - 1));
-        let cx1 = cx0 + ((x1 - cx0) | (CHUNK as i32 - 1));
-        let start = t.edges_at(ScreenTri::pixel_centre(cx0, y0));
-        let start = [0, 1, 2].map(|k| start[k] + bias[k]);
-        // Biased edge value at (x, y) of the lane region, exactly.
-        let at = |k: usize, x: i32, y: i32| {
-            start[k] + (x - cx0) as i64 * step_x[k] + (y - y0) as i64 * step_y[k]
-        };
-        // The range of edge k over the pixels' samples of columns xa..=xb.
-        let range = |k: usize, xa: i32, xb: i32| {
-            let v = [at(k, xa, y0), at(k, xb, y0), at(k, xa, y1), at(k, xb, y1)];
-            let (lo, hi) = (v.into_iter().min().unwrap(), v.into_iter().max().unwrap());
-            (lo + step_lo[k], hi + step_hi[k])
-        };
-        let mut rejected = false;
-        let mut fits = true;
-        let mut crossing = [false; 3];
-        let mut lane0 = [0i32; 3];
-        let mut sx = [0i32; 3];
-        let mut sy = [0i32; 3];
+        let clipped = [x0, y0, x1, y1];
         // A small triangle within the tile: every edge value over the lane region fits `i32`
         // (see `ScreenTri::is_small`), and each edge is taken as crossing, tested in every
         // lane, without first bounding it over the region (what a dense mesh's many small
         // triangles would mostly spend their time on). A small one whose bounds cross the
         // tile's border may not touch this tile at all: its bounds are taken, and reject it
         // without walking its rows.
-        let small = [x0, y0, x1, y1] == t.bbox && t.is_small();
-        for k in 0..3 {
-            // (A small triangle's edges as crossing, and fitting.)
-            let (lo, hi) = if small { (-1, 0) } else { range(k, x0, x1) };
-            if hi < 0 {
-                rejected = true;
-            } else if lo < 0 {
-                // Crossing: lanes carry the exact values, if every one fits in i32.
-                let (lo, hi) = if small { (0, 0) } else { range(k, cx0, cx1) };
-                fits &= lo >= i32::MIN as i64 && hi <= i32::MAX as i64;
-                crossing[k] = true;
-                lane0[k] = start[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-                sx[k] = step_x[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-                sy[k] = step_y[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-            }
-            // Inside everywhere: the lanes keep 0 (covered) with no steps and no sample steps.
-        }
-        if rejected {
-            continue;
-        }
-        let rank = t.rank as i32;
-        let mut dz = [0.0f32; MAX_SAMPLES];
-        if P::N > 1 {
-            for (s, dz) in dz[..P::N].iter_mut().enumerate() {
-                *dz = sample_depth_step::<P>(t, s);
-            }
-        }
-        if !fits {
-            let tile = [rx as usize, ry as usize, rect[2], rect[3]];
-            for (s, plane) in buffers.planes[..P::N].iter_mut().enumerate() {
-                let offset = IVec2::from_array(P::OFFSETS[s]);
-                for_each_fragment(t, offset, tile, |x, y, z| {
-                    let i = (y - ry) as usize * TILE + (x - rx) as usize;
-                    let z = if P::N > 1 { z + dz[s] } else { z };
-                    fragments += plane.test_and_set(i, z, slot as u32, rank) as u64;
-                });
-            }
-            continue;
-        }
-        // Clamped like the lanes: only crossing edges carry steps, and their sample steps fit
-        // (they are within the range just checked).
-        let mut samples = SampleSteps {
-            steps: [SampleStep::default(); MAX_SAMPLES],
-            edges_max: [0; 3],
-        };
-        if P::N > 1 {
-            for (s, step) in samples.steps[..P::N].iter_mut().enumerate() {
-                step.depth = dz[s];
-                for k in (0..3).filter(|&k| crossing[k]) {
-                    step.edges[k] = sample_step[s][k] as i32;
-                }
-            }
-            for k in (0..3).filter(|&k| crossing[k]) {
-                samples.edges_max[k] = step_hi[k] as i32;
-            }
-        }
-        let walk = ChunkWalk {
-            origin: [rx, ry],
-            x: [x0, x1, cx0],
-            y: [y0, y1],
-            lane0,
-            sx,
-            sy,
-            z_plane: t.z_plane,
-            z_origin: [t.bbox[0], t.bbox[1]],
-            slot: slot as u32,
-            rank,
-        };
-        // Skipping chunks outside the triangle is worth its test only where rows are several
-        // chunks long, not for small triangles.
-        fragments += if x1 - cx0 >= 2 * CHUNK as i32 {
-            raster_chunks::<true, P, I>(isa, &mut buffers.planes, walk, &samples)
+        fragments += if clipped == t.bbox && t.is_small() {
+            raster_triangle::<true, P, I>(isa, rect, t, slot as u32, clipped, buffers)
         } else {
-            raster_chunks::<false, P, I>(isa, &mut buffers.planes, walk, &samples)
+            raster_triangle::<false, P, I>(isa, rect, t, slot as u32, clipped, buffers)
         };
     }
     fragments
+}
+
+/// Rasterises screen triangle `t` (list position `slot`) into the tile `rect`, over its pixels
+/// `[x0, y0, x1, y1]` within the tile (see [`raster_tile`]); `SMALL` when it is small and its
+/// bounds lie within the tile, so that its edges are taken as crossing without bounding them.
+/// (One copy per `SMALL`: the general path's code is then the same whether or not the small
+/// path exists beside it.)
+#[inline(always)]
+fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
+    isa: I,
+    rect: [usize; 4],
+    t: &ScreenTri,
+    slot: u32,
+    [x0, y0, x1, y1]: [i32; 4],
+    buffers: &mut TileBuffers,
+) -> u64 {
+    let (rx, ry) = (rect[0] as i32, rect[1] as i32);
+    let mut fragments = 0u64;
+    let [a, b, c] = t.v;
+    let edges = [(b, c), (c, a), (a, b)];
+    let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
+    let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
+    let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+    // Each sample's edge values are the centre's plus a constant per edge.
+    // (Computed for the samples only: at one sample, nothing.)
+    let mut sample_step = [[0i64; 3]; MAX_SAMPLES];
+    let (mut step_lo, mut step_hi) = ([0i64; 3], [0i64; 3]);
+    if P::N > 1 {
+        for (s, step) in sample_step[..P::N].iter_mut().enumerate() {
+            let [ox, oy] = P::OFFSETS[s];
+            for (k, &(p, q)) in edges.iter().enumerate() {
+                step[k] = -((q.y - p.y) as i64) * ox as i64 + (q.x - p.x) as i64 * oy as i64;
+                step_lo[k] = step_lo[k].min(step[k]);
+                step_hi[k] = step_hi[k].max(step[k]);
+            }
+        }
+    }
+    // Lanes span whole aligned chunks: [cx0, cx1] ⊇ [x0, x1].
+    let cx0 = rx + ((x0 - rx) & !(CHUNK as i32 - 1));
+    let cx1 = cx0 + ((x1 - cx0) | (CHUNK as i32 - 1));
+    let start = t.edges_at(ScreenTri::pixel_centre(cx0, y0));
+    let start = [0, 1, 2].map(|k| start[k] + bias[k]);
+    // Biased edge value at (x, y) of the lane region, exactly.
+    let at = |k: usize, x: i32, y: i32| {
+        start[k] + (x - cx0) as i64 * step_x[k] + (y - y0) as i64 * step_y[k]
+    };
+    // The range of edge k over the pixels' samples of columns xa..=xb.
+    let range = |k: usize, xa: i32, xb: i32| {
+        let v = [at(k, xa, y0), at(k, xb, y0), at(k, xa, y1), at(k, xb, y1)];
+        let (lo, hi) = (v.into_iter().min().unwrap(), v.into_iter().max().unwrap());
+        (lo + step_lo[k], hi + step_hi[k])
+    };
+    let mut rejected = false;
+    let mut fits = true;
+    let mut crossing = [false; 3];
+    let mut lane0 = [0i32; 3];
+    let mut sx = [0i32; 3];
+    let mut sy = [0i32; 3];
+    for k in 0..3 {
+        // (A small triangle's edges as crossing, and fitting.)
+        let (lo, hi) = if SMALL { (-1, 0) } else { range(k, x0, x1) };
+        if hi < 0 {
+            rejected = true;
+        } else if lo < 0 {
+            // Crossing: lanes carry the exact values, if every one fits in i32.
+            let (lo, hi) = if SMALL { (0, 0) } else { range(k, cx0, cx1) };
+            fits &= lo >= i32::MIN as i64 && hi <= i32::MAX as i64;
+            crossing[k] = true;
+            lane0[k] = start[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            sx[k] = step_x[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+            sy[k] = step_y[k].clamp(i32::MIN as i64, i32::MAX as i64) as i32;
+        }
+        // Inside everywhere: the lanes keep 0 (covered) with no steps and no sample steps.
+    }
+    if rejected {
+        return 0;
+    }
+    let rank = t.rank as i32;
+    let mut dz = [0.0f32; MAX_SAMPLES];
+    if P::N > 1 {
+        for (s, dz) in dz[..P::N].iter_mut().enumerate() {
+            *dz = sample_depth_step::<P>(t, s);
+        }
+    }
+    if !fits {
+        let tile = [rx as usize, ry as usize, rect[2], rect[3]];
+        for (s, plane) in buffers.planes[..P::N].iter_mut().enumerate() {
+            let offset = IVec2::from_array(P::OFFSETS[s]);
+            for_each_fragment(t, offset, tile, |x, y, z| {
+                let i = (y - ry) as usize * TILE + (x - rx) as usize;
+                let z = if P::N > 1 { z + dz[s] } else { z };
+                fragments += plane.test_and_set(i, z, slot, rank) as u64;
+            });
+        }
+        return fragments;
+    }
+    // Clamped like the lanes: only crossing edges carry steps, and their sample steps fit
+    // (they are within the range just checked).
+    let mut samples = SampleSteps {
+        steps: [SampleStep::default(); MAX_SAMPLES],
+        edges_max: [0; 3],
+    };
+    if P::N > 1 {
+        for (s, step) in samples.steps[..P::N].iter_mut().enumerate() {
+            step.depth = dz[s];
+            for k in (0..3).filter(|&k| crossing[k]) {
+                step.edges[k] = sample_step[s][k] as i32;
+            }
+        }
+        for k in (0..3).filter(|&k| crossing[k]) {
+            samples.edges_max[k] = step_hi[k] as i32;
+        }
+    }
+    let walk = ChunkWalk {
+        origin: [rx, ry],
+        x: [x0, x1, cx0],
+        y: [y0, y1],
+        lane0,
+        sx,
+        sy,
+        z_plane: t.z_plane,
+        z_origin: [t.bbox[0], t.bbox[1]],
+        slot,
+        rank,
+    };
+    // Skipping chunks outside the triangle is worth its test only where rows are several
+    // chunks long, not for small triangles.
+    if x1 - cx0 >= 2 * CHUNK as i32 {
+        raster_chunks::<true, P, I>(isa, &mut buffers.planes, walk, &samples)
+    } else {
+        raster_chunks::<false, P, I>(isa, &mut buffers.planes, walk, &samples)
+    }
 }
 
 /// The change of `t`'s window depth from the centre of a pixel to its sample `s` of pattern
