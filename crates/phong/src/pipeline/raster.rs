@@ -9,7 +9,7 @@
 //! with a lower submission rank, and then the sample records the triangle's index.
 
 use super::samples::{MAX_SAMPLES, Pattern};
-use super::setup::{ScreenTri, is_top_left};
+use super::setup::ScreenTri;
 use super::{SUBPIXEL_ONE, TILE};
 use crate::simd::{ChunkBuffers, ChunkRow, Isa, SampleStep};
 use glam::IVec2;
@@ -174,21 +174,18 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     buffers: &mut TileBuffers,
 ) -> u64 {
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
-    let mut fragments = 0u64;
-    let [a, b, c] = t.v;
-    let edges = [(b, c), (c, a), (a, b)];
-    let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
-    let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
-    let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+    let bias = t.edge_bias();
+    let step_x = t.edge_steps([SUBPIXEL_ONE, 0]);
+    let step_y = t.edge_steps([0, SUBPIXEL_ONE]);
     // Each sample's edge values are the centre's plus a constant per edge.
-    // (Computed for the samples only: at one sample, nothing.)
+    // (Computed for the samples only: at one sample, nothing. `step_lo` serves only `range`,
+    // which the small copy never calls, so there it is compiled away.)
     let mut sample_step = [[0i64; 3]; MAX_SAMPLES];
     let (mut step_lo, mut step_hi) = ([0i64; 3], [0i64; 3]);
     if P::N > 1 {
         for (s, step) in sample_step[..P::N].iter_mut().enumerate() {
-            let [ox, oy] = P::OFFSETS[s];
-            for (k, &(p, q)) in edges.iter().enumerate() {
-                step[k] = -((q.y - p.y) as i64) * ox as i64 + (q.x - p.x) as i64 * oy as i64;
+            *step = t.edge_steps(P::OFFSETS[s].map(i64::from));
+            for k in 0..3 {
                 step_lo[k] = step_lo[k].min(step[k]);
                 step_hi[k] = step_hi[k].max(step[k]);
             }
@@ -242,6 +239,7 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
         }
     }
     if !fits {
+        let mut fragments = 0u64;
         let tile = [rx as usize, ry as usize, rect[2], rect[3]];
         for (s, plane) in buffers.planes[..P::N].iter_mut().enumerate() {
             let offset = IVec2::from_array(P::OFFSETS[s]);
@@ -441,12 +439,9 @@ pub fn for_each_fragment(
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let [a, b, c] = t.v;
-    let edges = [(b, c), (c, a), (a, b)];
-    let bias = edges.map(|(p, q)| if is_top_left(p, q) { 0 } else { -1 });
-    // Stepping one pixel right changes E_pq by −(q.y − p.y)·256, one pixel down by (q.x − p.x)·256.
-    let step_x = edges.map(|(p, q)| -((q.y - p.y) as i64) * SUBPIXEL_ONE);
-    let step_y = edges.map(|(p, q)| (q.x - p.x) as i64 * SUBPIXEL_ONE);
+    let bias = t.edge_bias();
+    let step_x = t.edge_steps([SUBPIXEL_ONE, 0]);
+    let step_y = t.edge_steps([0, SUBPIXEL_ONE]);
     let start = t.edges_at(ScreenTri::pixel_centre(x0, y0) + offset);
     let mut row = [0, 1, 2].map(|k| start[k] + bias[k]);
     let [zc, zx, zy] = t.z_plane;

@@ -232,25 +232,17 @@ impl ScreenTri {
     /// sample's constant offset (at one sample, the centre's own values).
     #[inline(always)]
     fn covers_any_sample(&self, samples: &Samples) -> bool {
-        let [a, b, c] = self.v;
-        let edges = [(b, c), (c, a), (a, b)];
-        let mut row = self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1]));
-        // One pixel right / down steps E_pq by −(q.y − p.y)·256 / (q.x − p.x)·256; a sample's
-        // offset o (1/256 pixel) adds −(q.y − p.y)·o.x + (q.x − p.x)·o.y.
-        let (mut step_x, mut step_y) = ([0i64; 3], [0i64; 3]);
-        for k in 0..3 {
-            let (p, q) = edges[k];
-            row[k] += if is_top_left(p, q) { 0 } else { -1 };
-            step_x[k] = -((q.y - p.y) as i64) * SUBPIXEL_ONE;
-            step_y[k] = (q.x - p.x) as i64 * SUBPIXEL_ONE;
-        }
+        let (centre, bias) = (
+            self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1])),
+            self.edge_bias(),
+        );
+        let mut row: [i64; 3] = std::array::from_fn(|k| centre[k] + bias[k]);
+        let step_x = self.edge_steps([SUBPIXEL_ONE, 0]);
+        let step_y = self.edge_steps([0, SUBPIXEL_ONE]);
         let offsets = samples.offsets();
         let mut sample_steps = [[0i64; 3]; MAX_SAMPLES];
         for (step, o) in sample_steps.iter_mut().zip(offsets) {
-            for k in 0..3 {
-                let (p, q) = edges[k];
-                step[k] = -((q.y - p.y) as i64) * o[0] as i64 + (q.x - p.x) as i64 * o[1] as i64;
-            }
+            *step = self.edge_steps(o.map(i64::from));
         }
         let [x0, y0, x1, y1] = self.bbox;
         for _ in y0..=y1 {
@@ -308,6 +300,26 @@ impl ScreenTri {
     pub fn edges_at(&self, p: IVec2) -> [i64; 3] {
         let [a, b, c] = self.v;
         [edge(b, c, p), edge(c, a, p), edge(a, b, p)]
+    }
+
+    /// How much each edge function of [`ScreenTri::edges_at`] changes from a point to the point
+    /// `d` fixed-point units from it, exactly: `E_pq` is linear with gradient
+    /// `(−(q.y − p.y), q.x − p.x)`, so one pixel right (`d = (256, 0)`) steps it by
+    /// `−(q.y − p.y)·256`, and a sample's offset `o` from the centre adds
+    /// `−(q.y − p.y)·o.x + (q.x − p.x)·o.y`.
+    #[inline(always)]
+    pub fn edge_steps(&self, d: [i64; 2]) -> [i64; 3] {
+        let [a, b, c] = self.v;
+        [(b, c), (c, a), (a, b)]
+            .map(|(p, q)| -((q.y - p.y) as i64) * d[0] + (q.x - p.x) as i64 * d[1])
+    }
+
+    /// The fill rule as a bias: a point is inside exactly when `E_k + bias_k ≥ 0` for all three
+    /// edges, with `bias_k` 0 for an edge the triangle owns (top or left: a point on it is
+    /// inside) and −1 otherwise (the functions are integers, so `E ≥ 1` means `E > 0`).
+    #[inline(always)]
+    pub fn edge_bias(&self) -> [i64; 3] {
+        self.owns_edge.map(|owns| if owns { 0 } else { -1 })
     }
 
     /// The change of the window depth from a pixel's centre to the point `offset` pixels from
