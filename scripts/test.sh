@@ -20,12 +20,14 @@ cargo test --workspace --locked
 export PHONG_BIN="$PWD/target/debug/phong"
 # The tests marked #[ignore = "needs the shared meshes"] run wherever the meshes are found
 # ($PHONG_MESHES, or shared/meshes above the checkout).
+# How many tests are marked as needing the meshes (the other ignored ones are only slow).
+count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
 if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
   log=$(mktemp)
   cargo test --workspace --locked -- --ignored 2>&1 | tee "$log"
   ran=$(awk '/^test result:/ {n += $4} END {print n + 0}' "$log")
   rm -f "$log"
-  echo "shared meshes found at $meshes: ran the $ran tests that need them"
+  echo "shared meshes found at $meshes: ran the $ran ignored tests ($count need the meshes, the others are slow ones)"
   # docs/spec.md is the shared folder's SPEC.md, kept in step.
   spec="$(dirname "$meshes")/SPEC.md"
   if [ -f "$spec" ] && ! cmp -s "$spec" docs/spec.md; then
@@ -33,7 +35,6 @@ if meshes=$(cargo run -q --locked -p phong-testdata 2>/dev/null); then
     exit 1
   fi
 else
-  count=$(grep -rl --include='*.rs' 'ignore = "needs the shared meshes"' crates | xargs grep -c 'ignore = "needs the shared meshes"' | awk -F: '{n += $2} END {print n + 0}')
   echo "shared meshes not found (set PHONG_MESHES): the $count tests that need them were not run"
 fi
 if ! wait "$tools"; then
