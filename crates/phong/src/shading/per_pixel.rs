@@ -338,6 +338,7 @@ impl Packet {
         // Each shown lane's point, shading normal and face normal (lanes of one triangle share
         // the last one computed).
         let mut points = [None; LANES];
+        let mut faces: Lane3 = [[0.0; LANES]; 3];
         let mut face_of: Option<(u32, Vec3)> = None;
         for (k, point) in points.iter_mut().enumerate() {
             let (shown, slot) = self.lane_slot(k);
@@ -356,11 +357,34 @@ impl Packet {
             let p = Vec3::new(self.p[0][k], self.p[1][k], self.p[2][k]);
             let n = Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]);
             *point = Some([p, n, face]);
+            for c in 0..3 {
+                faces[c][k] = face[c];
+            }
         }
         let mut seen = [MeanVisibility::default(); LANES];
         for (i, light) in lights.iter().enumerate() {
             let casts = occluders.casts(i);
             let visibility = &mut self.visibility[i];
+            if let Some(maps) = occluders.light_maps(i).filter(|_| casts) {
+                // The lanes' lookups in this light's maps at once: the directions first.
+                let (mut to_light, mut looked_up): (Lane3, u32) = ([[0.0; LANES]; 3], 0);
+                for (k, point) in points.iter().enumerate() {
+                    if let Some(d) = point.and_then(|[p, n, _]| lighting_direction(light, p, n)) {
+                        for c in 0..3 {
+                            to_light[c][k] = d[c];
+                        }
+                        looked_up |= 1 << k;
+                    }
+                }
+                let lit = maps.visibility_lanes(&self.p, &faces, &to_light, looked_up);
+                for k in 0..LANES {
+                    visibility[k] = match (looked_up >> k) & 1 {
+                        1 => seen[k].add(lit[k]),
+                        _ => 1.0,
+                    };
+                }
+                continue;
+            }
             for (k, point) in points.iter().enumerate() {
                 visibility[k] = match point {
                     Some([p, n, face]) if casts => match lighting_direction(light, *p, *n) {

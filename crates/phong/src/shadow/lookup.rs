@@ -23,8 +23,9 @@
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
 use super::depth_map::{DepthMap, MapScratch};
-use super::projection::{self, Bounds, MapProjection, cube_face};
+use super::projection::{self, Bounds, Footprint, MapProjection, cube_face};
 use super::settings::ShadowFilter;
+use crate::shading::lanes::{LANES, Lane, Lane3};
 use crate::shading::{Light, LightKind};
 use crate::simd::SimdLevel;
 use glam::Vec3;
@@ -118,7 +119,138 @@ impl LightMaps {
         let w = map.projection.footprint.at(p);
         let offset = p + n * (w * sin_theta);
         let q = offset + to_light * (w * (SLOPE_BIAS * tan_theta + CONSTANT_BIAS));
-        let at = map.projection.window(q, self.size);
+        self.filtered(map, map.projection.window(q, self.size))
+    }
+
+    /// [`LightMaps::visibility`] of the lanes in `lanes` (bit k: lane k) at once, bit for bit:
+    /// each step of its arithmetic written out per component in lane loops that vectorise (the
+    /// tilt, the footprint, the biased point and its projection, in the same operations and
+    /// order as the glam code of the one-point path), then each lane's texels. Other lanes
+    /// are 1.
+    #[inline(always)]
+    pub fn visibility_lanes(&self, p: &Lane3, face: &Lane3, to_light: &Lane3, lanes: u32) -> Lane {
+        let mut n = [[0.0; LANES]; 3];
+        let (mut sin_theta, mut tan_theta) = ([0.0; LANES], [0.0; LANES]);
+        for k in 0..LANES {
+            let cos_theta = face[0][k] * to_light[0][k]
+                + face[1][k] * to_light[1][k]
+                + face[2][k] * to_light[2][k];
+            let towards = cos_theta >= 0.0;
+            for c in 0..3 {
+                n[c][k] = if towards { face[c][k] } else { -face[c][k] };
+            }
+            let cos_theta = cos_theta.abs().clamp(MIN_COS, 1.0);
+            sin_theta[k] = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+            tan_theta[k] = sin_theta[k] / cos_theta;
+        }
+        let map_of: [usize; LANES] = match self.cube {
+            Some(eye) => {
+                std::array::from_fn(|k| cube_face(Vec3::new(p[0][k], p[1][k], p[2][k]) - eye))
+            }
+            None => [0; LANES],
+        };
+        let w = self.footprints(p, &map_of);
+        let mut q = [[0.0; LANES]; 3];
+        for k in 0..LANES {
+            let (along_n, along_l) = (
+                w[k] * sin_theta[k],
+                w[k] * (SLOPE_BIAS * tan_theta[k] + CONSTANT_BIAS),
+            );
+            for c in 0..3 {
+                let offset = p[c][k] + n[c][k] * along_n;
+                q[c][k] = offset + to_light[c][k] * along_l;
+            }
+        }
+        let at = self.windows(&q, &map_of);
+        std::array::from_fn(|k| match (lanes >> k) & 1 {
+            1 => {
+                let at = Vec3::new(at[0][k], at[1][k], at[2][k]);
+                self.filtered(&self.maps[map_of[k]], at)
+            }
+            _ => 1.0,
+        })
+    }
+
+    /// Each lane's texel size at `p` in its map ([`Footprint::at`], the same arithmetic).
+    #[inline(always)]
+    fn footprints(&self, p: &Lane3, map_of: &[usize; LANES]) -> Lane {
+        let footprint = |k: usize| self.maps[map_of[k]].projection.footprint;
+        if let Footprint::Constant(w) = footprint(0)
+            && self.maps.len() == 1
+        {
+            return [w; LANES];
+        }
+        // The lanes' eyes, axes and scales (every map of a light with several is a
+        // perspective one; a constant footprint goes through `at`).
+        let (mut eye, mut forward, mut per_distance) =
+            ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [0.0; LANES]);
+        let mut constant = false;
+        for k in 0..LANES {
+            match footprint(k) {
+                Footprint::Perspective {
+                    eye: e,
+                    forward: f,
+                    per_distance: d,
+                } => {
+                    for c in 0..3 {
+                        eye[c][k] = e[c];
+                        forward[c][k] = f[c];
+                    }
+                    per_distance[k] = d;
+                }
+                Footprint::Constant(_) => constant = true,
+            }
+        }
+        if constant {
+            return std::array::from_fn(|k| footprint(k).at(Vec3::new(p[0][k], p[1][k], p[2][k])));
+        }
+        let mut w = [0.0; LANES];
+        for k in 0..LANES {
+            let to_p = [0, 1, 2].map(|c| p[c][k] - eye[c][k]);
+            let depth =
+                (to_p[0] * forward[0][k] + to_p[1] * forward[1][k] + to_p[2] * forward[2][k])
+                    .max(1e-6);
+            let r2 = to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2];
+            w[k] = per_distance[k] * r2 / depth;
+        }
+        w
+    }
+
+    /// Each lane's point `q` in its map's window coordinates ([`MapProjection::window`]: glam's
+    /// matrix product adds the columns' products in order, x, y, z, then w times 1).
+    #[inline(always)]
+    fn windows(&self, q: &Lane3, map_of: &[usize; LANES]) -> Lane3 {
+        // The lanes' matrices, column-major as glam keeps them.
+        let mut m = [[0.0; LANES]; 16];
+        for k in 0..LANES {
+            let cols = self.maps[map_of[k]]
+                .projection
+                .clip_from_world
+                .to_cols_array();
+            for (i, v) in cols.into_iter().enumerate() {
+                m[i][k] = v;
+            }
+        }
+        let s = self.size as f32;
+        let mut at = [[0.0; LANES]; 3];
+        for k in 0..LANES {
+            let clip: [f32; 4] = std::array::from_fn(|c| {
+                m[c][k] * q[0][k]
+                    + m[4 + c][k] * q[1][k]
+                    + m[8 + c][k] * q[2][k]
+                    + m[12 + c][k] * 1.0
+            });
+            let ndc = [0, 1, 2].map(|c| clip[c] / clip[3]);
+            at[0][k] = (ndc[0] + 1.0) * 0.5 * s;
+            at[1][k] = (1.0 - ndc[1]) * 0.5 * s;
+            at[2][k] = 0.5 * ndc[2] + 0.5;
+        }
+        at
+    }
+
+    /// The filter's visibility at window position `at` of `map`.
+    #[inline(always)]
+    fn filtered(&self, map: &Map, at: Vec3) -> f32 {
         match self.filter {
             ShadowFilter::Hard => {
                 let lit = map.depth.at(floor(at.x), floor(at.y)) >= at.z;
@@ -167,4 +299,124 @@ fn weighted_lit(wx: [f32; 4], wy: [f32; 4], z: f32, texel: impl Fn(usize, usize)
         sum += wy * row;
     }
     sum / 9.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::shapes;
+    use crate::shading::Attenuation;
+
+    /// The lanes' lookup gives the one-point lookup's bits in every lane it is asked for, and 1
+    /// in the others: a unit sphere over a plane (y = −1.5), each kind of light (a spot light
+    /// with one map and one wide enough for a cube), both filters, at points all around the
+    /// scene with faces turned every way (so some lanes light the back of their face).
+    #[test]
+    fn lanes_look_up_exactly_what_one_point_does() {
+        let sphere = shapes::sphere(24);
+        let plane = shapes::plane(4);
+        let mut positions = sphere.positions.clone();
+        let mut triangles = sphere.indices.clone();
+        let first = positions.len() as u32;
+        positions.extend(
+            plane
+                .positions
+                .iter()
+                .map(|p| *p * 4.0 + Vec3::new(0.0, -1.5, 0.0)),
+        );
+        triangles.extend(plane.indices.iter().map(|t| t.map(|i| i + first)));
+        let (lo, hi) = positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| {
+                (lo.min(p), hi.max(p))
+            });
+        let attenuation = Attenuation::InverseSquare;
+        let lights = [
+            LightKind::Directional {
+                direction: Vec3::new(0.3, -1.0, 0.2).normalize(),
+            },
+            LightKind::Spot {
+                position: Vec3::new(0.5, 4.0, 0.5),
+                direction: Vec3::NEG_Y,
+                cos_inner: 25f32.to_radians().cos(),
+                cos_outer: 30f32.to_radians().cos(),
+                attenuation,
+            },
+            LightKind::Spot {
+                position: Vec3::new(-0.5, 3.0, 0.0),
+                direction: Vec3::NEG_Y,
+                cos_inner: 60f32.to_radians().cos(),
+                cos_outer: 75f32.to_radians().cos(),
+                attenuation,
+            },
+            LightKind::Point {
+                position: Vec3::new(1.0, 2.5, -1.0),
+                attenuation,
+            },
+        ];
+        // A fixed sequence of numbers in [−1, 1).
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+        };
+        let mut lanes_compared = 0;
+        for kind in lights {
+            let light = Light {
+                kind,
+                radiance: Vec3::ONE,
+            };
+            for filter in [ShadowFilter::Hard, ShadowFilter::Pcf] {
+                let bounds = Bounds { lo, hi };
+                let maps = LightMaps::draw(
+                    &light,
+                    &positions,
+                    &triangles,
+                    bounds,
+                    (256, filter),
+                    SimdLevel::Best,
+                );
+                assert_eq!(
+                    maps.cube.is_some(),
+                    matches!(kind, LightKind::Point { .. })
+                        || matches!(kind, LightKind::Spot { cos_outer, .. } if projection::spot_needs_cube(cos_outer))
+                );
+                for round in 0..200 {
+                    let (mut p, mut face, mut to_light) =
+                        ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+                    for k in 0..LANES {
+                        let at = Vec3::new(2.0 * next(), 1.8 * next(), 2.0 * next());
+                        let n = Vec3::new(next(), next(), next()).normalize_or(Vec3::Y);
+                        let l = match kind {
+                            LightKind::Directional { direction } => -direction,
+                            LightKind::Spot { position, .. }
+                            | LightKind::Point { position, .. } => (position - at).normalize(),
+                        };
+                        for c in 0..3 {
+                            (p[c][k], face[c][k], to_light[c][k]) = (at[c], n[c], l[c]);
+                        }
+                    }
+                    let asked = if round % 4 == 0 { 0b1011_0110 } else { 0xff };
+                    let lit = maps.visibility_lanes(&p, &face, &to_light, asked);
+                    for k in 0..LANES {
+                        let lane = |v: &Lane3| Vec3::new(v[0][k], v[1][k], v[2][k]);
+                        let expected = match (asked >> k) & 1 {
+                            1 => maps.visibility(lane(&p), lane(&face), lane(&to_light)),
+                            _ => 1.0,
+                        };
+                        assert_eq!(
+                            lit[k].to_bits(),
+                            expected.to_bits(),
+                            "{kind:?} {filter:?} lane {k}"
+                        );
+                        lanes_compared += usize::from((asked >> k) & 1 == 1 && expected < 1.0);
+                    }
+                }
+            }
+        }
+        // Shadowed lanes were among them (the comparison is not only of lit points).
+        assert!(lanes_compared > 500, "{lanes_compared} shadowed lanes");
+    }
 }

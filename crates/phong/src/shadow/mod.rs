@@ -109,6 +109,16 @@ impl Occluders {
         self.casts[i]
     }
 
+    /// Light `i`'s shadow maps, when the occluders are maps and it has them (its
+    /// [`Occluders::visibility`] is then theirs).
+    #[inline(always)]
+    pub fn light_maps(&self, i: usize) -> Option<&LightMaps> {
+        match &self.occlusion {
+            Occlusion::Maps(maps) => maps[i].as_ref(),
+            _ => None,
+        }
+    }
+
     /// The visibility of light `i` (0 or 1 by ray, in `[0, 1]` from a filtered map), arriving
     /// from the unit direction `to_light`, at `p` on a triangle of unit geometric normal
     /// `face`. Inlined, so a map lookup is compiled into the shading kernel that asks for it
