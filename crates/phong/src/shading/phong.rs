@@ -236,6 +236,7 @@ fn pow_spec(x: f32, n: f32) -> f32 {
 }
 
 /// The unit vector to the light and the light's `f_att` × cone factor at `p`.
+#[inline(always)]
 fn incident(kind: &LightKind, p: Vec3) -> (Vec3, f32) {
     match *kind {
         LightKind::Directional { direction } => (-direction, 1.0),
@@ -361,6 +362,7 @@ fn can_light(f_att: f32, to_light: Vec3, n: Vec3) -> bool {
 
 /// The unit direction to `light` from `p` when it can light a surface of unit normal `n`
 /// there (see [`shade_with`]), else `None`.
+#[inline(always)]
 pub fn lighting_direction(light: &Light, p: Vec3, n: Vec3) -> Option<Vec3> {
     let (to_light, f_att) = incident(&light.kind, p);
     can_light(f_att, to_light, n).then_some(to_light)

@@ -143,12 +143,12 @@ impl LightMaps {
             sin_theta[k] = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
             tan_theta[k] = sin_theta[k] / cos_theta;
         }
-        let map_of: [usize; LANES] = match self.cube {
-            Some(eye) => {
-                std::array::from_fn(|k| cube_face(Vec3::new(p[0][k], p[1][k], p[2][k]) - eye))
+        let mut map_of = [0usize; LANES];
+        if let Some(eye) = self.cube {
+            for (k, map) in map_of.iter_mut().enumerate() {
+                *map = cube_face(Vec3::new(p[0][k], p[1][k], p[2][k]) - eye);
             }
-            None => [0; LANES],
-        };
+        }
         let w = self.footprints(p, &map_of);
         let mut q = [[0.0; LANES]; 3];
         for k in 0..LANES {
@@ -162,13 +162,16 @@ impl LightMaps {
             }
         }
         let at = self.windows(&q, &map_of);
-        std::array::from_fn(|k| match (lanes >> k) & 1 {
-            1 => {
+        // Plain loops here: `array::from_fn` around the filter was compiled as a function of
+        // its own, outside the shading kernel and its instruction set.
+        let mut lit = [1.0; LANES];
+        for k in 0..LANES {
+            if (lanes >> k) & 1 == 1 {
                 let at = Vec3::new(at[0][k], at[1][k], at[2][k]);
-                self.filtered(&self.maps[map_of[k]], at)
+                lit[k] = self.filtered(&self.maps[map_of[k]], at);
             }
-            _ => 1.0,
-        })
+        }
+        lit
     }
 
     /// Each lane's texel size at `p` in its map ([`Footprint::at`], the same arithmetic).
@@ -234,12 +237,13 @@ impl LightMaps {
         let s = self.size as f32;
         let mut at = [[0.0; LANES]; 3];
         for k in 0..LANES {
-            let clip: [f32; 4] = std::array::from_fn(|c| {
-                m[c][k] * q[0][k]
+            let mut clip = [0.0; 4];
+            for (c, clip) in clip.iter_mut().enumerate() {
+                *clip = m[c][k] * q[0][k]
                     + m[4 + c][k] * q[1][k]
                     + m[8 + c][k] * q[2][k]
-                    + m[12 + c][k] * 1.0
-            });
+                    + m[12 + c][k] * 1.0;
+            }
             let ndc = [0, 1, 2].map(|c| clip[c] / clip[3]);
             at[0][k] = (ndc[0] + 1.0) * 0.5 * s;
             at[1][k] = (1.0 - ndc[1]) * 0.5 * s;
