@@ -174,7 +174,6 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     buffers: &mut TileBuffers,
 ) -> u64 {
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
-    let bias = t.edge_bias();
     let step_x = t.edge_steps([SUBPIXEL_ONE, 0]);
     let step_y = t.edge_steps([0, SUBPIXEL_ONE]);
     // Each sample's edge values are the centre's plus a constant per edge.
@@ -194,8 +193,7 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     // Lanes span whole aligned chunks: [cx0, cx1] ⊇ [x0, x1].
     let cx0 = rx + ((x0 - rx) & !(CHUNK as i32 - 1));
     let cx1 = cx0 + ((x1 - cx0) | (CHUNK as i32 - 1));
-    let start = t.edges_at(ScreenTri::pixel_centre(cx0, y0));
-    let start = [0, 1, 2].map(|k| start[k] + bias[k]);
+    let start = t.biased_edges_at(ScreenTri::pixel_centre(cx0, y0));
     // Biased edge value at (x, y) of the lane region, exactly.
     let at = |k: usize, x: i32, y: i32| {
         start[k] + (x - cx0) as i64 * step_x[k] + (y - y0) as i64 * step_y[k]
@@ -439,11 +437,9 @@ pub fn for_each_fragment(
     if x0 > x1 || y0 > y1 {
         return;
     }
-    let bias = t.edge_bias();
     let step_x = t.edge_steps([SUBPIXEL_ONE, 0]);
     let step_y = t.edge_steps([0, SUBPIXEL_ONE]);
-    let start = t.edges_at(ScreenTri::pixel_centre(x0, y0) + offset);
-    let mut row = [0, 1, 2].map(|k| start[k] + bias[k]);
+    let mut row = t.biased_edges_at(ScreenTri::pixel_centre(x0, y0) + offset);
     let [zc, zx, zy] = t.z_plane;
     for y in y0..=y1 {
         let mut e = row;

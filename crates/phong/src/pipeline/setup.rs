@@ -232,11 +232,7 @@ impl ScreenTri {
     /// sample's constant offset (at one sample, the centre's own values).
     #[inline(always)]
     fn covers_any_sample(&self, samples: &Samples) -> bool {
-        let (centre, bias) = (
-            self.edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1])),
-            self.edge_bias(),
-        );
-        let mut row: [i64; 3] = std::array::from_fn(|k| centre[k] + bias[k]);
+        let mut row = self.biased_edges_at(Self::pixel_centre(self.bbox[0], self.bbox[1]));
         let step_x = self.edge_steps([SUBPIXEL_ONE, 0]);
         let step_y = self.edge_steps([0, SUBPIXEL_ONE]);
         let offsets = samples.offsets();
@@ -314,12 +310,13 @@ impl ScreenTri {
             .map(|(p, q)| -((q.y - p.y) as i64) * d[0] + (q.x - p.x) as i64 * d[1])
     }
 
-    /// The fill rule as a bias: a point is inside exactly when `E_k + bias_k ≥ 0` for all three
-    /// edges, with `bias_k` 0 for an edge the triangle owns (top or left: a point on it is
-    /// inside) and −1 otherwise (the functions are integers, so `E ≥ 1` means `E > 0`).
+    /// The edge functions at `p` plus the fill rule's bias: `p` is inside exactly when all
+    /// three are ≥ 0. The bias is 0 for an edge the triangle owns (top or left: a point on it
+    /// is inside) and −1 otherwise (the functions are integers, so `E ≥ 1` means `E > 0`).
     #[inline(always)]
-    pub fn edge_bias(&self) -> [i64; 3] {
-        self.owns_edge.map(|owns| if owns { 0 } else { -1 })
+    pub fn biased_edges_at(&self, p: IVec2) -> [i64; 3] {
+        let e = self.edges_at(p);
+        std::array::from_fn(|k| e[k] + if self.owns_edge[k] { 0 } else { -1 })
     }
 
     /// The change of the window depth from a pixel's centre to the point `offset` pixels from

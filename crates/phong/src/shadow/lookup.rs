@@ -177,35 +177,27 @@ impl LightMaps {
     /// Each lane's texel size at `p` in its map ([`Footprint::at`], the same arithmetic).
     #[inline(always)]
     fn footprints(&self, p: &Lane3, map_of: &[usize; LANES]) -> Lane {
-        let footprint = |k: usize| self.maps[map_of[k]].projection.footprint;
-        if let Footprint::Constant(w) = footprint(0)
-            && self.maps.len() == 1
-        {
+        // An orthographic map is its light's only one (a directional light's), so every lane
+        // reads it; the maps of cube faces and spot lights are perspective ones.
+        if let Footprint::Constant(w) = self.maps[0].projection.footprint {
             return [w; LANES];
         }
-        // The lanes' eyes, axes and scales (every map of a light with several is a
-        // perspective one; a constant footprint goes through `at`).
+        // The lanes' eyes, axes and scales.
         let (mut eye, mut forward, mut per_distance) =
             ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [0.0; LANES]);
-        let mut constant = false;
         for k in 0..LANES {
-            match footprint(k) {
-                Footprint::Perspective {
-                    eye: e,
-                    forward: f,
-                    per_distance: d,
-                } => {
-                    for c in 0..3 {
-                        eye[c][k] = e[c];
-                        forward[c][k] = f[c];
-                    }
-                    per_distance[k] = d;
+            if let Footprint::Perspective {
+                eye: e,
+                forward: f,
+                per_distance: d,
+            } = self.maps[map_of[k]].projection.footprint
+            {
+                for c in 0..3 {
+                    eye[c][k] = e[c];
+                    forward[c][k] = f[c];
                 }
-                Footprint::Constant(_) => constant = true,
+                per_distance[k] = d;
             }
-        }
-        if constant {
-            return std::array::from_fn(|k| footprint(k).at(Vec3::new(p[0][k], p[1][k], p[2][k])));
         }
         let mut w = [0.0; LANES];
         for k in 0..LANES {
