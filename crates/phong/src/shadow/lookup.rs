@@ -22,6 +22,7 @@
 //! Moving `q` along `L` keeps it on the same texel of a perspective map (the ray through the
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
+use super::cube_reach::split_by_face;
 use super::depth_map::{DepthMap, MapScratch};
 use super::projection::{self, Bounds, Footprint, MapProjection, cube_face};
 use super::settings::ShadowFilter;
@@ -67,34 +68,39 @@ impl LightMaps {
         (size, filter): (u32, ShadowFilter),
         simd: SimdLevel,
     ) -> LightMaps {
-        let (projections, cube) = match light.kind {
+        let mut scratch = MapScratch::default();
+        let mut draw =
+            |projection: MapProjection, positions: &[Vec3], triangles: &[[u32; 3]]| Map {
+                depth: DepthMap::draw(positions, triangles, &projection, size, simd, &mut scratch),
+                projection,
+            };
+        let (maps, cube) = match light.kind {
             LightKind::Directional { direction } => {
-                (vec![projection::directional(direction, bounds, size)], None)
+                let projection = projection::directional(direction, bounds, size);
+                (vec![draw(projection, positions, triangles)], None)
             }
             LightKind::Spot {
                 position,
                 direction,
                 cos_outer,
                 ..
-            } if !projection::spot_needs_cube(cos_outer) => (
-                vec![projection::spot(
-                    position, direction, cos_outer, bounds, size,
-                )],
-                None,
-            ),
-            LightKind::Spot { position, .. } | LightKind::Point { position, .. } => (
-                projection::cube(position, bounds, size).to_vec(),
-                Some(position),
-            ),
+            } if !projection::spot_needs_cube(cos_outer) => {
+                let projection = projection::spot(position, direction, cos_outer, bounds, size);
+                (vec![draw(projection, positions, triangles)], None)
+            }
+            LightKind::Spot { position, .. } | LightKind::Point { position, .. } => {
+                // Each face draws only the triangles that can reach it (the same bytes).
+                let tan_half = projection::cube_tan_half(size);
+                let shares = split_by_face(positions, triangles, bounds, position, tan_half);
+                let faces = projection::cube(position, bounds, size)
+                    .into_iter()
+                    .zip(shares);
+                let maps = faces
+                    .map(|(projection, share)| draw(projection, &share.positions, &share.triangles))
+                    .collect();
+                (maps, Some(position))
+            }
         };
-        let mut scratch = MapScratch::default();
-        let maps = projections
-            .into_iter()
-            .map(|projection| Map {
-                depth: DepthMap::draw(positions, triangles, &projection, size, simd, &mut scratch),
-                projection,
-            })
-            .collect();
         LightMaps {
             maps,
             cube,

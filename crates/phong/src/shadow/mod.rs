@@ -10,6 +10,7 @@
 //!   [`shares`] weighs flat and Gouraud lighting by each pixel's own visibility.
 
 pub(crate) mod bvh;
+pub(crate) mod cube_reach;
 pub(crate) mod depth_map;
 pub(crate) mod lookup;
 pub(crate) mod projection;

@@ -215,6 +215,11 @@ pub(crate) fn cube(eye: Vec3, bounds: Bounds, size: u32) -> [MapProjection; 6] {
     CUBE_FACES.map(|(forward, up)| perspective(eye, forward, up, 1.0, bounds, size))
 }
 
+/// The tangent of the half-angle that each face of [`cube`] covers: 45°, widened by the margin.
+pub(crate) fn cube_tan_half(size: u32) -> f32 {
+    widening(size)
+}
+
 /// Each cube face's axis and up vector.
 const CUBE_FACES: [(Vec3, Vec3); 6] = [
     (Vec3::X, Vec3::NEG_Y),
