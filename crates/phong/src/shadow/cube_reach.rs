@@ -75,46 +75,66 @@ fn reached_faces(triangles: &[[u32; 3]], codes: &[u32]) -> Vec<u8> {
         .collect()
 }
 
-/// The six faces' shares of `triangles` over `positions` (inside `bounds`) for a cube map
-/// around `eye` whose faces cover the half-angle of tangent `tan_half`.
-pub(crate) fn split_by_face(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-    bounds: Bounds,
-    eye: Vec3,
-    tan_half: f32,
-) -> [FaceShare; 6] {
-    let scale = (bounds.lo.abs().max(bounds.hi.abs()).max(eye.abs())).max_element();
-    let codes = outside_codes(
-        positions,
-        eye,
-        tan_half,
-        SLACK * scale.max(f32::MIN_POSITIVE),
-    );
-    let faces = reached_faces(triangles, &codes);
-    // `renumbered[v]`: vertex v's index in the face being gathered, or `UNUSED`; only the
-    // entries a face set are reset after it.
-    const UNUSED: u32 = u32::MAX;
-    let mut renumbered = vec![UNUSED; positions.len()];
-    std::array::from_fn(|face| {
+/// Which faces each triangle of a world can reach, for a cube map around one eye; each face's
+/// [`FaceShare`] is gathered when it is drawn, so one share at a time is held.
+pub(crate) struct CubeReach<'a> {
+    positions: &'a [Vec3],
+    triangles: &'a [[u32; 3]],
+    /// Per triangle, bit `face` set when it can reach that face.
+    faces: Vec<u8>,
+    /// Per vertex, its index in the share being gathered, or [`UNUSED`] (every entry is
+    /// `UNUSED` between two gatherings).
+    renumbered: Vec<u32>,
+}
+
+/// A vertex not (yet) in the share being gathered.
+const UNUSED: u32 = u32::MAX;
+
+impl<'a> CubeReach<'a> {
+    /// The faces reached by `triangles` over `positions` (inside `bounds`) for a cube map
+    /// around `eye` whose faces cover the half-angle of tangent `tan_half`.
+    pub fn new(
+        positions: &'a [Vec3],
+        triangles: &'a [[u32; 3]],
+        bounds: Bounds,
+        eye: Vec3,
+        tan_half: f32,
+    ) -> CubeReach<'a> {
+        let scale = (bounds.lo.abs().max(bounds.hi.abs()).max(eye.abs())).max_element();
+        let slack = SLACK * scale.max(f32::MIN_POSITIVE);
+        let codes = outside_codes(positions, eye, tan_half, slack);
+        CubeReach {
+            positions,
+            triangles,
+            faces: reached_faces(triangles, &codes),
+            renumbered: vec![UNUSED; positions.len()],
+        }
+    }
+
+    /// The triangles that can reach `face` (in [`super::projection::cube`]'s order), in their
+    /// order, over the vertices they use.
+    pub fn share(&mut self, face: usize) -> FaceShare {
         let mut share = FaceShare::default();
         let mut used = Vec::new();
-        for (t, _) in (triangles.iter().zip(&faces)).filter(|(_, f)| (*f >> face) & 1 == 1) {
+        let reaching =
+            (self.triangles.iter().zip(&self.faces)).filter(|(_, f)| (*f >> face) & 1 == 1);
+        for (t, _) in reaching {
             share.triangles.push(t.map(|v| {
-                let slot = &mut renumbered[v as usize];
+                let slot = &mut self.renumbered[v as usize];
                 if *slot == UNUSED {
                     *slot = share.positions.len() as u32;
-                    share.positions.push(positions[v as usize]);
+                    share.positions.push(self.positions[v as usize]);
                     used.push(v);
                 }
                 *slot
             }));
         }
+        // Only the entries this share set need resetting.
         for v in used {
-            renumbered[v as usize] = UNUSED;
+            self.renumbered[v as usize] = UNUSED;
         }
         share
-    })
+    }
 }
 
 #[cfg(test)]
@@ -166,7 +186,9 @@ mod tests {
             Vec3::new(-1.5, 0.4, 1.5),
         ];
         for eye in eyes {
-            let shares = split_by_face(&positions, &triangles, bounds, eye, cube_tan_half(size));
+            let mut reach =
+                CubeReach::new(&positions, &triangles, bounds, eye, cube_tan_half(size));
+            let shares: Vec<FaceShare> = (0..6).map(|face| reach.share(face)).collect();
             let projections = projection::cube(eye, bounds, size);
             let mut scratch = MapScratch::default();
             for (face, (share, p)) in shares.iter().zip(&projections).enumerate() {

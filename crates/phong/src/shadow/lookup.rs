@@ -22,7 +22,7 @@
 //! Moving `q` along `L` keeps it on the same texel of a perspective map (the ray through the
 //! light) and of an orthographic one (`L` is the view axis), so the bias changes depth only.
 
-use super::cube_reach::split_by_face;
+use super::cube_reach::CubeReach;
 use super::depth_map::{DepthMap, MapScratch};
 use super::projection::{self, Bounds, Footprint, MapProjection, cube_face};
 use super::settings::ShadowFilter;
@@ -91,12 +91,15 @@ impl LightMaps {
             LightKind::Spot { position, .. } | LightKind::Point { position, .. } => {
                 // Each face draws only the triangles that can reach it (the same bytes).
                 let tan_half = projection::cube_tan_half(size);
-                let shares = split_by_face(positions, triangles, bounds, position, tan_half);
+                let mut reach = CubeReach::new(positions, triangles, bounds, position, tan_half);
                 let faces = projection::cube(position, bounds, size)
                     .into_iter()
-                    .zip(shares);
+                    .enumerate();
                 let maps = faces
-                    .map(|(projection, share)| draw(projection, &share.positions, &share.triangles))
+                    .map(|(face, projection)| {
+                        let share = reach.share(face);
+                        draw(projection, &share.positions, &share.triangles)
+                    })
                     .collect();
                 (maps, Some(position))
             }
