@@ -164,9 +164,10 @@ mod tests {
     }
 
     /// Every face drawn from its share has the same depth, bit for bit, at every texel as the
-    /// face drawn from the whole world, for eyes outside the scene, inside it, on a vertex and
-    /// on a face's boundary plane; and the shares drop triangles (each face gets fewer than
-    /// all, and a far eye's faces that look away get none).
+    /// face drawn from the whole world, for eyes above and beside the scene, inside the sphere,
+    /// on one of its vertices and between the parts; and the shares drop triangles (the six
+    /// together hold under twice the world, a face that draws nothing holds under a quarter of
+    /// it, and the face of a far eye that looks away from the scene holds none).
     #[test]
     fn faces_drawn_from_their_shares_keep_every_texel() {
         let (positions, triangles) = scene();
