@@ -10,7 +10,7 @@
 
 use super::kernel::{FoldedMaterial, LightingCtx, MaterialLanes, lane_terms, light_lanes};
 use super::lanes::{LANES, Lane, Lane3};
-use super::phong::{Material, lighting_direction};
+use super::phong::{Material, lighting_direction, lighting_directions};
 use super::sample::{Sample, store};
 use super::texturing::{UvPlanes, texel};
 use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
@@ -361,21 +361,14 @@ impl Packet {
                 faces[c][k] = face[c];
             }
         }
+        let shown = (0..LANES).fold(0u32, |mask, k| mask | u32::from(points[k].is_some()) << k);
         let mut seen = [MeanVisibility::default(); LANES];
         for (i, light) in lights.iter().enumerate() {
             let casts = occluders.casts(i);
             let visibility = &mut self.visibility[i];
             if let Some(maps) = occluders.light_maps(i).filter(|_| casts) {
                 // The lanes' lookups in this light's maps at once: the directions first.
-                let (mut to_light, mut looked_up): (Lane3, u32) = ([[0.0; LANES]; 3], 0);
-                for (k, point) in points.iter().enumerate() {
-                    if let Some(d) = point.and_then(|[p, n, _]| lighting_direction(light, p, n)) {
-                        for c in 0..3 {
-                            to_light[c][k] = d[c];
-                        }
-                        looked_up |= 1 << k;
-                    }
-                }
+                let (to_light, looked_up) = lighting_directions(light, &self.p, &self.n, shown);
                 let lit = maps.visibility_lanes(&self.p, &faces, &to_light, looked_up);
                 for k in 0..LANES {
                     visibility[k] = match (looked_up >> k) & 1 {

@@ -13,6 +13,7 @@
 //! Blinn-Phong replaces `max(V·R, 0)` by `max(n·H, 0)` with `H = normalize(L + V)`. The ambient
 //! term is never attenuated. `0^0` is 1, so shininess 0 never produces NaN.
 
+use super::lanes::{LANES, Lane3};
 use crate::texture::Wrap;
 use glam::Vec3;
 
@@ -368,9 +369,162 @@ pub fn lighting_direction(light: &Light, p: Vec3, n: Vec3) -> Option<Vec3> {
     can_light(f_att, to_light, n).then_some(to_light)
 }
 
+/// [`lighting_direction`] for the lanes `lanes` (bit k: lane k) of the points `p` with unit
+/// normals `n`, bit for bit: the same operations in the same order (glam's `length`,
+/// `normalize_or_zero` and `dot` add x, y, then z), written per component in lane loops.
+/// Returns each lane's direction (zero where it cannot be lit or was not asked) and the lanes
+/// that can be lit.
+#[inline(always)]
+pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (Lane3, u32) {
+    let mut to_light = [[0.0; LANES]; 3];
+    let mut f_att = [1.0; LANES];
+    let from = |position: Vec3, to_light: &mut Lane3| {
+        let mut distance = [0.0; LANES];
+        for k in 0..LANES {
+            let offset = [0, 1, 2].map(|c| position[c] - p[c][k]);
+            let length =
+                (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]).sqrt();
+            let rcp = 1.0 / length;
+            let unit = rcp.is_finite() && rcp > 0.0;
+            for c in 0..3 {
+                to_light[c][k] = if unit { offset[c] * rcp } else { 0.0 };
+            }
+            distance[k] = length;
+        }
+        distance
+    };
+    match light.kind {
+        LightKind::Directional { direction } => {
+            for c in 0..3 {
+                to_light[c] = [-direction[c]; LANES];
+            }
+        }
+        LightKind::Point {
+            position,
+            attenuation,
+        } => {
+            let distance = from(position, &mut to_light);
+            for k in 0..LANES {
+                f_att[k] = attenuation.factor(distance[k]);
+            }
+        }
+        LightKind::Spot {
+            position,
+            direction,
+            cos_inner,
+            cos_outer,
+            attenuation,
+        } => {
+            let distance = from(position, &mut to_light);
+            for k in 0..LANES {
+                let cos_t = (-to_light[0][k]) * direction.x
+                    + (-to_light[1][k]) * direction.y
+                    + (-to_light[2][k]) * direction.z;
+                let cone = spot_factor(cos_t, cos_inner, cos_outer);
+                f_att[k] = attenuation.factor(distance[k]) * cone;
+            }
+        }
+    }
+    let mut lit = 0;
+    for k in 0..LANES {
+        let lane = |v: &Lane3| Vec3::new(v[0][k], v[1][k], v[2][k]);
+        if (lanes >> k) & 1 == 1 && can_light(f_att[k], lane(&to_light), lane(n)) {
+            lit |= 1 << k;
+        } else {
+            for component in &mut to_light {
+                component[k] = 0.0;
+            }
+        }
+    }
+    (to_light, lit)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lanes' directions are the one-point function's, bit for bit, for every kind of light
+    /// and attenuation model, at points all around the lights, on the light itself, beyond a
+    /// window's radius, on surfaces facing either way, and with some lanes not asked.
+    #[test]
+    fn lanes_light_directions_are_exactly_the_one_point_ones() {
+        let models = [
+            Attenuation::None,
+            Attenuation::InverseSquare,
+            Attenuation::Window { radius: 2.5 },
+            Attenuation::Quadratic {
+                constant: 1.0,
+                linear: 0.2,
+                quadratic: 0.05,
+            },
+        ];
+        let at = Vec3::new(0.3, 1.2, -0.4);
+        let mut kinds = vec![LightKind::Directional {
+            direction: Vec3::new(0.2, -1.0, 0.3).normalize(),
+        }];
+        for attenuation in models {
+            kinds.push(LightKind::Point {
+                position: at,
+                attenuation,
+            });
+            kinds.push(LightKind::Spot {
+                position: at,
+                direction: Vec3::new(0.1, -1.0, 0.2).normalize(),
+                cos_inner: 20f32.to_radians().cos(),
+                cos_outer: 35f32.to_radians().cos(),
+                attenuation,
+            });
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+        };
+        let (mut lit_lanes, mut unlit_lanes) = (0, 0);
+        for kind in kinds {
+            let light = Light {
+                kind,
+                radiance: Vec3::ONE,
+            };
+            for round in 0..300 {
+                let (mut p, mut n) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+                for k in 0..LANES {
+                    let point = match (round + k) % 11 {
+                        0 => at,
+                        _ => at + 3.0 * Vec3::new(next(), next(), next()),
+                    };
+                    let normal = Vec3::new(next(), next(), next()).normalize_or(Vec3::Y);
+                    for c in 0..3 {
+                        (p[c][k], n[c][k]) = (point[c], normal[c]);
+                    }
+                }
+                let asked = if round % 5 == 0 { 0b0110_1101 } else { 0xff };
+                let (to_light, lit) = lighting_directions(&light, &p, &n, asked);
+                for k in 0..LANES {
+                    let lane = |v: &Lane3| Vec3::new(v[0][k], v[1][k], v[2][k]);
+                    let expected = match (asked >> k) & 1 {
+                        1 => lighting_direction(&light, lane(&p), lane(&n)),
+                        _ => None,
+                    };
+                    assert_eq!((lit >> k) & 1 == 1, expected.is_some(), "{kind:?} lane {k}");
+                    let got = lane(&to_light).to_array().map(f32::to_bits);
+                    let want = expected.unwrap_or(Vec3::ZERO).to_array().map(f32::to_bits);
+                    assert_eq!(got, want, "{kind:?} lane {k}");
+                    if expected.is_some() {
+                        lit_lanes += 1;
+                    } else {
+                        unlit_lanes += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            lit_lanes > 2000 && unlit_lanes > 2000,
+            "{lit_lanes} / {unlit_lanes}"
+        );
+    }
 
     fn white_point(position: Vec3, attenuation: Attenuation) -> Light {
         Light {
