@@ -46,6 +46,8 @@ pub mod shadow;
 mod simd;
 pub mod simplify;
 mod target;
+#[cfg(test)]
+mod test_numbers;
 pub mod texture;
 mod world;
 

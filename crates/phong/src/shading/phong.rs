@@ -442,6 +442,7 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_numbers::signed_unit_numbers;
 
     /// The lanes' directions are the one-point function's, bit for bit, for every kind of light
     /// and attenuation model, at points all around the lights, on the light itself, beyond a
@@ -475,13 +476,7 @@ mod tests {
                 attenuation,
             });
         }
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        };
+        let mut next = signed_unit_numbers(0x9e37_79b9_7f4a_7c15);
         let (mut lit_lanes, mut unlit_lanes) = (0, 0);
         for kind in kinds {
             let light = Light {

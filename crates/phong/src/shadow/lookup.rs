@@ -311,6 +311,7 @@ mod tests {
     use super::*;
     use crate::mesh::shapes;
     use crate::shading::Attenuation;
+    use crate::test_numbers::signed_unit_numbers;
 
     /// The lanes' lookup gives the one-point lookup's bits in every lane it is asked for, and 1
     /// in the others: a unit sphere over a plane (y = −1.5), each kind of light (a spot light
@@ -359,14 +360,7 @@ mod tests {
                 attenuation,
             },
         ];
-        // A fixed sequence of numbers in [−1, 1).
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 23) as f32 - 1.0
-        };
+        let mut next = signed_unit_numbers(0x2545_f491_4f6c_dd1d);
         let mut lanes_compared = 0;
         for kind in lights {
             let light = Light {
