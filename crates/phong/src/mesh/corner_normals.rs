@@ -81,6 +81,11 @@ impl Mesh {
 
     /// The mesh with corner normals `corners` (one per corner of each triangle): a vertex per
     /// distinct (vertex, normal) pair, in order of first use.
+    ///
+    /// Most vertices keep one normal (all their corners' normals are bitwise equal), so each
+    /// vertex remembers the pair it made first and a corner with that normal reuses it without
+    /// hashing; only the further pairs of a split vertex (at creases, with faceted normals)
+    /// are looked up in a map. The numbering is the same as one map over all pairs would give.
     fn split(&self, corners: &[[Vec3; 3]]) -> Mesh {
         let mut out = Mesh {
             positions: Vec::with_capacity(self.positions.len()),
@@ -90,20 +95,36 @@ impl Mesh {
             materials: self.materials.clone(),
             face_materials: self.face_materials.clone(),
         };
-        let mut made: HashMap<(u32, [u32; 3]), u32> = HashMap::with_capacity(self.positions.len());
+        // Each input vertex's first output vertex (`NONE` before its first corner).
+        const NONE: u32 = u32::MAX;
+        let mut first = vec![NONE; self.positions.len()];
+        let mut further: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
         for (tri, normals) in self.indices.iter().zip(corners) {
             let mut new = [0u32; 3];
             for c in 0..3 {
                 let (v, n) = (tri[c], normals[c]);
-                let key = (v, n.to_array().map(f32::to_bits));
-                new[c] = *made.entry(key).or_insert_with(|| {
-                    out.positions.push(self.positions[v as usize]);
-                    out.normals.push(n);
-                    if let Some(&uv) = self.uvs.get(v as usize) {
-                        out.uvs.push(uv);
+                let bits = n.to_array().map(f32::to_bits);
+                let made = first[v as usize];
+                let same_as_first =
+                    made != NONE && out.normals[made as usize].to_array().map(f32::to_bits) == bits;
+                new[c] = if same_as_first {
+                    made
+                } else {
+                    let mut add = || {
+                        out.positions.push(self.positions[v as usize]);
+                        out.normals.push(n);
+                        if let Some(&uv) = self.uvs.get(v as usize) {
+                            out.uvs.push(uv);
+                        }
+                        out.positions.len() as u32 - 1
+                    };
+                    if made == NONE {
+                        first[v as usize] = add();
+                        first[v as usize]
+                    } else {
+                        *further.entry((v, bits)).or_insert_with(add)
                     }
-                    out.positions.len() as u32 - 1
-                });
+                };
             }
             out.indices.push(new);
         }
@@ -235,6 +256,57 @@ mod tests {
         let hard = mesh.with_normals(NormalsMode::Smooth, 20.0).unwrap();
         let at = |v: usize| hard.normals[hard.indices[v / 3][v % 3] as usize];
         assert!((at(0) - at(3)).length() > 0.1);
+    }
+
+    /// [`Mesh::split`] numbered as one map over all (vertex, normal) pairs numbers them: the
+    /// plain version it replaced, kept here as the oracle.
+    fn split_by_one_map(mesh: &Mesh, corners: &[[Vec3; 3]]) -> Mesh {
+        let mut out = Mesh {
+            materials: mesh.materials.clone(),
+            face_materials: mesh.face_materials.clone(),
+            ..Mesh::default()
+        };
+        let mut made: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+        for (tri, normals) in mesh.indices.iter().zip(corners) {
+            let new = std::array::from_fn(|c| {
+                let (v, n) = (tri[c], normals[c]);
+                *made
+                    .entry((v, n.to_array().map(f32::to_bits)))
+                    .or_insert_with(|| {
+                        out.positions.push(mesh.positions[v as usize]);
+                        out.normals.push(n);
+                        if let Some(&uv) = mesh.uvs.get(v as usize) {
+                            out.uvs.push(uv);
+                        }
+                        out.positions.len() as u32 - 1
+                    })
+            });
+            out.indices.push(new);
+        }
+        out
+    }
+
+    /// Vertices that keep one normal, vertices split in two or more (creases, faceted), and
+    /// texture coordinates: the split mesh is the oracle's, vertex for vertex.
+    #[test]
+    fn splitting_numbers_vertices_as_one_map_of_all_pairs() {
+        use crate::mesh::shapes;
+        let mut split_vertices = 0;
+        for mesh in [cube(), shapes::sphere(12), shapes::torus(16)] {
+            for corners in [
+                smooth(&mesh, DEFAULT_CREASE_ANGLE),
+                smooth(&mesh, 20.0),
+                faceted(&mesh),
+            ] {
+                let fast = mesh.split(&corners);
+                assert_eq!(fast, split_by_one_map(&mesh, &corners));
+                let used: std::collections::HashSet<u32> =
+                    mesh.indices.iter().flatten().copied().collect();
+                split_vertices += fast.positions.len() - used.len();
+            }
+        }
+        // Splits happened (a vertex with several normals takes the map's path).
+        assert!(split_vertices > 1000, "{split_vertices}");
     }
 
     #[test]
