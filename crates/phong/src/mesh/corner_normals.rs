@@ -169,11 +169,19 @@ fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
         .collect();
     let unit: Vec<Vec3> = weighted.par_iter().map(|n| n.normalize_or_zero()).collect();
     let cos_crease = crease_angle.to_radians().cos();
+    let faces_at = |w: usize| &around[starts[w] as usize..starts[w + 1] as usize];
+    let shared: Vec<Option<Vec3>> = (0..welded)
+        .into_par_iter()
+        .map(|w| shared_normal(faces_at(w), &weighted, &unit, cos_crease))
+        .collect();
     (mesh.indices.par_iter().enumerate())
         .map(|(f, t)| {
             t.map(|v| {
                 let w = weld[v as usize] as usize;
-                let faces = &around[starts[w] as usize..starts[w + 1] as usize];
+                if let Some(n) = shared[w] {
+                    return n;
+                }
+                let faces = faces_at(w);
                 let mut sum = Vec3::ZERO;
                 let mut last = u32::MAX;
                 for &g in faces {
@@ -187,6 +195,38 @@ fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
             })
         })
         .collect()
+}
+
+/// Fans of more faces than this take the corner by corner sums (the test below is quadratic).
+const SHARED_FAN_MAX: usize = 16;
+
+/// The normal that every corner at a position gets when each of its `faces` (in face order, a
+/// degenerate face's repeat next to it) is within the crease of every other: then each corner
+/// sums all of them in face order, so all get the same bits, computed here once instead of
+/// once a corner. `None` when some pair is not, or for a fan of over [`SHARED_FAN_MAX`] faces.
+fn shared_normal(faces: &[u32], weighted: &[Vec3], unit: &[Vec3], cos_crease: f32) -> Option<Vec3> {
+    if faces.len() > SHARED_FAN_MAX {
+        return None;
+    }
+    let mut units = [Vec3::ZERO; SHARED_FAN_MAX];
+    for (u, &g) in units.iter_mut().zip(faces) {
+        *u = unit[g as usize];
+    }
+    let units = &units[..faces.len()];
+    // The same test, operand for operand, as the corner by corner sum makes.
+    let all_within = (units.iter()).all(|own| units.iter().all(|u| u.dot(*own) >= cos_crease));
+    if !all_within {
+        return None;
+    }
+    let mut sum = Vec3::ZERO;
+    let mut last = u32::MAX;
+    for &g in faces {
+        if g != last {
+            sum += weighted[g as usize];
+        }
+        last = g;
+    }
+    Some(sum.normalize_or_zero())
 }
 
 #[cfg(test)]
@@ -307,6 +347,66 @@ mod tests {
         }
         // Splits happened (a vertex with several normals takes the map's path).
         assert!(split_vertices > 1000, "{split_vertices}");
+    }
+
+    /// SPEC §6's smooth corner normals summed corner by corner: the plain version, as the
+    /// oracle of [`smooth`]'s shared normals.
+    fn smooth_corner_by_corner(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
+        let p = &mesh.positions;
+        let (weld, _) = weld_by_position(p);
+        let weighted: Vec<Vec3> = (mesh.indices.iter())
+            .map(|t| face_normal_weighted(t.map(|i| p[i as usize])))
+            .collect();
+        let unit: Vec<Vec3> = weighted.iter().map(|n| n.normalize_or_zero()).collect();
+        let cos_crease = crease_angle.to_radians().cos();
+        let mut faces_at: HashMap<u32, Vec<u32>> = HashMap::new();
+        for (f, t) in mesh.indices.iter().enumerate() {
+            for &v in t {
+                faces_at.entry(weld[v as usize]).or_default().push(f as u32);
+            }
+        }
+        (mesh.indices.iter().enumerate())
+            .map(|(f, t)| {
+                t.map(|v| {
+                    let (mut sum, mut last) = (Vec3::ZERO, u32::MAX);
+                    for &g in &faces_at[&weld[v as usize]] {
+                        if g != last && unit[g as usize].dot(unit[f]) >= cos_crease {
+                            sum += weighted[g as usize];
+                        }
+                        last = g;
+                    }
+                    sum.normalize_or_zero()
+                })
+            })
+            .collect()
+    }
+
+    /// Smooth positions (one normal shared by all their corners), creased ones, fans of more
+    /// than 16 faces (the sphere's poles), a degenerate face and a zero-area one: every
+    /// corner's normal has the oracle's bits.
+    #[test]
+    fn shared_normals_are_the_corner_by_corner_sums() {
+        use crate::mesh::shapes;
+        let mut odd = cube();
+        // A face using a vertex twice, and one of zero area (three corners on a line).
+        odd.indices.push([0, 0, 1]);
+        odd.positions.extend([Vec3::ZERO, Vec3::X, Vec3::X * 2.0]);
+        let n = odd.positions.len() as u32;
+        odd.indices.push([n - 3, n - 2, n - 1]);
+        for mesh in [odd, shapes::sphere(40), shapes::torus(16)] {
+            for crease in [DEFAULT_CREASE_ANGLE, 20.0, 5.0, 180.0] {
+                let bits = |c: Vec<[Vec3; 3]>| -> Vec<[[u32; 3]; 3]> {
+                    c.iter()
+                        .map(|t| t.map(|n| n.to_array().map(f32::to_bits)))
+                        .collect()
+                };
+                assert_eq!(
+                    bits(smooth(&mesh, crease)),
+                    bits(smooth_corner_by_corner(&mesh, crease)),
+                    "crease {crease}"
+                );
+            }
+        }
     }
 
     #[test]
