@@ -197,27 +197,39 @@ fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
-/// Fans of more faces than this take the corner by corner sums (the test below is quadratic).
-const SHARED_FAN_MAX: usize = 16;
+/// Positions whose faces have more distinct unit normals than this take the corner by corner
+/// sums (the test of all pairs is quadratic).
+const SHARED_UNITS_MAX: usize = 16;
 
 /// The normal that every corner at a position gets when each of its `faces` (in face order, a
 /// degenerate face's repeat next to it) is within the crease of every other: then each corner
 /// sums all of them in face order, so all get the same bits, computed here once instead of
-/// once a corner. `None` when some pair is not, or for a fan of over [`SHARED_FAN_MAX`] faces.
+/// once a corner. The pairs are tested on the distinct unit normals, so a flat fan of any size
+/// (a disc's centre) is one or two. `None` when some pair is not within the crease, or when
+/// there are more than [`SHARED_UNITS_MAX`] distinct unit normals.
 fn shared_normal(faces: &[u32], weighted: &[Vec3], unit: &[Vec3], cos_crease: f32) -> Option<Vec3> {
-    if faces.len() > SHARED_FAN_MAX {
-        return None;
+    let mut units = [[0u32; 3]; SHARED_UNITS_MAX];
+    let mut distinct = 0;
+    for &g in faces {
+        let bits = unit[g as usize].to_array().map(f32::to_bits);
+        if !units[..distinct].contains(&bits) {
+            if distinct == SHARED_UNITS_MAX {
+                return None;
+            }
+            units[distinct] = bits;
+            distinct += 1;
+        }
     }
-    let mut units = [Vec3::ZERO; SHARED_FAN_MAX];
-    for (u, &g) in units.iter_mut().zip(faces) {
-        *u = unit[g as usize];
-    }
-    let units = &units[..faces.len()];
+    let units = units.map(|b| Vec3::from_array(b.map(f32::from_bits)));
+    let units = &units[..distinct];
     // The same test, operand for operand, as the corner by corner sum makes.
     let all_within = (units.iter()).all(|own| units.iter().all(|u| u.dot(*own) >= cos_crease));
-    if !all_within {
-        return None;
-    }
+    all_within.then(|| sum_in_order(faces, weighted))
+}
+
+/// The normalised sum of the `weighted` normals of `faces` in order, a repeat next to its face
+/// counted once: what each corner at the position sums when all pass its crease test.
+fn sum_in_order(faces: &[u32], weighted: &[Vec3]) -> Vec3 {
     let mut sum = Vec3::ZERO;
     let mut last = u32::MAX;
     for &g in faces {
@@ -226,7 +238,7 @@ fn shared_normal(faces: &[u32], weighted: &[Vec3], unit: &[Vec3], cos_crease: f3
         }
         last = g;
     }
-    Some(sum.normalize_or_zero())
+    sum.normalize_or_zero()
 }
 
 #[cfg(test)]
@@ -382,8 +394,8 @@ mod tests {
     }
 
     /// Smooth positions (one normal shared by all their corners), creased ones, fans of more
-    /// than 16 faces (the sphere's poles), a degenerate face and a zero-area one: every
-    /// corner's normal has the oracle's bits.
+    /// than 16 distinct face normals (the sphere's poles, a cone) and a flat one of 3000 faces,
+    /// a degenerate face and a zero-area one: every corner's normal has the oracle's bits.
     #[test]
     fn shared_normals_are_the_corner_by_corner_sums() {
         use crate::mesh::shapes;
@@ -393,7 +405,25 @@ mod tests {
         odd.positions.extend([Vec3::ZERO, Vec3::X, Vec3::X * 2.0]);
         let n = odd.positions.len() as u32;
         odd.indices.push([n - 3, n - 2, n - 1]);
-        for mesh in [odd, shapes::sphere(40), shapes::torus(16)] {
+        // A flat disc of 3000 triangles around its centre (a fan with one or two distinct unit
+        // normals) with a cone of 60 on its rim's far side (a fan of 60 distinct ones).
+        let mut fans = Mesh::default();
+        let ring = |i: u32, r: f32, z: f32| {
+            let a = i as f32 * std::f32::consts::TAU / 3000.0;
+            Vec3::new(r * a.cos(), r * a.sin(), z)
+        };
+        fans.positions.push(Vec3::ZERO);
+        fans.positions.extend((0..3000).map(|i| ring(i, 1.0, 0.0)));
+        fans.indices
+            .extend((0..3000).map(|i| [0, 1 + i, 1 + (i + 1) % 3000]));
+        fans.positions.push(Vec3::new(5.0, 0.0, 1.0));
+        let apex = fans.positions.len() as u32 - 1;
+        let base = fans.positions.len() as u32;
+        fans.positions
+            .extend((0..60).map(|i| ring(50 * i, 0.5, 0.0) + Vec3::X * 5.0));
+        fans.indices
+            .extend((0..60).map(|i| [apex, base + i, base + (i + 1) % 60]));
+        for mesh in [odd, fans, shapes::sphere(40), shapes::torus(16)] {
             for crease in [DEFAULT_CREASE_ANGLE, 20.0, 5.0, 180.0] {
                 let bits = |c: Vec<[Vec3; 3]>| -> Vec<[[u32; 3]; 3]> {
                     c.iter()
