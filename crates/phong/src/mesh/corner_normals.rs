@@ -181,17 +181,9 @@ fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
                 if let Some(n) = shared[w] {
                     return n;
                 }
-                let faces = faces_at(w);
-                let mut sum = Vec3::ZERO;
-                let mut last = u32::MAX;
-                for &g in faces {
-                    // A face using the position twice (a degenerate one) counts once.
-                    if g != last && unit[g as usize].dot(unit[f]) >= cos_crease {
-                        sum += weighted[g as usize];
-                    }
-                    last = g;
-                }
-                sum.normalize_or_zero()
+                sum_in_order(faces_at(w), &weighted, |g| {
+                    unit[g as usize].dot(unit[f]) >= cos_crease
+                })
             })
         })
         .collect()
@@ -224,16 +216,18 @@ fn shared_normal(faces: &[u32], weighted: &[Vec3], unit: &[Vec3], cos_crease: f3
     let units = &units[..distinct];
     // The same test, operand for operand, as the corner by corner sum makes.
     let all_within = (units.iter()).all(|own| units.iter().all(|u| u.dot(*own) >= cos_crease));
-    all_within.then(|| sum_in_order(faces, weighted))
+    all_within.then(|| sum_in_order(faces, weighted, |_| true))
 }
 
-/// The normalised sum of the `weighted` normals of `faces` in order, a repeat next to its face
-/// counted once: what each corner at the position sums when all pass its crease test.
-fn sum_in_order(faces: &[u32], weighted: &[Vec3]) -> Vec3 {
+/// The normalised sum of the `weighted` normals of those `faces` that pass `within` (a corner's
+/// crease test), in order; a face using the position twice (a degenerate one, its repeat next
+/// to it) counts once.
+#[inline(always)]
+fn sum_in_order(faces: &[u32], weighted: &[Vec3], within: impl Fn(u32) -> bool) -> Vec3 {
     let mut sum = Vec3::ZERO;
     let mut last = u32::MAX;
     for &g in faces {
-        if g != last {
+        if g != last && within(g) {
             sum += weighted[g as usize];
         }
         last = g;

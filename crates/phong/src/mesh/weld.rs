@@ -64,11 +64,9 @@ mod tests {
     /// the ids are the oracle's.
     #[test]
     fn welding_numbers_positions_in_order_of_first_appearance() {
-        let mut seed = 7u32;
-        let mut coordinate = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            ((seed >> 29) as f32 - 3.0) * 0.5
-        };
+        // Eight values a coordinate, so at most 512 positions.
+        let mut next = crate::test_numbers::signed_unit_numbers(7);
+        let mut coordinate = || (next() * 4.0).floor() * 0.5;
         let mut positions: Vec<Vec3> = (0..5000)
             .map(|_| Vec3::new(coordinate(), coordinate(), coordinate()))
             .collect();

@@ -340,11 +340,13 @@ impl Packet {
         let mut points = [None; LANES];
         let mut faces: Lane3 = [[0.0; LANES]; 3];
         let mut face_of: Option<(u32, Vec3)> = None;
+        let mut shown_lanes = 0u32;
         for (k, point) in points.iter_mut().enumerate() {
             let (shown, slot) = self.lane_slot(k);
             if !shown {
                 continue;
             }
+            shown_lanes |= 1 << k;
             let source = tris[slot as usize].source;
             let face = match face_of {
                 Some((s, face)) if s == source => face,
@@ -361,14 +363,14 @@ impl Packet {
                 faces[c][k] = face[c];
             }
         }
-        let shown = (0..LANES).fold(0u32, |mask, k| mask | u32::from(points[k].is_some()) << k);
         let mut seen = [MeanVisibility::default(); LANES];
         for (i, light) in lights.iter().enumerate() {
             let casts = occluders.casts(i);
             let visibility = &mut self.visibility[i];
             if let Some(maps) = occluders.light_maps(i).filter(|_| casts) {
                 // The lanes' lookups in this light's maps at once: the directions first.
-                let (to_light, looked_up) = lighting_directions(light, &self.p, &self.n, shown);
+                let (to_light, looked_up) =
+                    lighting_directions(light, &self.p, &self.n, shown_lanes);
                 let lit = maps.visibility_lanes(&self.p, &faces, &to_light, looked_up);
                 for k in 0..LANES {
                     visibility[k] = match (looked_up >> k) & 1 {
