@@ -14,8 +14,6 @@
 //! An [`Avx2`] value exists only where [`with_best_simd`] has checked that the CPU has AVX2.
 #![allow(unsafe_code)]
 
-use crate::pipeline::NO_TRIANGLE;
-
 /// Which instruction set the hot loops are compiled for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) enum SimdLevel {
@@ -101,8 +99,17 @@ pub(crate) struct ChunkBuffers<'a> {
     pub depth: &'a mut [f32; 8],
     /// List positions of the triangles shown.
     pub shown: &'a mut [u32; 8],
-    /// Their submission ranks.
-    pub ranks: &'a mut [i32; 8],
+}
+
+/// What [`Isa::keep_nearer`] did to a chunk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Kept {
+    /// How many lanes took the fragment (it was nearer).
+    pub nearer: u32,
+    /// Bit j: lane j is covered at exactly the depth it holds, and was left as it was (a tie,
+    /// which the caller breaks by submission rank; ties are rare, so the planes store no
+    /// ranks and the lanes are not tested for them).
+    pub ties: u32,
 }
 
 /// The operations a kernel may take from the instruction set it runs on.
@@ -115,18 +122,16 @@ pub(crate) trait Isa: Copy {
 
     /// Keeps, in each lane of `chunk` that the triangle covers at the sample `step` from the
     /// centres (`None`: at the centres; covered: every edge sum ≥ 0, within the columns), the
-    /// fragment of list position `slot` and `rank` when it is nearer than `b` holds, or
-    /// exactly as near and of lower rank (a lane showing [`NO_TRIANGLE`] ranks last, whatever
-    /// its stored rank); returns how many lanes it kept. A sample that no
-    /// lane covers leaves `b` untouched.
+    /// fragment of list position `slot` when it is nearer than `b` holds (`GL_LESS`); returns
+    /// how many lanes it kept and which covered lanes hold exactly its depth (see [`Kept`]).
+    /// A sample that no lane covers leaves `b` untouched.
     fn keep_nearer(
         self,
         chunk: &Self::Chunk,
         step: Option<&SampleStep>,
         slot: u32,
-        rank: i32,
         b: ChunkBuffers,
-    ) -> u32;
+    ) -> Kept;
 }
 
 /// Plain Rust, for any CPU.
@@ -178,9 +183,8 @@ impl Isa for Portable {
         c: &PortableChunk,
         step: Option<&SampleStep>,
         slot: u32,
-        rank: i32,
         b: ChunkBuffers,
-    ) -> u32 {
+    ) -> Kept {
         let (steps, dz) = step.map_or(([0; 3], None), |s| (s.edges, Some(s.depth)));
         let mut outside = [0i32; 8];
         for (j, out) in outside.iter_mut().enumerate() {
@@ -191,7 +195,7 @@ impl Isa for Portable {
             *out = (edges | c.columns[j]) >> 31;
         }
         if step.is_some() && outside.iter().all(|&o| o == -1) {
-            return 0;
+            return Kept { nearer: 0, ties: 0 };
         }
         let mut z = c.z;
         if let Some(dz) = dz {
@@ -199,22 +203,22 @@ impl Isa for Portable {
                 *z += dz;
             }
         }
-        let (old_d, old_id, old_rk) = (*b.depth, *b.shown, *b.ranks);
-        let mut keep = [0i32; 8];
+        let (old_d, old_id) = (*b.depth, *b.shown);
+        let (mut keep, mut ties) = ([0i32; 8], 0u32);
         for j in 0..8 {
-            // Where nothing is shown yet the stored rank is meaningless and ranks last.
-            let lower_rank = (old_id[j] == NO_TRIANGLE) | (rank < old_rk[j]);
-            let nearer = -(((z[j] < old_d[j]) | ((z[j] == old_d[j]) & lower_rank)) as i32);
-            keep[j] = !outside[j] & nearer;
+            keep[j] = !outside[j] & -((z[j] < old_d[j]) as i32);
+            ties |= u32::from((outside[j] == 0) & (z[j] == old_d[j])) << j;
         }
         for j in 0..8 {
             let k = keep[j];
             b.depth[j] =
                 f32::from_bits((z[j].to_bits() & k as u32) | (old_d[j].to_bits() & !k as u32));
             b.shown[j] = (slot & k as u32) | (old_id[j] & !k as u32);
-            b.ranks[j] = (rank & k) | (old_rk[j] & !k);
         }
-        keep.iter().map(|&k| (k & 1) as u32).sum()
+        Kept {
+            nearer: keep.iter().map(|&k| (k & 1) as u32).sum(),
+            ties,
+        }
     }
 }
 
@@ -234,11 +238,10 @@ impl Isa for Avx2 {
         chunk: &avx2::Chunk,
         step: Option<&SampleStep>,
         slot: u32,
-        rank: i32,
         b: ChunkBuffers,
-    ) -> u32 {
+    ) -> Kept {
         // SAFETY: as in `chunk`.
-        unsafe { avx2::keep_nearer(chunk, step, slot, rank, b) }
+        unsafe { avx2::keep_nearer(chunk, step, slot, b) }
     }
 }
 
@@ -255,10 +258,9 @@ impl Isa for Avx2 {
         chunk: &PortableChunk,
         step: Option<&SampleStep>,
         slot: u32,
-        rank: i32,
         b: ChunkBuffers,
-    ) -> u32 {
-        Portable.keep_nearer(chunk, step, slot, rank, b)
+    ) -> Kept {
+        Portable.keep_nearer(chunk, step, slot, b)
     }
 }
 
@@ -266,7 +268,7 @@ impl Isa for Avx2 {
 /// and `==` are false with a NaN), the same products, sums and selects as [`Portable`].
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{ChunkBuffers, ChunkRow, NO_TRIANGLE, SampleStep};
+    use super::{ChunkBuffers, ChunkRow, Kept, SampleStep};
     use std::arch::x86_64::*;
 
     /// A chunk in registers: edge sums, column signs, depths.
@@ -317,9 +319,8 @@ mod avx2 {
         c: &Chunk,
         step: Option<&SampleStep>,
         slot: u32,
-        rank: i32,
         b: ChunkBuffers,
-    ) -> u32 {
+    ) -> Kept {
         // SAFETY: every pointer read or written is one of the 8-element arrays borrowed by
         // `b` (32 bytes each), with unaligned loads and stores; AVX2 is present (this
         // function's contract).
@@ -337,26 +338,22 @@ mod avx2 {
             );
             let outside = _mm256_srai_epi32::<31>(signs);
             if step.is_some() && _mm256_testc_si256(outside, _mm256_set1_epi32(-1)) == 1 {
-                return 0;
+                return Kept { nearer: 0, ties: 0 };
             }
             let old_d = _mm256_loadu_ps(b.depth.as_ptr());
-            let old_rk = _mm256_loadu_si256(b.ranks.as_ptr().cast());
             let old_id = _mm256_loadu_si256(b.shown.as_ptr().cast());
-            let rank = _mm256_set1_epi32(rank);
             let less = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old_d));
             let equal = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_EQ_OQ>(z, old_d));
-            // Where nothing is shown yet the stored rank is meaningless and ranks last.
-            let nothing = _mm256_cmpeq_epi32(old_id, _mm256_set1_epi32(NO_TRIANGLE as i32));
-            let lower_rank = _mm256_or_si256(nothing, _mm256_cmpgt_epi32(old_rk, rank));
-            let nearer = _mm256_or_si256(less, _mm256_and_si256(equal, lower_rank));
-            let keep = _mm256_andnot_si256(outside, nearer);
+            let keep = _mm256_andnot_si256(outside, less);
+            let ties = _mm256_andnot_si256(outside, equal);
             let keep_ps = _mm256_castsi256_ps(keep);
             _mm256_storeu_ps(b.depth.as_mut_ptr(), _mm256_blendv_ps(old_d, z, keep_ps));
             let shown = _mm256_blendv_epi8(old_id, _mm256_set1_epi32(slot as i32), keep);
             _mm256_storeu_si256(b.shown.as_mut_ptr().cast(), shown);
-            let ranks = _mm256_blendv_epi8(old_rk, rank, keep);
-            _mm256_storeu_si256(b.ranks.as_mut_ptr().cast(), ranks);
-            (_mm256_movemask_ps(keep_ps) as u32).count_ones()
+            Kept {
+                nearer: (_mm256_movemask_ps(keep_ps) as u32).count_ones(),
+                ties: _mm256_movemask_ps(_mm256_castsi256_ps(ties)) as u32,
+            }
         }
     }
 }
@@ -364,6 +361,7 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pipeline::NO_TRIANGLE;
 
     /// The AVX2 chunk test against the portable one on random lanes, columns, ties and NaNs,
     /// at the centres and at samples.
@@ -373,9 +371,9 @@ mod tests {
         assert!(std::arch::is_x86_feature_detected!("avx2"), "no AVX2 here");
         struct Compare;
         impl Kernel for Compare {
-            type Output = usize;
+            type Output = (usize, usize);
             #[inline(always)]
-            fn run<I: Isa>(self, isa: I) -> usize {
+            fn run<I: Isa>(self, isa: I) -> (usize, usize) {
                 let mut seed = 3u64;
                 let mut next = move || {
                     seed = seed
@@ -384,7 +382,7 @@ mod tests {
                     (seed >> 33) as i32
                 };
                 let pick = [0.25f32, 0.5, 0.75, f32::NAN, 1.0, 0.0, -0.0];
-                let mut kept = 0;
+                let (mut kept, mut ties) = (0, 0);
                 for case in 0..20000 {
                     let lanes = [0, 1, 2].map(|_| [0; 8].map(|_: i32| next() % 1000 - 150));
                     let row = ChunkRow {
@@ -401,35 +399,42 @@ mod tests {
                         depth: [0.0, 0.125, -0.125][(next() % 3) as usize],
                     };
                     let step = (case % 2 == 1).then_some(&sample);
-                    let (slot, rank) = ((next() % 50) as u32, next() % 5);
+                    let slot = (next() % 50) as u32;
                     let depth = [0; 8].map(|_: i32| pick[(next() % 7) as usize]);
                     let shown = [0; 8].map(|_: i32| match next() % 8 {
                         0 => NO_TRIANGLE,
                         k => k as u32,
                     });
-                    let ranks = [0; 8].map(|_: i32| next() % 5);
-                    let (mut a, mut p) = ((depth, shown, ranks), (depth, shown, ranks));
-                    fn buffers(t: &mut ([f32; 8], [u32; 8], [i32; 8])) -> ChunkBuffers<'_> {
+                    let (mut a, mut p) = ((depth, shown), (depth, shown));
+                    fn buffers(t: &mut ([f32; 8], [u32; 8])) -> ChunkBuffers<'_> {
                         ChunkBuffers {
                             depth: &mut t.0,
                             shown: &mut t.1,
-                            ranks: &mut t.2,
                         }
                     }
-                    let na = isa.keep_nearer(&isa.chunk(&row), step, slot, rank, buffers(&mut a));
-                    let pc = Portable.chunk(&row);
-                    let np = Portable.keep_nearer(&pc, step, slot, rank, buffers(&mut p));
-                    assert_eq!(na, np, "case {case}");
+                    let (ca, cp) = (isa.chunk(&row), Portable.chunk(&row));
+                    let ka = isa.keep_nearer(&ca, step, slot, buffers(&mut a));
+                    let kp = Portable.keep_nearer(&cp, step, slot, buffers(&mut p));
+                    assert_eq!(ka, kp, "case {case}");
                     assert_eq!(a.0.map(f32::to_bits), p.0.map(f32::to_bits), "case {case}");
-                    assert_eq!((a.1, a.2), (p.1, p.2), "case {case}");
-                    kept += na as usize;
+                    assert_eq!(a.1, p.1, "case {case}");
+                    // A lane changes only where the fragment is nearer; a tie is left as it was.
+                    for j in 0..8 {
+                        if a.1[j] != shown[j] {
+                            assert!(a.1[j] == slot && a.0[j] < depth[j], "case {case}");
+                        }
+                        if (ka.ties >> j) & 1 == 1 {
+                            assert!(a.1[j] == shown[j] && a.0[j] == depth[j], "case {case}");
+                        }
+                    }
+                    kept += ka.nearer as usize;
+                    ties += ka.ties.count_ones() as usize;
                 }
-                kept
+                (kept, ties)
             }
         }
-        assert!(
-            with_best_simd(Compare) > 20000,
-            "the cases must keep fragments"
-        );
+        let (kept, ties) = with_best_simd(Compare);
+        assert!(kept > 10000, "the cases must keep fragments: {kept}");
+        assert!(ties > 1000, "and meet ties: {ties}");
     }
 }

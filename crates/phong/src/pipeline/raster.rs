@@ -6,7 +6,9 @@
 //! integers (Pineda 1988). A sample is covered when every `E_i > 0`, or `E_i = 0` on an edge
 //! that owns it (top-left rule). Depth is window z interpolated linearly in screen space; a
 //! fragment is kept when its depth is strictly less than the stored one (`GL_LESS`), or equal
-//! with a lower submission rank, and then the sample records the triangle's index.
+//! with a lower submission rank than the stored triangle's, and then the sample records the
+//! triangle's position in the list (whose rank the tile keeps once per position, not per
+//! sample).
 
 use super::samples::{MAX_SAMPLES, Pattern};
 use super::setup::ScreenTri;
@@ -43,10 +45,6 @@ pub struct SamplePlane {
     /// What each pixel shows: the position in the tile's list of the triangle drawn there, or
     /// [`NO_TRIANGLE`] (the per-pixel shading renumbers the positions into its plane slots).
     pub shown: Box<[u32; TILE_PIXELS]>,
-    /// Submission rank of that triangle (ties in depth go to the lower rank); meaningless
-    /// where `shown` is [`NO_TRIANGLE`], which ranks after every triangle (so the buffer is
-    /// never cleared).
-    pub ranks: Box<[i32; TILE_PIXELS]>,
 }
 
 impl Default for SamplePlane {
@@ -54,7 +52,6 @@ impl Default for SamplePlane {
         SamplePlane {
             depth: Box::new([1.0; TILE_PIXELS]),
             shown: Box::new([NO_TRIANGLE; TILE_PIXELS]),
-            ranks: Box::new([i32::MAX; TILE_PIXELS]),
         }
     }
 }
@@ -68,27 +65,54 @@ impl SamplePlane {
     }
 
     /// Keeps the fragment of list position `slot` and `rank` at depth `z` in pixel `i` when it
-    /// is nearer than what is there, or as near and of lower rank; returns whether it did.
+    /// is nearer than what is there, or as near and of lower rank than the shown position's in
+    /// `list_ranks` (nothing shown ranks last); returns whether it did.
     #[inline(always)]
-    fn test_and_set(&mut self, i: usize, z: f32, slot: u32, rank: i32) -> bool {
-        let lower_rank = self.shown[i] == NO_TRIANGLE || rank < self.ranks[i];
-        let ties = z == self.depth[i] && lower_rank;
+    fn test_and_set(&mut self, i: usize, z: f32, slot: u32, rank: i32, list_ranks: &[i32]) -> bool {
+        let ties = z == self.depth[i] && ranks_before(rank, self.shown[i], list_ranks);
         let keep = z < self.depth[i] || ties;
         if keep {
             self.depth[i] = z;
             self.shown[i] = slot;
-            self.ranks[i] = rank;
         }
         keep
     }
 }
 
-/// One tile's scratch buffers: one [`SamplePlane`] per sample of the pattern.
+/// Whether a fragment of submission rank `rank` wins a tie in depth against the list position
+/// `shown` (ranked in `list_ranks`): nothing shown ranks last.
+#[inline(always)]
+fn ranks_before(rank: i32, shown: u32, list_ranks: &[i32]) -> bool {
+    shown == NO_TRIANGLE || rank < list_ranks[shown as usize]
+}
+
+/// Gives each lane of `shown` in `ties` (bit j: lane j holds a fragment at exactly the new
+/// fragment's depth) to list position `slot` of rank `rank` where that ranks first; returns
+/// how many. (The depth stays: it equals the fragment's.)
+#[inline(always)]
+fn win_ties(ties: u32, shown: &mut [u32], slot: u32, rank: i32, list_ranks: &[i32]) -> u64 {
+    let (mut bits, mut won) = (ties, 0);
+    while bits != 0 {
+        let j = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        if ranks_before(rank, shown[j], list_ranks) {
+            shown[j] = slot;
+            won += 1;
+        }
+    }
+    won
+}
+
+/// One tile's scratch buffers: one [`SamplePlane`] per sample of the pattern, and the
+/// submission rank of each position of the tile's list.
 #[derive(Clone, Debug, Default)]
 pub struct TileBuffers {
     /// The planes, sample by sample (at least as many as the last [`TileBuffers::clear`]
     /// asked for).
     pub planes: Vec<SamplePlane>,
+    /// The rank of each list position [`raster_tile`] has reached (what breaks exact depth
+    /// ties: a plane stores positions only).
+    list_ranks: Vec<i32>,
 }
 
 impl TileBuffers {
@@ -132,8 +156,12 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
 ) -> u64 {
     let mut fragments = 0u64;
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
+    buffers.list_ranks.clear();
     for (slot, &index) in list.iter().enumerate() {
         let t = tris.tri(index);
+        // A plane holds only positions already reached, so their ranks are in place when a
+        // tie reads them.
+        buffers.list_ranks.push(t.rank as i32);
         let [x0, y0, x1, y1] = [
             t.bbox[0].max(rx),
             t.bbox[1].max(ry),
@@ -173,6 +201,7 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     [x0, y0, x1, y1]: [i32; 4],
     buffers: &mut TileBuffers,
 ) -> u64 {
+    let TileBuffers { planes, list_ranks } = buffers;
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
     let step_x = t.edge_steps([SUBPIXEL_ONE, 0]);
     let step_y = t.edge_steps([0, SUBPIXEL_ONE]);
@@ -239,12 +268,12 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     if !fits {
         let mut fragments = 0u64;
         let tile = [rx as usize, ry as usize, rect[2], rect[3]];
-        for (s, plane) in buffers.planes[..P::N].iter_mut().enumerate() {
+        for (s, plane) in planes[..P::N].iter_mut().enumerate() {
             let offset = IVec2::from_array(P::OFFSETS[s]);
             for_each_fragment(t, offset, tile, |x, y, z| {
                 let i = (y - ry) as usize * TILE + (x - rx) as usize;
                 let z = if P::N > 1 { z + dz[s] } else { z };
-                fragments += plane.test_and_set(i, z, slot, rank) as u64;
+                fragments += plane.test_and_set(i, z, slot, rank, list_ranks) as u64;
             });
         }
         return fragments;
@@ -281,9 +310,9 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     // Skipping chunks outside the triangle is worth its test only where rows are several
     // chunks long, not for small triangles.
     if x1 - cx0 >= 2 * CHUNK as i32 {
-        raster_chunks::<true, P, I>(isa, &mut buffers.planes, walk, &samples)
+        raster_chunks::<true, P, I>(isa, planes, list_ranks, walk, &samples)
     } else {
-        raster_chunks::<false, P, I>(isa, &mut buffers.planes, walk, &samples)
+        raster_chunks::<false, P, I>(isa, planes, list_ranks, walk, &samples)
     }
 }
 
@@ -327,6 +356,7 @@ struct ChunkWalk {
 fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
     isa: I,
     planes: &mut [SamplePlane],
+    list_ranks: &[i32],
     w: ChunkWalk,
     samples: &SampleSteps,
 ) -> u64 {
@@ -389,6 +419,9 @@ fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
                 zx,
                 dx: cx - w.z_origin[0],
             });
+            // Each sample's ties, decided after the samples' tests (a branch inside their loop
+            // costs more than this, though it is almost never taken).
+            let mut ties = [0u32; MAX_SAMPLES];
             for (s, plane) in planes[..P::N].iter_mut().enumerate() {
                 let step = if P::N > 1 {
                     Some(&samples.steps[s])
@@ -398,9 +431,16 @@ fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
                 let buffers = ChunkBuffers {
                     depth: (&mut plane.depth[base..base + CHUNK]).try_into().unwrap(),
                     shown: (&mut plane.shown[base..base + CHUNK]).try_into().unwrap(),
-                    ranks: (&mut plane.ranks[base..base + CHUNK]).try_into().unwrap(),
                 };
-                fragments += isa.keep_nearer(&chunk, step, w.slot, w.rank, buffers) as u64;
+                let kept = isa.keep_nearer(&chunk, step, w.slot, buffers);
+                fragments += u64::from(kept.nearer);
+                ties[s] = kept.ties;
+            }
+            if ties[..P::N].iter().fold(0, |any, &t| any | t) != 0 {
+                for (plane, &ties) in planes[..P::N].iter_mut().zip(&ties) {
+                    let shown = &mut plane.shown[base..base + CHUNK];
+                    fragments += win_ties(ties, shown, w.slot, w.rank, list_ranks);
+                }
             }
             cx += CHUNK as i32;
             for (e, s) in e.iter_mut().zip(chunk_step) {
@@ -575,6 +615,77 @@ mod tests {
             }
         }
         assert!(taken[0] > 0 && taken[1] > 0, "both paths: {taken:?}");
+    }
+
+    /// Two overlapping triangles at exactly the same depth everywhere: where both cover a
+    /// sample, the one of lower submission rank shows, whichever comes first in the list (the
+    /// planes store list positions only; the ranks are the tile's). Small and large triangles,
+    /// and ones so large that the exact `i64` walk draws them.
+    fn exact_depth_ties_go_to_the_lower_rank<P: Pattern>() {
+        let samples = Samples::standard(P::N as u32).unwrap();
+        let vp = Viewport {
+            width: 100,
+            height: 70,
+        };
+        let mut next = crate::test_numbers::signed_unit_numbers(0x9e37_79b9_7f4a_7c15);
+        let (mut both, mut paths) = (0, [0; 2]);
+        for case in 0..300 {
+            let scale = [0.05, 0.5, 1.5, 30.0][case % 4];
+            let tri = |next: &mut dyn FnMut() -> f32| {
+                [0, 1, 2].map(|i| ClipVertex {
+                    pos_clip: Vec4::new(next() * scale, next() * scale, 0.25, 1.0),
+                    bary: Vec3::AXES[i],
+                })
+            };
+            let (Some(mut a), Some(mut b)) = (
+                setup_triangle(0, tri(&mut next), vp, &samples),
+                setup_triangle(1, tri(&mut next), vp, &samples),
+            ) else {
+                continue;
+            };
+            let b_first = case % 3 == 0;
+            (a.rank, b.rank) = if b_first { (7, 3) } else { (3, 7) };
+            let rect = [0, 0, 64, 64];
+            let mut buffers = TileBuffers::default();
+            buffers.clear(P::N);
+            raster_tile::<P, _, _>(
+                crate::simd::Portable,
+                rect,
+                &[a, b][..],
+                &[0, 1],
+                &mut buffers,
+            );
+            for (s, plane) in buffers.planes[..P::N].iter().enumerate() {
+                let mut want = vec![NO_TRIANGLE; TILE_PIXELS];
+                let mut covered = vec![0u8; TILE_PIXELS];
+                for (slot, t) in [a, b].iter().enumerate() {
+                    for_each_fragment(t, samples.offset(s), rect, |x, y, _| {
+                        let i = y as usize * TILE + x as usize;
+                        covered[i] += 1;
+                        let first = if b_first { 1 } else { 0 };
+                        if want[i] == NO_TRIANGLE || slot == first {
+                            want[i] = slot as u32;
+                        }
+                    });
+                }
+                both += covered.iter().filter(|&&c| c == 2).count();
+                assert_eq!(&plane.shown[..], &want[..], "case {case}, sample {s}");
+            }
+            // Vertices a thousand pixels apart: the exact `i64` walk draws the triangle.
+            let huge = |t: &ScreenTri| {
+                let [p, q, r] = t.v;
+                (p.max(q).max(r) - p.min(q).min(r)).max_element() > 1000 * SUBPIXEL_ONE as i32
+            };
+            paths[usize::from(huge(&a) || huge(&b))] += 1;
+        }
+        assert!(both > 1000, "the triangles must overlap: {both}");
+        assert!(paths[0] > 0 && paths[1] > 0, "{paths:?}");
+    }
+
+    #[test]
+    fn exact_depth_ties_go_to_the_lower_rank_at_1_and_4_samples() {
+        exact_depth_ties_go_to_the_lower_rank::<Single>();
+        exact_depth_ties_go_to_the_lower_rank::<Standard4>();
     }
 
     #[test]
