@@ -32,10 +32,10 @@ pub fn srgb_decode(e: f32) -> f32 {
 }
 
 /// `round(255·v)` of a value clamped to [0, 1] after the encoding's transfer function.
-#[inline]
+#[inline(always)]
 pub fn quantize(v: f32, encoding: Encoding) -> u8 {
     match encoding {
-        Encoding::Linear => quantize_by_formula(v, encoding),
+        Encoding::Linear => linear_code(v) as u8,
         Encoding::Srgb => quantize_srgb(v),
     }
 }
@@ -86,24 +86,31 @@ fn quantize_srgb(v: f32) -> u8 {
     srgb_thresholds().partition_point(|&t| t <= v) as u8
 }
 
+/// The linear code of `v` (0..=255), exactly [`quantize_by_formula`]'s, without its call to
+/// `roundf` (`f32::round` takes ties away from zero, which no x86 instruction does) or a
+/// float → int conversion, so it inlines and vectorises.
+#[inline(always)]
+fn linear_code(v: f32) -> u32 {
+    const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
+    // max/min map NaN to 0 and clamp, as the formula's explicit NaN test and clamp do
+    // (`clamp` would keep the NaN).
+    #[allow(clippy::manual_clamp)]
+    let x = v.max(0.0).min(1.0) * 255.0;
+    // x + MAGIC rounds x to the nearest integer, ties to even; round() takes ties away from
+    // zero, so a tie (x exactly halfway, seen as x − r = ½ exactly) adds one.
+    let t = x + MAGIC;
+    let r = t - MAGIC;
+    let tie = (x - r == 0.5) as u32;
+    t.to_bits() - MAGIC.to_bits() + tie
+}
+
 /// Linear values of 8 pixels to 8-bit codes (0..=255, as `u32` lanes), exactly as [`quantize`]
-/// with [`Encoding::Linear`] but without a call or a float → int conversion per lane, so it
-/// vectorises.
+/// with [`Encoding::Linear`].
 #[inline(always)]
 pub fn quantize_linear_lanes(v: &[f32; 8]) -> [u32; 8] {
-    const MAGIC: f32 = 12_582_912.0; // 1.5·2²³: adding it leaves an integer in the low bits
     let mut out = [0u32; 8];
-    for (i, code) in out.iter_mut().enumerate() {
-        // max/min map NaN to 0 and clamp, as quantize's explicit NaN test and clamp do
-        // (`clamp` would keep the NaN).
-        #[allow(clippy::manual_clamp)]
-        let x = v[i].max(0.0).min(1.0) * 255.0;
-        // x + MAGIC rounds x to the nearest integer, ties to even; round() takes ties away
-        // from zero, so a tie (x exactly halfway, seen as x − r = ½ exactly) adds one.
-        let t = x + MAGIC;
-        let r = t - MAGIC;
-        let tie = (x - r == 0.5) as u32;
-        *code = t.to_bits() - MAGIC.to_bits() + tie;
+    for (code, &v) in out.iter_mut().zip(v) {
+        *code = linear_code(v);
     }
     out
 }
@@ -174,6 +181,19 @@ mod tests {
         assert_eq!(wrong, 0);
     }
 
+    /// Every f32 in [0, 1] (`cargo test --release -p phong --lib -- --ignored every_float`).
+    #[test]
+    #[ignore = "exhaustive: 1.07e9 values, a few seconds in a release build"]
+    fn every_float_in_the_unit_interval_has_the_formula_linear_code() {
+        let wrong = (0..=1.0f32.to_bits())
+            .filter(|&b| {
+                let v = f32::from_bits(b);
+                quantize(v, Encoding::Linear) != quantize_by_formula(v, Encoding::Linear)
+            })
+            .count();
+        assert_eq!(wrong, 0);
+    }
+
     #[test]
     fn lane_quantizer_matches_quantize() {
         let mut values = vec![
@@ -205,7 +225,9 @@ mod tests {
             lanes[..chunk.len()].copy_from_slice(chunk);
             let got = quantize_linear_lanes(&lanes);
             for (i, &v) in lanes.iter().enumerate() {
-                assert_eq!(got[i], quantize(v, Encoding::Linear) as u32, "{v:e}");
+                let want = quantize_by_formula(v, Encoding::Linear);
+                assert_eq!(got[i], want as u32, "{v:e}");
+                assert_eq!(quantize(v, Encoding::Linear), want, "{v:e}");
             }
         }
     }

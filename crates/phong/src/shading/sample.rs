@@ -160,8 +160,14 @@ pub(crate) fn store(seg: &mut Segment, i: usize, s: &Sample, encoding: Encoding)
 /// Writes `v` into segment-local pixel `i` of `seg`, as [`store`] does.
 #[inline(always)]
 pub(crate) fn store_value(seg: &mut Segment, i: usize, v: &PixelValue, encoding: Encoding) {
-    let [r, g, b] = v.total.to_array().map(|c| quantize(c, encoding) as u32);
-    *seg.rgb_at(i) = pack_rgba(r, g, b);
+    // (Not `array::map`: it was compiled as a function of its own, outside the kernel.)
+    let [r, g, b] = [v.total.x, v.total.y, v.total.z];
+    let (r, g, b) = (
+        quantize(r, encoding),
+        quantize(g, encoding),
+        quantize(b, encoding),
+    );
+    *seg.rgb_at(i) = pack_rgba(r.into(), g.into(), b.into());
     for (aov, layer) in seg.layers.iter_mut() {
         layer[i / TILE][i % TILE] = match aov {
             Aov::Ambient => v.terms.ambient,
