@@ -131,6 +131,7 @@ impl World {
     }
 
     /// The unit geometric normal of triangle `t` (counter-clockwise front).
+    #[inline(always)]
     pub fn face_normal(&self, t: usize) -> Vec3 {
         let corners = self.triangles[t].map(|i| self.positions[i as usize]);
         face_normal_weighted(corners).normalize_or_zero()

@@ -390,7 +390,9 @@ impl Packet {
                 };
             }
         }
-        self.shadow.0 = seen.map(|s| s.value());
+        for (shadow, seen) in self.shadow.0.iter_mut().zip(&seen) {
+            *shadow = seen.value();
+        }
         true
     }
 

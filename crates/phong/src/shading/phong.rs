@@ -13,7 +13,7 @@
 //! Blinn-Phong replaces `max(V·R, 0)` by `max(n·H, 0)` with `H = normalize(L + V)`. The ambient
 //! term is never attenuated. `0^0` is 1, so shininess 0 never produces NaN.
 
-use super::lanes::{LANES, Lane3};
+use super::lanes::{LANES, Lane, Lane3};
 use crate::texture::Wrap;
 use glam::Vec3;
 
@@ -369,6 +369,29 @@ pub fn lighting_direction(light: &Light, p: Vec3, n: Vec3) -> Option<Vec3> {
     can_light(f_att, to_light, n).then_some(to_light)
 }
 
+/// Each lane's unit direction from `p` to `position` into `to_light` (zero where it has no
+/// direction), and its distance. (A function rather than a closure: a closure was compiled as
+/// a function of its own, outside the kernel and its instruction set.)
+#[inline(always)]
+fn unit_directions_to(position: Vec3, p: &Lane3, to_light: &mut Lane3) -> Lane {
+    let mut distance = [0.0; LANES];
+    for k in 0..LANES {
+        let offset = [
+            position.x - p[0][k],
+            position.y - p[1][k],
+            position.z - p[2][k],
+        ];
+        let length = (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]).sqrt();
+        let rcp = 1.0 / length;
+        let unit = rcp.is_finite() && rcp > 0.0;
+        for c in 0..3 {
+            to_light[c][k] = if unit { offset[c] * rcp } else { 0.0 };
+        }
+        distance[k] = length;
+    }
+    distance
+}
+
 /// [`lighting_direction`] for the lanes `lanes` (bit k: lane k) of the points `p` with unit
 /// normals `n`, bit for bit: the same operations in the same order (glam's `length`,
 /// `normalize_or_zero` and `dot` add x, y, then z), written per component in lane loops.
@@ -378,21 +401,6 @@ pub fn lighting_direction(light: &Light, p: Vec3, n: Vec3) -> Option<Vec3> {
 pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (Lane3, u32) {
     let mut to_light = [[0.0; LANES]; 3];
     let mut f_att = [1.0; LANES];
-    let from = |position: Vec3, to_light: &mut Lane3| {
-        let mut distance = [0.0; LANES];
-        for k in 0..LANES {
-            let offset = [0, 1, 2].map(|c| position[c] - p[c][k]);
-            let length =
-                (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]).sqrt();
-            let rcp = 1.0 / length;
-            let unit = rcp.is_finite() && rcp > 0.0;
-            for c in 0..3 {
-                to_light[c][k] = if unit { offset[c] * rcp } else { 0.0 };
-            }
-            distance[k] = length;
-        }
-        distance
-    };
     match light.kind {
         LightKind::Directional { direction } => {
             for c in 0..3 {
@@ -403,7 +411,7 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
             position,
             attenuation,
         } => {
-            let distance = from(position, &mut to_light);
+            let distance = unit_directions_to(position, p, &mut to_light);
             for k in 0..LANES {
                 f_att[k] = attenuation.factor(distance[k]);
             }
@@ -415,7 +423,7 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
             cos_outer,
             attenuation,
         } => {
-            let distance = from(position, &mut to_light);
+            let distance = unit_directions_to(position, p, &mut to_light);
             for k in 0..LANES {
                 let cos_t = (-to_light[0][k]) * direction.x
                     + (-to_light[1][k]) * direction.y
