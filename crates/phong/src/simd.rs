@@ -106,9 +106,9 @@ pub(crate) struct ChunkBuffers<'a> {
 pub(crate) struct Kept {
     /// How many lanes took the fragment (it was nearer).
     pub nearer: u32,
-    /// Bit j: lane j is covered at exactly the depth it holds, and was left as it was (a tie,
-    /// which the caller breaks by submission rank; ties are rare, so the planes store no
-    /// ranks and the lanes are not tested for them).
+    /// Bit j: lane j is covered at exactly the depth it holds, and was left as it was: a tie,
+    /// which the caller breaks by submission rank lane by lane (ties are rare, so the planes
+    /// store no ranks).
     pub ties: u32,
 }
 

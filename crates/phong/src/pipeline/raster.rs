@@ -88,7 +88,7 @@ fn ranks_before(rank: i32, shown: u32, list_ranks: &[i32]) -> bool {
 
 /// Gives each lane of `shown` in `ties` (bit j: lane j holds a fragment at exactly the new
 /// fragment's depth) to list position `slot` of rank `rank` where that ranks first; returns
-/// how many. (The depth stays: it equals the fragment's.)
+/// how many. (The depth stays: it compares equal to the fragment's.)
 #[inline(always)]
 fn win_ties(ties: u32, shown: &mut [u32], slot: u32, rank: i32, list_ranks: &[i32]) -> u64 {
     let (mut bits, mut won) = (ties, 0);
