@@ -167,31 +167,20 @@ mod tests {
             .for_each(|b| check(f32::from_bits(b)));
     }
 
-    /// Every f32 in [0, 1] (about 10⁹ values; `cargo test --release -p phong --lib -- --ignored
-    /// every_float`).
+    /// Every f32 in [0, 1] (about 10⁹ values) in both encodings (`cargo test --release -p phong
+    /// --lib -- --ignored every_float`).
     #[test]
-    #[ignore = "exhaustive: 1.07e9 values, about 12 s in a release build"]
-    fn every_float_in_the_unit_interval_has_the_formula_srgb_code() {
-        let wrong = (0..=1.0f32.to_bits())
-            .filter(|&b| {
-                let v = f32::from_bits(b);
-                quantize_srgb(v) != quantize_by_formula(v, Encoding::Srgb)
-            })
-            .count();
-        assert_eq!(wrong, 0);
-    }
-
-    /// Every f32 in [0, 1] (`cargo test --release -p phong --lib -- --ignored every_float`).
-    #[test]
-    #[ignore = "exhaustive: 1.07e9 values, a few seconds in a release build"]
-    fn every_float_in_the_unit_interval_has_the_formula_linear_code() {
-        let wrong = (0..=1.0f32.to_bits())
-            .filter(|&b| {
-                let v = f32::from_bits(b);
-                quantize(v, Encoding::Linear) != quantize_by_formula(v, Encoding::Linear)
-            })
-            .count();
-        assert_eq!(wrong, 0);
+    #[ignore = "exhaustive: 1.07e9 values twice, about 15 s in a release build"]
+    fn every_float_in_the_unit_interval_has_the_formula_codes() {
+        for encoding in [Encoding::Srgb, Encoding::Linear] {
+            let wrong = (0..=1.0f32.to_bits())
+                .filter(|&b| {
+                    let v = f32::from_bits(b);
+                    quantize(v, encoding) != quantize_by_formula(v, encoding)
+                })
+                .count();
+            assert_eq!(wrong, 0, "{encoding:?}");
+        }
     }
 
     #[test]
