@@ -9,7 +9,8 @@
 //!    bounding box touches.
 //! 3. [`tile`]: per tile, [`raster`] (Pineda 1988 edge functions with the top-left rule and a
 //!    depth buffer with the LESS test and submission rank) produces a visibility buffer, which
-//!    the shading (`crate::shading::pass`) turns into pixels of the tile's [`segment`].
+//!    the shading (`crate::shading::pass`) turns into pixels of the tile's [`segment`]; the
+//!    visibility buffer's [`sample_planes`] hold depth and the triangle shown per sample.
 //!    [`interp`] gives the perspective-correct attribute planes the shading evaluates.
 //!
 //! Tiles are fixed by the image size alone and each is processed by the same code in the same
@@ -20,6 +21,7 @@ pub mod clip;
 pub mod front;
 pub mod interp;
 pub mod raster;
+pub mod sample_planes;
 pub mod samples;
 pub mod segment;
 pub mod setup;

@@ -5,7 +5,8 @@
 
 use super::TILE;
 use super::clip::ClipVertex;
-use super::raster::{NO_TRIANGLE, TileBuffers, for_each_fragment, raster_tile};
+use super::raster::{NO_TRIANGLE, for_each_fragment, raster_tile};
+use super::sample_planes::TileBuffers;
 use super::samples::{Samples, Single};
 use super::setup::{ScreenTri, Viewport, setup_triangle};
 use glam::{Vec3, Vec4};

@@ -9,7 +9,8 @@
 
 use super::bin::Bins;
 use super::front::TriStore;
-use super::raster::{TileBuffers, raster_tile};
+use super::raster::raster_tile;
+use super::sample_planes::TileBuffers;
 use super::samples::{Pattern, Single, Standard4, Standard8, Standard16};
 use super::segment::{Background, Segment, segments};
 use crate::simd::{Isa, Kernel, SimdLevel, run_kernel};

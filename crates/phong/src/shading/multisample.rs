@@ -12,8 +12,9 @@
 
 use super::sample::{PixelValue, Sample, store_value};
 use crate::color::Encoding;
+use crate::pipeline::NO_TRIANGLE;
 use crate::pipeline::TILE;
-use crate::pipeline::raster::{NO_TRIANGLE, SamplePlane, TileBuffers};
+use crate::pipeline::sample_planes::{SamplePlane, TileBuffers};
 use crate::pipeline::samples::Pattern;
 use crate::pipeline::segment::Segment;
 

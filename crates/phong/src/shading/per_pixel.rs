@@ -17,7 +17,8 @@ use crate::color::{Encoding, pack_rgba, quantize_linear_lanes};
 use crate::pipeline::TILE;
 use crate::pipeline::front::TriStore;
 use crate::pipeline::interp::Planes;
-use crate::pipeline::raster::{NO_TRIANGLE, TILE_PIXELS, Triangles};
+use crate::pipeline::raster::{NO_TRIANGLE, Triangles};
+use crate::pipeline::sample_planes::TILE_PIXELS;
 use crate::pipeline::segment::Segment;
 use crate::pipeline::setup::ScreenTri;
 
