@@ -119,8 +119,9 @@ impl Mesh {
                         out.positions.len() as u32 - 1
                     };
                     if made == NONE {
-                        first[v as usize] = add();
-                        first[v as usize]
+                        let id = add();
+                        first[v as usize] = id;
+                        id
                     } else {
                         *further.entry((v, bits)).or_insert_with(add)
                     }

@@ -21,7 +21,7 @@ mod ply;
 pub mod shapes;
 mod stl;
 mod text;
-mod weld;
+pub(crate) mod weld;
 
 #[cfg(test)]
 mod fuzz_tests;

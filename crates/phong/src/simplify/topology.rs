@@ -16,37 +16,15 @@ use rayon::prelude::*;
 /// Vertices with bit-identical positions merged into one (the lowest index of each group) and
 /// triangles that become degenerate dropped: `(positions, triangles, original → welded index)`.
 pub(crate) fn weld(mesh: &Mesh) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
-    let key = |i: usize| {
-        // Adding +0.0 turns −0.0 into +0.0, so the two zeros weld.
-        let p = (mesh.positions[i] + Vec3::ZERO)
-            .to_array()
-            .map(f32::to_bits);
-        (u128::from(p[0]) << 96) | (u128::from(p[1]) << 64) | (u128::from(p[2]) << 32) | i as u128
-    };
-    let mut keys: Vec<u128> = (0..mesh.positions.len()).map(key).collect();
-    keys.par_sort_unstable();
-    // Each group's representative is its first (lowest-index) member; new ids follow the
-    // representatives' original order so the output keeps the input's vertex order.
-    let mut rep = vec![0u32; mesh.positions.len()];
-    let mut group_start = 0;
-    for k in 1..=keys.len() {
-        if k == keys.len() || keys[k] >> 32 != keys[group_start] >> 32 {
-            let first = keys[group_start] as u32;
-            for key in &keys[group_start..k] {
-                rep[*key as u32 as usize] = first;
-            }
-            group_start = k;
-        }
-    }
-    let mut new_id = vec![u32::MAX; mesh.positions.len()];
-    let mut positions = Vec::new();
-    for i in 0..mesh.positions.len() {
-        if rep[i] as usize == i {
-            new_id[i] = positions.len() as u32;
+    // The mesh's own weld numbers positions in order of first appearance, which is the order
+    // of the groups' lowest indices.
+    let (remap, count) = crate::mesh::weld::weld_by_position(&mesh.positions);
+    let mut positions = Vec::with_capacity(count);
+    for (i, &id) in remap.iter().enumerate() {
+        if id as usize == positions.len() {
             positions.push(mesh.positions[i]);
         }
     }
-    let remap: Vec<u32> = rep.iter().map(|&r| new_id[r as usize]).collect();
     let triangles = mesh
         .indices
         .iter()
