@@ -57,6 +57,23 @@ pub(crate) fn with_best_simd<K: Kernel>(kernel: K) -> K::Output {
     kernel.run(Portable)
 }
 
+/// Asks the CPU to bring `items[index]` into its caches, for a read a little later (loops
+/// that chase indices through large arrays: the load then finds the line there instead of
+/// waiting for memory). Only a hint: nothing is read, and an index past the end asks nothing.
+#[inline(always)]
+pub(crate) fn prefetch<T>(items: &[T], index: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(item) = items.get(index) {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: `_mm_prefetch` needs SSE, which every x86-64 CPU has (it is in the target's
+        // baseline); a prefetch reads no memory and cannot fault, and the pointer is to a
+        // live element anyway.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(item).cast::<i8>()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (items, index);
+}
+
 /// `kernel.run(isa)`, with everything inlined into it compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
@@ -362,6 +379,18 @@ mod avx2 {
 mod tests {
     use super::*;
     use crate::pipeline::NO_TRIANGLE;
+
+    /// A prefetch asks nothing of an index past the end (the callers pass indices a few picks
+    /// ahead, and ends whose arrays another block holds) and leaves the data as it was.
+    #[test]
+    fn prefetch_past_the_end_is_nothing() {
+        let items = [1u32, 2, 3];
+        for i in [0, 2, 3, usize::MAX] {
+            prefetch(&items, i);
+        }
+        prefetch::<u64>(&[], 0);
+        assert_eq!(items, [1, 2, 3]);
+    }
 
     /// The AVX2 chunk test against the portable one on random lanes, columns, ties and NaNs,
     /// at the centres and at samples.

@@ -142,6 +142,16 @@ impl State {
         plan_priorities(&self.ends(), edges)
     }
 
+    /// Asks for the quadrics of `a` and `b` to be brought into the caches.
+    #[inline(always)]
+    pub fn prefetch_quadrics(&self, a: u32, b: u32) {
+        for v in [a as usize, b as usize] {
+            crate::simd::prefetch(&self.quad, v);
+            // A quadric is 88 bytes: its end may be on the next line.
+            crate::simd::prefetch(&self.quad, v + 1);
+        }
+    }
+
     /// What [`plan_edge`] reads, for all vertices.
     #[inline(always)]
     fn ends(&self) -> Ends<'_> {
@@ -280,6 +290,44 @@ impl Block<'_> {
     /// Whether `v` is one of this block's vertices.
     pub fn owns(&self, v: u32) -> bool {
         self.range.contains(&v)
+    }
+
+    /// Asks for what deciding a collapse of `(a, b)` reads first (the ends' spans in the
+    /// adjacency, quadrics and positions) to be brought into the caches: see
+    /// [`super::passes`]'s pipeline of prefetches.
+    #[inline(always)]
+    pub fn prefetch_ends(&self, a: u32, b: u32) {
+        for v in [a, b] {
+            self.adj.prefetch_span(v);
+            let local = v.wrapping_sub(self.range.start) as usize;
+            crate::simd::prefetch(self.quad, local);
+            // A quadric is 88 bytes: its end may be on the next line.
+            crate::simd::prefetch(&self.quad[..], local.wrapping_add(1));
+            crate::simd::prefetch(self.pos, local);
+        }
+    }
+
+    /// Asks for the lists of the ends' faces to be brought into the caches (reads the spans,
+    /// which [`Block::prefetch_ends`] asked for before).
+    #[inline(always)]
+    pub fn prefetch_lists(&self, a: u32, b: u32) {
+        for v in [a, b] {
+            let faces = self.adj.faces(v);
+            crate::simd::prefetch(faces, 0);
+            crate::simd::prefetch(faces, faces.len().wrapping_sub(1));
+        }
+    }
+
+    /// Asks for the ends' faces to be brought into the caches (reads the lists, which
+    /// [`Block::prefetch_lists`] asked for before).
+    #[inline(always)]
+    pub fn prefetch_faces(&self, a: u32, b: u32) {
+        for v in [a, b] {
+            for &f in self.adj.faces(v) {
+                crate::simd::prefetch(self.faces, f as usize);
+                crate::simd::prefetch(self.normal0, f as usize);
+            }
+        }
     }
 
     /// `v` relative to the block (`v` must be [owned](Block::owns)).

@@ -135,7 +135,14 @@ impl<F: Fn(u32) -> bool> crate::simd::Kernel for PlanChunk<'_, F> {
         // Room for three edges a face, so no regrowth.
         out.reserve(3 * faces.len());
         face_edges(state, faces, changed, out);
-        for group in out.chunks_mut(LANES) {
+        for start in (0..out.len()).step_by(LANES) {
+            // The quadrics (88 bytes each, in an array larger than the caches) of the edges
+            // two groups ahead are asked for now, so that their loads do not wait for memory.
+            for c in out.iter().skip(start + 2 * LANES).take(LANES) {
+                state.prefetch_quadrics(c.a, c.b);
+            }
+            let end = (start + LANES).min(out.len());
+            let group = &mut out[start..end];
             // A short last group repeats its first edge.
             let edges = std::array::from_fn(|i| {
                 let c = group.get(i).unwrap_or(&group[0]);
@@ -249,6 +256,24 @@ const BLOCK_PICKS: usize = 512;
 /// Blocks at most (a constant, not the thread count, so that the result is the same for any).
 const MAX_BLOCKS: usize = 8;
 
+/// Asks for what the picks after `picks[i]` will read to be brought into the caches, in a
+/// pipeline: the ends' spans, quadrics and positions three picks ahead, their face lists two
+/// ahead (the spans are there by then), their faces one ahead (so are the lists). A pick's
+/// reads chain (span, list, face, corners), so without this each waits for the one before;
+/// a pick's work is longer than a read from memory, so one pick ahead per step is enough.
+#[inline(always)]
+fn prefetch_ahead(block: &Block, picks: &[Pick], i: usize) {
+    if let Some(p) = picks.get(i + 3) {
+        block.prefetch_ends(p.low, p.high);
+    }
+    if let Some(p) = picks.get(i + 2) {
+        block.prefetch_lists(p.low, p.high);
+    }
+    if let Some(p) = picks.get(i + 1) {
+        block.prefetch_faces(p.low, p.high);
+    }
+}
+
 /// Runs one round's picks (sorted by their ends) up to the target: whether each was performed.
 /// With many picks, in blocks of vertices (cut between picks, so each holds an equal share) in
 /// parallel, each up to its share of the faces still to remove; those whose neighbourhood left
@@ -292,6 +317,12 @@ fn apply_round(
     let mut whole = state.blocks(&[], true);
     let block = &mut whole[0];
     let mut acc = Outcome::default();
+    // After the parallel runs only a few picks are left, scattered through `picks`.
+    let rest: Vec<Pick> = (picks.iter().zip(&verdicts))
+        .filter(|(_, v)| **v == Verdict::Defer)
+        .map(|(p, _)| *p)
+        .collect();
+    let mut next = 0;
     for (
         &Pick {
             low: a, high: b, ..
@@ -302,6 +333,8 @@ fn apply_round(
         if *v != Verdict::Defer {
             continue;
         }
+        prefetch_ahead(block, &rest, next);
+        next += 1;
         if live - block.removed_faces() <= target {
             *v = Verdict::Reject;
             continue;
@@ -362,13 +395,18 @@ fn run_blocks(
         .map(|(block, (first, mine))| {
             let mut acc = Outcome::default();
             let budget = to_remove * mine.len() / picks.len();
+            let own = &picks[first..first + mine.len()];
             for (
-                v,
-                &Pick {
-                    low: a, high: b, ..
-                },
-            ) in mine.iter_mut().zip(&picks[first..])
+                i,
+                (
+                    v,
+                    &Pick {
+                        low: a, high: b, ..
+                    },
+                ),
+            ) in mine.iter_mut().zip(own).enumerate()
             {
+                prefetch_ahead(block, own, i);
                 if block.removed_faces() >= budget {
                     *v = Verdict::Reject;
                 } else if block.owns(b) {

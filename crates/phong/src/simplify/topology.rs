@@ -205,6 +205,12 @@ impl Adjacency {
         }
     }
 
+    /// Asks for `v`'s span (start and length) to be brought into the caches.
+    #[inline(always)]
+    pub fn prefetch_span(&self, v: u32) {
+        crate::simd::prefetch(&self.spans, v as usize);
+    }
+
     /// The faces around `v`.
     #[inline]
     pub fn faces(&self, v: u32) -> &[u32] {
