@@ -10,6 +10,7 @@
 //! same normal and the vertex is not split.
 
 use super::Mesh;
+use super::fan_tree::FanTree;
 use super::normals::face_normal_weighted;
 use super::weld::weld_by_position;
 use glam::Vec3;
@@ -171,28 +172,53 @@ fn smooth(mesh: &Mesh, crease_angle: f32) -> Vec<[Vec3; 3]> {
     let unit: Vec<Vec3> = weighted.par_iter().map(|n| n.normalize_or_zero()).collect();
     let cos_crease = crease_angle.to_radians().cos();
     let faces_at = |w: usize| &around[starts[w] as usize..starts[w + 1] as usize];
-    let shared: Vec<Option<Vec3>> = (0..welded)
+    let around: Vec<Around> = (0..welded)
         .into_par_iter()
-        .map(|w| shared_normal(faces_at(w), &weighted, &unit, cos_crease))
+        .map(|w| {
+            let faces = faces_at(w);
+            match shared_normal(faces, &weighted, &unit, cos_crease) {
+                Some(n) => Around::Shared(n),
+                None if faces.len() > CORNER_SUMS_MAX => {
+                    Around::Tree(FanTree::new(faces, &weighted, &unit))
+                }
+                None => Around::Corners,
+            }
+        })
         .collect();
     (mesh.indices.par_iter().enumerate())
         .map(|(f, t)| {
             t.map(|v| {
                 let w = weld[v as usize] as usize;
-                if let Some(n) = shared[w] {
-                    return n;
+                match &around[w] {
+                    Around::Shared(n) => *n,
+                    Around::Tree(tree) => tree.normal_within(unit[f], cos_crease, &weighted, &unit),
+                    Around::Corners => sum_in_order(faces_at(w), &weighted, |g| {
+                        unit[g as usize].dot(unit[f]) >= cos_crease
+                    }),
                 }
-                sum_in_order(faces_at(w), &weighted, |g| {
-                    unit[g as usize].dot(unit[f]) >= cos_crease
-                })
             })
         })
         .collect()
 }
 
+/// How the corners at one position get their normals.
+enum Around {
+    /// All the same ([`shared_normal`]).
+    Shared(Vec3),
+    /// Each from the fan's tree (more than [`CORNER_SUMS_MAX`] faces).
+    Tree(FanTree),
+    /// Each by its own sum over the position's faces.
+    Corners,
+}
+
 /// Positions whose faces have more distinct unit normals than this take the corner by corner
 /// sums (the test of all pairs is quadratic).
 const SHARED_UNITS_MAX: usize = 16;
+
+/// Fans of more faces than this (and no shared normal) take their corners' sums from a
+/// [`FanTree`]: one sum over the fan per corner is quadratic in the fan's size (a cone of
+/// 80,000 faces took seconds). Smaller ones sum in face order, corner by corner.
+const CORNER_SUMS_MAX: usize = 64;
 
 /// The normal that every corner at a position gets when each of its `faces` (in face order, a
 /// degenerate face's repeat next to it) is within the crease of every other: then each corner
@@ -430,6 +456,45 @@ mod tests {
                     bits(smooth_corner_by_corner(&mesh, crease)),
                     "crease {crease}"
                 );
+            }
+        }
+    }
+
+    /// Fans past [`CORNER_SUMS_MAX`] (a cone's apex of 2000 faces, a wavy one of 1000) take
+    /// their corners' normals from a [`FanTree`]: each within the rounding of two `f32` sums
+    /// in different orders of the corner by corner sum (one face more or fewer would move it
+    /// a hundred times as far), and the vertices split the same way (corners that take the
+    /// same faces share a normal in both).
+    #[test]
+    fn large_fans_match_the_corner_by_corner_sums() {
+        let cone = |n: u32, z: &dyn Fn(f32) -> f32| {
+            let mut mesh = Mesh::default();
+            mesh.positions.push(Vec3::ZERO);
+            mesh.positions.extend((0..n).map(|i| {
+                let a = i as f32 * std::f32::consts::TAU / n as f32;
+                Vec3::new(a.cos(), a.sin(), z(a))
+            }));
+            mesh.indices
+                .extend((0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]));
+            mesh
+        };
+        for mesh in [
+            cone(2000, &|_| -0.8),
+            cone(1000, &|a| 0.6 * (5.0 * a).sin()),
+        ] {
+            for crease in [DEFAULT_CREASE_ANGLE, 20.0, 5.0] {
+                let (tree, corners) = (
+                    smooth(&mesh, crease),
+                    smooth_corner_by_corner(&mesh, crease),
+                );
+                for (a, b) in tree.iter().flatten().zip(corners.iter().flatten()) {
+                    assert!(
+                        (*a - *b).length() < 1e-5,
+                        "crease {crease}: {a} against {b}"
+                    );
+                }
+                let count = |c: &[[Vec3; 3]]| split_by_one_map(&mesh, c).positions.len();
+                assert_eq!(count(&tree), count(&corners), "crease {crease}");
             }
         }
     }

@@ -11,6 +11,7 @@
 
 mod base64;
 pub mod corner_normals;
+mod fan_tree;
 mod gltf_io;
 pub(crate) mod info;
 pub mod material;
