@@ -216,8 +216,8 @@ enum Around {
 const SHARED_UNITS_MAX: usize = 16;
 
 /// Fans of more faces than this (and no shared normal) take their corners' sums from a
-/// [`FanTree`]: one sum over the fan per corner is quadratic in the fan's size (a cone of
-/// 80,000 faces took seconds). Smaller ones sum in face order, corner by corner.
+/// [`FanTree`]: one sum over the fan per corner is quadratic in the fan's size (a finely cut
+/// cone's apex). Smaller ones sum in face order, corner by corner.
 const CORNER_SUMS_MAX: usize = 64;
 
 /// The normal that every corner at a position gets when each of its `faces` (in face order, a

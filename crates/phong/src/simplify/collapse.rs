@@ -52,6 +52,16 @@ pub(crate) fn pack_direction(n: Vec3) -> [i8; 3] {
         .map(|c| (c + 0.5f32.copysign(c)) as i8)
 }
 
+/// Asks for `quad[i]` to be brought into the caches (nothing when `i` is past the end).
+#[inline(always)]
+fn prefetch_quadric(quad: &[Quadric], i: usize) {
+    crate::simd::prefetch(quad, i);
+    // A quadric is 88 bytes: its end may be on the next line.
+    if i < quad.len() {
+        crate::simd::prefetch(quad, i + 1);
+    }
+}
+
 /// The mesh being simplified.
 pub(crate) struct State {
     pub pos: Vec<Vec3>,
@@ -145,10 +155,8 @@ impl State {
     /// Asks for the quadrics of `a` and `b` to be brought into the caches.
     #[inline(always)]
     pub fn prefetch_quadrics(&self, a: u32, b: u32) {
-        for v in [a as usize, b as usize] {
-            crate::simd::prefetch(&self.quad, v);
-            // A quadric is 88 bytes: its end may be on the next line.
-            crate::simd::prefetch(&self.quad, v + 1);
+        for v in [a, b] {
+            prefetch_quadric(&self.quad, v as usize);
         }
     }
 
@@ -299,10 +307,9 @@ impl Block<'_> {
     pub fn prefetch_ends(&self, a: u32, b: u32) {
         for v in [a, b] {
             self.adj.prefetch_span(v);
+            // Past the end (nothing asked) when the block does not own `v`.
             let local = v.wrapping_sub(self.range.start) as usize;
-            crate::simd::prefetch(self.quad, local);
-            // A quadric is 88 bytes: its end may be on the next line.
-            crate::simd::prefetch(&self.quad[..], local.wrapping_add(1));
+            prefetch_quadric(self.quad, local);
             crate::simd::prefetch(self.pos, local);
         }
     }
