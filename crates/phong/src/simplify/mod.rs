@@ -29,6 +29,7 @@
 //! assert!(out.triangles_after <= 200 && out.triangles_after >= 198);
 //! ```
 
+mod boundary;
 mod collapse;
 pub mod error;
 mod parallel;
@@ -44,15 +45,13 @@ mod tests;
 pub use topology::{ManifoldReport, manifold_report};
 
 use crate::mesh::Mesh;
+use boundary::boundary_penalty;
 use collapse::State;
 use glam::Vec3;
 use parallel::{MIN_TASK, with_spinner};
 use quadric::{Quadric, dvec};
 use rayon::prelude::*;
 use topology::Adjacency;
-
-/// Weight of a boundary edge's penalty plane, per unit of squared edge length.
-const BOUNDARY_WEIGHT: f64 = 4.0;
 
 /// What to simplify to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -184,80 +183,6 @@ fn face_plane(p: [Vec3; 3]) -> Plane {
         n: (n / len).as_vec3().to_array(),
         weight: (0.5 * len).min(f64::from(f32::MAX)) as f32,
     }
-}
-
-/// The penalty quadric of `v`'s boundary edges (those with one face; edges with more than two
-/// faces count too, so non-manifold seams are kept in place), and whether there are any.
-fn boundary_penalty(v: u32, pos: &[Vec3], faces: &[[u32; 3]], adj: &Adjacency) -> (Quadric, bool) {
-    let fs = adj.faces(v);
-    if closed_fan(v, fs, faces) {
-        return (Quadric::default(), false);
-    }
-    let mut q = Quadric::default();
-    let mut on_boundary = false;
-    for (i, &f) in fs.iter().enumerate() {
-        let t = faces[f as usize];
-        for w in t {
-            let has_w = |g: &u32| faces[*g as usize].contains(&w);
-            // Each neighbour once, from its first face (the lists are in face order).
-            if w == v || fs[..i].iter().any(has_w) {
-                continue;
-            }
-            if fs[i + 1..].iter().filter(|g| has_w(g)).count() == 1 {
-                continue;
-            }
-            on_boundary = true;
-            let t = t.map(|i| dvec(pos[i as usize]));
-            let (pv, pw) = (dvec(pos[v as usize]), dvec(pos[w as usize]));
-            let normal = (t[1] - t[0]).cross(t[2] - t[0]);
-            let edge = pw - pv;
-            let side = edge.cross(normal).normalize_or_zero();
-            q += Quadric::from_plane(side, pv, BOUNDARY_WEIGHT * edge.length_squared());
-        }
-    }
-    (q, on_boundary)
-}
-
-/// Whether every edge at `v` has exactly two of `v`'s faces: the vertices after `v` in its
-/// faces are distinct and are the vertices before it (then each neighbour is in exactly one
-/// face as the one after and one as the one before). A quick test for the common case; fans of
-/// more than 16 faces are left to the general one.
-fn closed_fan(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
-    match fs.len() {
-        0 => false,
-        1..=8 => closed_fan_n::<8>(v, fs, faces),
-        9..=16 => closed_fan_n::<16>(v, fs, faces),
-        _ => false,
-    }
-}
-
-/// [`closed_fan`] for fans of at most `N` faces: `N` × `N` comparisons, every one made, so that
-/// no loop's length depends on the fan's (a loop that ends at a varying count mispredicts its
-/// exit, once per vertex).
-#[inline(always)]
-fn closed_fan_n<const N: usize>(v: u32, fs: &[u32], faces: &[[u32; 3]]) -> bool {
-    // Padded with a value that is no vertex.
-    let (mut next, mut prev) = ([u32::MAX; N], [u32::MAX; N]);
-    for (i, &f) in fs.iter().enumerate() {
-        // The corners after `v` in the face's winding (by selects: which is `v` is a coin toss).
-        let [t0, t1, t2] = faces[f as usize];
-        (next[i], prev[i]) = if t0 == v {
-            (t1, t2)
-        } else if t1 == v {
-            (t2, t0)
-        } else {
-            (t0, t1)
-        };
-    }
-    // Each value of `next` once in `next` and once in `prev` (of the same length): then the
-    // values are distinct and `prev` is a permutation of them. Pairwise counts, without
-    // branches on the comparisons (searches that stop early mispredict their exits); the
-    // padding's counts are not looked at.
-    (0..N).fold(true, |ok, i| {
-        let w = next[i];
-        let count = |l: &[u32; N]| l.iter().map(|&x| u32::from(x == w)).sum::<u32>();
-        ok & ((i >= fs.len()) | ((count(&next) == 1) & (count(&prev) == 1)))
-    })
 }
 
 /// The live vertices (in input order) and faces (in input order; [`State::compact`]ed) as a

@@ -1,6 +1,7 @@
 //! Tests of [`simplify`](super::simplify) on built-in shapes and (with the shared meshes) on
 //! the Stanford bunny.
 
+use super::boundary::closed_fan;
 use super::error::{Bvh, surface_error};
 use super::*;
 use crate::mesh::shapes;
