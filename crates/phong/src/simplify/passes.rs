@@ -301,9 +301,7 @@ fn apply_round(
         let at = |num: usize, den: usize| picks[num * picks.len() / den].low;
         let cuts: Vec<u32> = (1..blocks).map(|i| at(i, blocks)).collect();
         run_blocks(state, picks, &mut verdicts, &cuts, &ctx, out);
-        let deferred: Vec<usize> = (0..picks.len())
-            .filter(|&i| verdicts[i] == Verdict::Defer)
-            .collect();
+        let deferred = deferred(&verdicts);
         let again: Vec<Pick> = deferred.iter().map(|&i| picks[i]).collect();
         let mut second = vec![Verdict::Defer; again.len()];
         let cuts: Vec<u32> = (0..blocks).map(|i| at(2 * i + 1, 2 * blocks)).collect();
@@ -318,28 +316,24 @@ fn apply_round(
     let block = &mut whole[0];
     let mut acc = Outcome::default();
     // After the parallel runs only a few picks are left, scattered through `picks`.
-    let rest: Vec<Pick> = (picks.iter().zip(&verdicts))
-        .filter(|(_, v)| **v == Verdict::Defer)
-        .map(|(p, _)| *p)
-        .collect();
-    let mut next = 0;
+    let rest = deferred(&verdicts);
+    let rest_picks: Vec<Pick> = rest.iter().map(|&i| picks[i]).collect();
     for (
-        &Pick {
-            low: a, high: b, ..
-        },
-        v,
-    ) in picks.iter().zip(verdicts.iter_mut())
+        n,
+        (
+            &i,
+            &Pick {
+                low: a, high: b, ..
+            },
+        ),
+    ) in rest.iter().zip(&rest_picks).enumerate()
     {
-        if *v != Verdict::Defer {
-            continue;
-        }
-        prefetch_ahead(block, &rest, next);
-        next += 1;
-        if live - block.removed_faces() <= target {
-            *v = Verdict::Reject;
-            continue;
-        }
-        *v = try_collapse(block, a, b, &ctx, &mut acc);
+        prefetch_ahead(block, &rest_picks, n);
+        verdicts[i] = if live - block.removed_faces() <= target {
+            Verdict::Reject
+        } else {
+            try_collapse(block, a, b, &ctx, &mut acc)
+        };
     }
     out.merge(acc);
     let summary = block.summary();
@@ -348,6 +342,13 @@ fn apply_round(
     verdicts
         .iter()
         .map(|v| matches!(v, Verdict::Allow(_)))
+        .collect()
+}
+
+/// The positions of the picks still [`Verdict::Defer`], in order.
+fn deferred(verdicts: &[Verdict]) -> Vec<usize> {
+    (0..verdicts.len())
+        .filter(|&i| verdicts[i] == Verdict::Defer)
         .collect()
 }
 
