@@ -301,8 +301,7 @@ fn apply_round(
         let at = |num: usize, den: usize| picks[num * picks.len() / den].low;
         let cuts: Vec<u32> = (1..blocks).map(|i| at(i, blocks)).collect();
         run_blocks(state, picks, &mut verdicts, &cuts, &ctx, out);
-        let deferred = deferred(&verdicts);
-        let again: Vec<Pick> = deferred.iter().map(|&i| picks[i]).collect();
+        let (deferred, again) = deferred(picks, &verdicts);
         let mut second = vec![Verdict::Defer; again.len()];
         let cuts: Vec<u32> = (0..blocks).map(|i| at(2 * i + 1, 2 * blocks)).collect();
         run_blocks(state, &again, &mut second, &cuts, &ctx, out);
@@ -316,23 +315,13 @@ fn apply_round(
     let block = &mut whole[0];
     let mut acc = Outcome::default();
     // After the parallel runs only a few picks are left, scattered through `picks`.
-    let rest = deferred(&verdicts);
-    let rest_picks: Vec<Pick> = rest.iter().map(|&i| picks[i]).collect();
-    for (
-        n,
-        (
-            &i,
-            &Pick {
-                low: a, high: b, ..
-            },
-        ),
-    ) in rest.iter().zip(&rest_picks).enumerate()
-    {
+    let (rest, rest_picks) = deferred(picks, &verdicts);
+    for (n, (&i, pick)) in rest.iter().zip(&rest_picks).enumerate() {
         prefetch_ahead(block, &rest_picks, n);
         verdicts[i] = if live - block.removed_faces() <= target {
             Verdict::Reject
         } else {
-            try_collapse(block, a, b, &ctx, &mut acc)
+            try_collapse(block, pick.low, pick.high, &ctx, &mut acc)
         };
     }
     out.merge(acc);
@@ -345,11 +334,13 @@ fn apply_round(
         .collect()
 }
 
-/// The positions of the picks still [`Verdict::Defer`], in order.
-fn deferred(verdicts: &[Verdict]) -> Vec<usize> {
+/// The positions of the picks still [`Verdict::Defer`] in `verdicts`, in order, and those
+/// picks.
+fn deferred(picks: &[Pick], verdicts: &[Verdict]) -> (Vec<usize>, Vec<Pick>) {
     (0..verdicts.len())
         .filter(|&i| verdicts[i] == Verdict::Defer)
-        .collect()
+        .map(|i| (i, picks[i]))
+        .unzip()
 }
 
 /// The bounds of a round's collapses.
