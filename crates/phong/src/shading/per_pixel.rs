@@ -22,7 +22,7 @@ use crate::pipeline::sample_planes::TILE_PIXELS;
 use crate::pipeline::segment::Segment;
 use crate::pipeline::setup::ScreenTri;
 
-use crate::shadow::{MeanVisibility, Occluders};
+use crate::shadow::Occluders;
 use crate::world::World;
 use glam::Vec3;
 
@@ -336,13 +336,11 @@ impl Packet {
         };
         let lights = &inputs.world.lights;
         self.visibility.resize(lights.len(), [1.0; LANES]);
-        // Each shown lane's point, shading normal and face normal (lanes of one triangle share
-        // the last one computed).
-        let mut points = [None; LANES];
+        // Each shown lane's face normal (lanes of one triangle share the last one computed).
         let mut faces: Lane3 = [[0.0; LANES]; 3];
         let mut face_of: Option<(u32, Vec3)> = None;
         let mut shown_lanes = 0u32;
-        for (k, point) in points.iter_mut().enumerate() {
+        for k in 0..LANES {
             let (shown, slot) = self.lane_slot(k);
             if !shown {
                 continue;
@@ -357,42 +355,52 @@ impl Packet {
                     face
                 }
             };
-            let p = Vec3::new(self.p[0][k], self.p[1][k], self.p[2][k]);
-            let n = Vec3::new(self.n[0][k], self.n[1][k], self.n[2][k]);
-            *point = Some([p, n, face]);
             for c in 0..3 {
                 faces[c][k] = face[c];
             }
         }
-        let mut seen = [MeanVisibility::default(); LANES];
+        // Each lane's running mean of its visibilities (`shadow::MeanVisibility` lane-parallel).
+        let (mut sum, mut count) = ([0.0f32; LANES], [0u32; LANES]);
         for (i, light) in lights.iter().enumerate() {
-            let casts = occluders.casts(i);
             let visibility = &mut self.visibility[i];
-            if let Some(maps) = occluders.light_maps(i).filter(|_| casts) {
+            if !occluders.casts(i) {
+                *visibility = [1.0; LANES];
+                continue;
+            }
+            if let Some(maps) = occluders.light_maps(i) {
                 // The lanes' lookups in this light's maps at once: the directions first.
                 let (to_light, looked_up) =
                     lighting_directions(light, &self.p, &self.n, shown_lanes);
                 let lit = maps.visibility_lanes(&self.p, &faces, &to_light, looked_up);
                 for k in 0..LANES {
-                    visibility[k] = match (looked_up >> k) & 1 {
-                        1 => seen[k].add(lit[k]),
-                        _ => 1.0,
-                    };
+                    let looked = (looked_up >> k) & 1 == 1;
+                    visibility[k] = if looked { lit[k] } else { 1.0 };
+                    sum[k] = if looked { sum[k] + lit[k] } else { sum[k] };
+                    count[k] += looked as u32;
                 }
                 continue;
             }
-            for (k, point) in points.iter().enumerate() {
-                visibility[k] = match point {
-                    Some([p, n, face]) if casts => match lighting_direction(light, *p, *n) {
-                        Some(to_light) => seen[k].add(occluders.visibility(i, *p, *face, to_light)),
-                        None => 1.0,
-                    },
-                    _ => 1.0,
-                };
+            for k in 0..LANES {
+                visibility[k] = 1.0;
+                if (shown_lanes >> k) & 1 == 0 {
+                    continue;
+                }
+                let lane = |v: &Lane3| Vec3::new(v[0][k], v[1][k], v[2][k]);
+                let (p, n) = (lane(&self.p), lane(&self.n));
+                if let Some(to_light) = lighting_direction(light, p, n) {
+                    let v = occluders.visibility(i, p, lane(&faces), to_light);
+                    visibility[k] = v;
+                    sum[k] += v;
+                    count[k] += 1;
+                }
             }
         }
-        for (shadow, seen) in self.shadow.0.iter_mut().zip(&seen) {
-            *shadow = seen.value();
+        for k in 0..LANES {
+            self.shadow.0[k] = if count[k] == 0 {
+                1.0
+            } else {
+                sum[k] / count[k] as f32
+            };
         }
         true
     }

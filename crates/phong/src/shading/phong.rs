@@ -383,7 +383,8 @@ fn unit_directions_to(position: Vec3, p: &Lane3, to_light: &mut Lane3) -> Lane {
         ];
         let length = (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]).sqrt();
         let rcp = 1.0 / length;
-        let unit = rcp.is_finite() && rcp > 0.0;
+        // `rcp` finite and positive, in compares that vectorise.
+        let unit = (rcp > 0.0) & (rcp < f32::INFINITY);
         for c in 0..3 {
             to_light[c][k] = if unit { offset[c] * rcp } else { 0.0 };
         }
@@ -433,16 +434,26 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
             }
         }
     }
-    let mut lit = 0;
+    // `can_light` per lane, as all-ones masks from compares that vectorise (`f > 0 & f < ∞`
+    // is `!(f is NaN | f ≤ 0 | f is infinite)`), then the unlit lanes' directions zeroed.
+    let mut lights = [0u32; LANES];
     for k in 0..LANES {
-        let lane = |v: &Lane3| Vec3::new(v[0][k], v[1][k], v[2][k]);
-        if (lanes >> k) & 1 == 1 && can_light(f_att[k], lane(&to_light), lane(n)) {
-            lit |= 1 << k;
-        } else {
-            for component in &mut to_light {
-                component[k] = 0.0;
-            }
+        let [x, y, z] = [to_light[0][k], to_light[1][k], to_light[2][k]];
+        let f = f_att[k];
+        let f_lights = (f > 0.0) & (f < f32::INFINITY);
+        let some_direction = (x != 0.0) | (y != 0.0) | (z != 0.0);
+        let facing = n[0][k] * x + n[1][k] * y + n[2][k] * z > 0.0;
+        let asked = (lanes >> k) & 1 == 1;
+        lights[k] = 0u32.wrapping_sub(u32::from(asked & f_lights & some_direction & facing));
+    }
+    for component in &mut to_light {
+        for k in 0..LANES {
+            component[k] = f32::from_bits(component[k].to_bits() & lights[k]);
         }
+    }
+    let mut lit = 0;
+    for (k, &mask) in lights.iter().enumerate() {
+        lit |= (mask & 1) << k;
     }
     (to_light, lit)
 }

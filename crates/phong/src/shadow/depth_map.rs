@@ -137,6 +137,16 @@ impl Block<'_> {
     pub fn at(&self, i: usize, j: usize) -> f32 {
         self.texels[self.first + j * TILE + i]
     }
+
+    /// The block's 16 texels, row by row (texel (i, j) at `4 j + i`).
+    #[inline(always)]
+    pub fn texels(&self) -> [f32; 16] {
+        let mut out = [0.0; 16];
+        for (j, row) in out.chunks_exact_mut(4).enumerate() {
+            row.copy_from_slice(&self.texels[self.first + j * TILE..][..4]);
+        }
+        out
+    }
 }
 
 /// The depth-only drawing of one tile, as a [`Kernel`].

@@ -29,7 +29,7 @@ use super::settings::ShadowFilter;
 use crate::shading::lanes::{LANES, Lane, Lane3};
 use crate::shading::{Light, LightKind};
 use crate::simd::SimdLevel;
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 /// Depth bias per unit of `tan θ`, in texels.
 pub(crate) const SLOPE_BIAS: f32 = 3.0;
@@ -138,6 +138,9 @@ impl LightMaps {
     /// are 1.
     #[inline(always)]
     pub fn visibility_lanes(&self, p: &Lane3, face: &Lane3, to_light: &Lane3, lanes: u32) -> Lane {
+        if lanes == 0 {
+            return [1.0; LANES];
+        }
         let mut n = [[0.0; LANES]; 3];
         let (mut sin_theta, mut tan_theta) = ([0.0; LANES], [0.0; LANES]);
         for k in 0..LANES {
@@ -152,13 +155,24 @@ impl LightMaps {
             sin_theta[k] = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
             tan_theta[k] = sin_theta[k] / cos_theta;
         }
-        let mut map_of = [0usize; LANES];
-        if let Some(eye) = self.cube {
-            for (k, map) in map_of.iter_mut().enumerate() {
-                *map = cube_face(Vec3::new(p[0][k], p[1][k], p[2][k]) - eye);
-            }
+        let map_of = match self.cube {
+            Some(eye) => cube_faces(p, eye),
+            None => [0; LANES],
+        };
+        // Almost always every lane reads one map (a packet is a few neighbouring pixels): its
+        // footprint and projection are then applied lane-parallel from its own numbers.
+        let first = map_of[lanes.trailing_zeros() as usize];
+        let mut one_map = true;
+        for (k, &map) in map_of.iter().enumerate() {
+            one_map &= (lanes >> k) & 1 == 0 || map == first;
         }
-        let w = self.footprints(p, &map_of);
+        let w = match one_map {
+            true => footprints(&self.maps[first].projection.footprint, p),
+            false => std::array::from_fn(|k| {
+                let at = Vec3::new(p[0][k], p[1][k], p[2][k]);
+                self.maps[map_of[k]].projection.footprint.at(at)
+            }),
+        };
         let mut q = [[0.0; LANES]; 3];
         for k in 0..LANES {
             let (along_n, along_l) = (
@@ -170,87 +184,41 @@ impl LightMaps {
                 q[c][k] = offset + to_light[c][k] * along_l;
             }
         }
-        let at = self.windows(&q, &map_of);
-        // Plain loops here: `array::from_fn` around the filter was compiled as a function of
-        // its own, outside the shading kernel and its instruction set.
         let mut lit = [1.0; LANES];
-        for k in 0..LANES {
-            if (lanes >> k) & 1 == 1 {
-                let at = Vec3::new(at[0][k], at[1][k], at[2][k]);
-                lit[k] = self.filtered(&self.maps[map_of[k]], at);
+        if !one_map {
+            // Lanes on either side of a cube's edge: each lane on its own.
+            for k in 0..LANES {
+                if (lanes >> k) & 1 == 1 {
+                    let map = &self.maps[map_of[k]];
+                    let at = map
+                        .projection
+                        .window(Vec3::new(q[0][k], q[1][k], q[2][k]), self.size);
+                    lit[k] = self.filtered(map, at);
+                }
+            }
+            return lit;
+        }
+        let map = &self.maps[first];
+        let at = windows(&map.projection.clip_from_world, &q, self.size);
+        match self.filter {
+            ShadowFilter::Hard => {
+                for k in 0..LANES {
+                    if (lanes >> k) & 1 == 1 {
+                        let at = Vec3::new(at[0][k], at[1][k], at[2][k]);
+                        lit[k] = self.filtered(map, at);
+                    }
+                }
+            }
+            ShadowFilter::Pcf => {
+                let kernel = PcfLanes::new(&at);
+                for k in 0..LANES {
+                    if (lanes >> k) & 1 == 1 {
+                        lit[k] = kernel.lane(&map.depth, k);
+                    }
+                }
             }
         }
         lit
-    }
-
-    /// Each lane's texel size at `p` in its map ([`Footprint::at`], the same arithmetic).
-    #[inline(always)]
-    fn footprints(&self, p: &Lane3, map_of: &[usize; LANES]) -> Lane {
-        // An orthographic map is its light's only one (a directional light's), so every lane
-        // reads it; the maps of cube faces and spot lights are perspective ones.
-        if let Footprint::Constant(w) = self.maps[0].projection.footprint {
-            return [w; LANES];
-        }
-        // The lanes' eyes, axes and scales.
-        let (mut eye, mut forward, mut per_distance) =
-            ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [0.0; LANES]);
-        for k in 0..LANES {
-            if let Footprint::Perspective {
-                eye: e,
-                forward: f,
-                per_distance: d,
-            } = self.maps[map_of[k]].projection.footprint
-            {
-                for c in 0..3 {
-                    eye[c][k] = e[c];
-                    forward[c][k] = f[c];
-                }
-                per_distance[k] = d;
-            }
-        }
-        let mut w = [0.0; LANES];
-        for k in 0..LANES {
-            let to_p = [0, 1, 2].map(|c| p[c][k] - eye[c][k]);
-            let depth =
-                (to_p[0] * forward[0][k] + to_p[1] * forward[1][k] + to_p[2] * forward[2][k])
-                    .max(1e-6);
-            let r2 = to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2];
-            w[k] = per_distance[k] * r2 / depth;
-        }
-        w
-    }
-
-    /// Each lane's point `q` in its map's window coordinates ([`MapProjection::window`]: glam's
-    /// matrix product adds the columns' products in order, x, y, z, then w times 1).
-    #[inline(always)]
-    fn windows(&self, q: &Lane3, map_of: &[usize; LANES]) -> Lane3 {
-        // The lanes' matrices, column-major as glam keeps them.
-        let mut m = [[0.0; LANES]; 16];
-        for k in 0..LANES {
-            let cols = self.maps[map_of[k]]
-                .projection
-                .clip_from_world
-                .to_cols_array();
-            for (i, v) in cols.into_iter().enumerate() {
-                m[i][k] = v;
-            }
-        }
-        let s = self.size as f32;
-        let mut at = [[0.0; LANES]; 3];
-        for k in 0..LANES {
-            let mut clip = [0.0; 4];
-            for (c, clip) in clip.iter_mut().enumerate() {
-                *clip = m[c][k] * q[0][k]
-                    + m[4 + c][k] * q[1][k]
-                    + m[8 + c][k] * q[2][k]
-                    + m[12 + c][k] * 1.0;
-            }
-            let ndc = [0, 1, 2].map(|c| clip[c] / clip[3]);
-            at[0][k] = (ndc[0] + 1.0) * 0.5 * s;
-            at[1][k] = (1.0 - ndc[1]) * 0.5 * s;
-            at[2][k] = 0.5 * ndc[2] + 0.5;
-        }
-        at
     }
 
     /// The filter's visibility at window position `at` of `map`.
@@ -262,6 +230,142 @@ impl LightMaps {
                 if lit { 1.0 } else { 0.0 }
             }
             ShadowFilter::Pcf => pcf(&map.depth, at),
+        }
+    }
+}
+
+/// Each lane's cube face ([`cube_face`] of `p − eye`, the same comparisons without branches).
+#[inline(always)]
+fn cube_faces(p: &Lane3, eye: Vec3) -> [usize; LANES] {
+    let mut faces = [0; LANES];
+    for (k, face) in faces.iter_mut().enumerate() {
+        let d = [p[0][k] - eye.x, p[1][k] - eye.y, p[2][k] - eye.z];
+        let a = d.map(f32::abs);
+        let x_wins = (a[0] >= a[1]) & (a[0] >= a[2]);
+        let y_wins = a[1] >= a[2];
+        let axis = if x_wins {
+            0
+        } else if y_wins {
+            1
+        } else {
+            2
+        };
+        *face = 2 * axis + usize::from(!(d[axis] >= 0.0));
+    }
+    faces
+}
+
+/// Each lane's texel size at `p` in one map ([`Footprint::at`], the same arithmetic).
+#[inline(always)]
+fn footprints(footprint: &Footprint, p: &Lane3) -> Lane {
+    match *footprint {
+        Footprint::Constant(w) => [w; LANES],
+        Footprint::Perspective {
+            eye,
+            forward,
+            per_distance,
+        } => {
+            let mut w = [0.0; LANES];
+            for k in 0..LANES {
+                let to_p = [p[0][k] - eye.x, p[1][k] - eye.y, p[2][k] - eye.z];
+                let depth =
+                    (to_p[0] * forward.x + to_p[1] * forward.y + to_p[2] * forward.z).max(1e-6);
+                let r2 = to_p[0] * to_p[0] + to_p[1] * to_p[1] + to_p[2] * to_p[2];
+                w[k] = per_distance * r2 / depth;
+            }
+            w
+        }
+    }
+}
+
+/// Each lane's point `q` in one map's window coordinates ([`MapProjection::window`]: glam's
+/// matrix product adds the columns' products in order, x, y, z, then w times 1).
+#[inline(always)]
+fn windows(clip_from_world: &Mat4, q: &Lane3, size: u32) -> Lane3 {
+    let m = clip_from_world.to_cols_array();
+    let s = size as f32;
+    let mut at = [[0.0; LANES]; 3];
+    for k in 0..LANES {
+        let mut clip = [0.0; 4];
+        for (c, clip) in clip.iter_mut().enumerate() {
+            *clip = m[c] * q[0][k] + m[4 + c] * q[1][k] + m[8 + c] * q[2][k] + m[12 + c] * 1.0;
+        }
+        let ndc = [0, 1, 2].map(|c| clip[c] / clip[3]);
+        at[0][k] = (ndc[0] + 1.0) * 0.5 * s;
+        at[1][k] = (1.0 - ndc[1]) * 0.5 * s;
+        at[2][k] = 0.5 * ndc[2] + 0.5;
+    }
+    at
+}
+
+/// [`pcf`]'s kernel for the lanes' window positions: where each lane's 4×4 texels start,
+/// their weights, and the filter's value when all 16 comparisons pass, worked out
+/// lane-parallel in [`pcf`]'s operations.
+struct PcfLanes {
+    x0: [i32; LANES],
+    y0: [i32; LANES],
+    z: Lane,
+    wx: [[f32; 4]; LANES],
+    wy: [[f32; 4]; LANES],
+    /// [`weighted_lit`] with every texel passing.
+    all_lit: Lane,
+}
+
+impl PcfLanes {
+    #[inline(always)]
+    fn new(at: &Lane3) -> PcfLanes {
+        let mut kernel = PcfLanes {
+            x0: [0; LANES],
+            y0: [0; LANES],
+            z: at[2],
+            wx: [[0.0; 4]; LANES],
+            wy: [[0.0; 4]; LANES],
+            all_lit: [0.0; LANES],
+        };
+        for k in 0..LANES {
+            let (fx, fy) = (at[0][k] - 0.5, at[1][k] - 0.5);
+            let (bx, by) = (floor(fx), floor(fy));
+            let (tx, ty) = (fx - bx as f32, fy - by as f32);
+            kernel.wx[k] = [1.0 - tx, 1.0, 1.0, tx];
+            kernel.wy[k] = [1.0 - ty, 1.0, 1.0, ty];
+            (kernel.x0[k], kernel.y0[k]) = (bx - 1, by - 1);
+            let mut row = 0.0;
+            for wx in kernel.wx[k] {
+                row += wx;
+            }
+            let mut sum = 0.0;
+            for wy in kernel.wy[k] {
+                sum += wy * row;
+            }
+            kernel.all_lit[k] = sum / 9.0;
+        }
+        kernel
+    }
+
+    /// Lane `k`'s filtered visibility in `depth`: [`pcf`]'s value.
+    #[inline(always)]
+    fn lane(&self, depth: &DepthMap, k: usize) -> f32 {
+        let (x0, y0, z) = (self.x0[k], self.y0[k], self.z[k]);
+        match depth.block(x0, y0) {
+            Some(None) => 1.0,
+            Some(Some(block)) => {
+                // Most lookups pass all 16 comparisons or none; the weighted sum is then a
+                // lane's `all_lit` or 0, with the same bits.
+                let texels = block.texels();
+                // Inside the map the weights are finite, so no comparison failing gives +0 and
+                // every one passing `all_lit`.
+                let (nearest, farthest) = nearest_and_farthest(&texels);
+                if nearest >= z {
+                    self.all_lit[k]
+                } else if farthest < z {
+                    0.0
+                } else {
+                    weighted_lit(self.wx[k], self.wy[k], z, |i, j| texels[j * 4 + i])
+                }
+            }
+            None => weighted_lit(self.wx[k], self.wy[k], z, |i, j| {
+                depth.at(x0 + i as i32, y0 + j as i32)
+            }),
         }
     }
 }
@@ -281,6 +385,27 @@ fn pcf(depth: &DepthMap, at: Vec3) -> f32 {
         Some(Some(block)) => weighted_lit(wx, wy, at.z, |i, j| block.at(i, j)),
         None => weighted_lit(wx, wy, at.z, |i, j| depth.at(x0 + i as i32, y0 + j as i32)),
     }
+}
+
+/// The smallest and the largest of 16 depths, by halves (in compares that vectorise).
+#[inline(always)]
+fn nearest_and_farthest(texels: &[f32; 16]) -> (f32, f32) {
+    let (mut lo, mut hi) = ([0.0; 8], [0.0; 8]);
+    for k in 0..8 {
+        let (a, b) = (texels[k], texels[k + 8]);
+        (lo[k], hi[k]) = (if a < b { a } else { b }, if a > b { a } else { b });
+    }
+    let mut width = 4;
+    while width > 0 {
+        for k in 0..width {
+            let (a, b) = (lo[k], lo[k + width]);
+            lo[k] = if a < b { a } else { b };
+            let (a, b) = (hi[k], hi[k + width]);
+            hi[k] = if a > b { a } else { b };
+        }
+        width /= 2;
+    }
+    (lo[0], hi[0])
 }
 
 /// `⌊x⌋` for the texel coordinates of a lookup (saturating far outside the map; the same as
@@ -361,7 +486,7 @@ mod tests {
             },
         ];
         let mut next = signed_unit_numbers(0x2545_f491_4f6c_dd1d);
-        let mut lanes_compared = 0;
+        let (mut lanes_compared, mut partly_lit) = (0, 0);
         for kind in lights {
             let light = Light {
                 kind,
@@ -385,8 +510,14 @@ mod tests {
                 for round in 0..200 {
                     let (mut p, mut face, mut to_light) =
                         ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+                    // Odd rounds: eight points within 0.02 of each other, as a packet's
+                    // neighbouring pixels (mostly in one cube face); even rounds: anywhere.
+                    let centre = Vec3::new(2.0 * next(), 1.8 * next(), 2.0 * next());
                     for k in 0..LANES {
-                        let at = Vec3::new(2.0 * next(), 1.8 * next(), 2.0 * next());
+                        let at = match round % 2 {
+                            1 => centre + 0.02 * Vec3::new(next(), next(), next()),
+                            _ => Vec3::new(2.0 * next(), 1.8 * next(), 2.0 * next()),
+                        };
                         let n = Vec3::new(next(), next(), next()).normalize_or(Vec3::Y);
                         let l = match kind {
                             LightKind::Directional { direction } => -direction,
@@ -411,11 +542,14 @@ mod tests {
                             "{kind:?} {filter:?} lane {k}"
                         );
                         lanes_compared += usize::from((asked >> k) & 1 == 1 && expected < 1.0);
+                        partly_lit += usize::from(expected > 0.0 && expected < 1.0);
                     }
                 }
             }
         }
         // Shadowed lanes were among them (the comparison is not only of lit points).
         assert!(lanes_compared > 500, "{lanes_compared} shadowed lanes");
+        // And lanes on a shadow's edge, whose filter sums mixed comparisons.
+        assert!(partly_lit > 50, "{partly_lit} lanes partly lit");
     }
 }
