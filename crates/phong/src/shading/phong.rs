@@ -108,6 +108,7 @@ pub enum Attenuation {
 
 impl Attenuation {
     /// `f_att(d)`.
+    #[inline(always)]
     pub fn factor(self, d: f32) -> f32 {
         match self {
             Attenuation::Window { radius } => {
@@ -383,14 +384,41 @@ fn unit_directions_to(position: Vec3, p: &Lane3, to_light: &mut Lane3) -> Lane {
         ];
         let length = (offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]).sqrt();
         let rcp = 1.0 / length;
-        // `rcp` finite and positive, in compares that vectorise.
-        let unit = (rcp > 0.0) & (rcp < f32::INFINITY);
+        // `rcp` finite and positive, in compares that vectorise (`< ∞` would be compiled as a
+        // class test, lane by lane).
+        let unit = (rcp > 0.0) & (rcp <= f32::MAX);
         for c in 0..3 {
             to_light[c][k] = if unit { offset[c] * rcp } else { 0.0 };
         }
         distance[k] = length;
     }
     distance
+}
+
+/// [`Attenuation::factor`] of each lane's distance, the model chosen once for all lanes.
+#[inline(always)]
+fn factors(attenuation: Attenuation, distance: &Lane) -> Lane {
+    let mut f = [1.0; LANES];
+    // Each arm's `factor` is of a known model, so its match folds away inside the lane loop.
+    match attenuation {
+        Attenuation::Window { radius } => {
+            for k in 0..LANES {
+                f[k] = Attenuation::Window { radius }.factor(distance[k]);
+            }
+        }
+        Attenuation::InverseSquare => {
+            for k in 0..LANES {
+                f[k] = Attenuation::InverseSquare.factor(distance[k]);
+            }
+        }
+        Attenuation::Quadratic { .. } => {
+            for k in 0..LANES {
+                f[k] = attenuation.factor(distance[k]);
+            }
+        }
+        Attenuation::None => {}
+    }
+    f
 }
 
 /// [`lighting_direction`] for the lanes `lanes` (bit k: lane k) of the points `p` with unit
@@ -413,9 +441,7 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
             attenuation,
         } => {
             let distance = unit_directions_to(position, p, &mut to_light);
-            for k in 0..LANES {
-                f_att[k] = attenuation.factor(distance[k]);
-            }
+            f_att = factors(attenuation, &distance);
         }
         LightKind::Spot {
             position,
@@ -425,22 +451,22 @@ pub fn lighting_directions(light: &Light, p: &Lane3, n: &Lane3, lanes: u32) -> (
             attenuation,
         } => {
             let distance = unit_directions_to(position, p, &mut to_light);
+            f_att = factors(attenuation, &distance);
             for k in 0..LANES {
                 let cos_t = (-to_light[0][k]) * direction.x
                     + (-to_light[1][k]) * direction.y
                     + (-to_light[2][k]) * direction.z;
-                let cone = spot_factor(cos_t, cos_inner, cos_outer);
-                f_att[k] = attenuation.factor(distance[k]) * cone;
+                f_att[k] *= spot_factor(cos_t, cos_inner, cos_outer);
             }
         }
     }
-    // `can_light` per lane, as all-ones masks from compares that vectorise (`f > 0 & f < ∞`
+    // `can_light` per lane, as all-ones masks from compares that vectorise (`f > 0 & f ≤ MAX`
     // is `!(f is NaN | f ≤ 0 | f is infinite)`), then the unlit lanes' directions zeroed.
     let mut lights = [0u32; LANES];
     for k in 0..LANES {
         let [x, y, z] = [to_light[0][k], to_light[1][k], to_light[2][k]];
         let f = f_att[k];
-        let f_lights = (f > 0.0) & (f < f32::INFINITY);
+        let f_lights = (f > 0.0) & (f <= f32::MAX);
         let some_direction = (x != 0.0) | (y != 0.0) | (z != 0.0);
         let facing = n[0][k] * x + n[1][k] * y + n[2][k] * z > 0.0;
         let asked = (lanes >> k) & 1 == 1;

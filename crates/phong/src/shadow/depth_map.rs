@@ -110,9 +110,11 @@ impl DepthMap {
     /// map's edge.
     #[inline(always)]
     pub fn block(&self, x0: i32, y0: i32) -> Option<Option<Block<'_>>> {
-        let (t, last) = (TILE as i32, self.size as i32 - 4);
-        let inside = x0 >= 0 && y0 >= 0 && x0 <= last && y0 <= last;
-        if !inside || x0 % t > t - 4 || y0 % t > t - 4 {
+        let last = self.size as i32 - 4;
+        let inside = (x0 >= 0) & (y0 >= 0) & (x0 <= last) & (y0 <= last);
+        // Past the tile's last four columns or rows (x0, y0 ≥ 0 here).
+        let straddles = (x0 as usize % TILE > TILE - 4) | (y0 as usize % TILE > TILE - 4);
+        if !inside || straddles {
             return None;
         }
         let (x, y) = (x0 as usize, y0 as usize);
@@ -141,9 +143,11 @@ impl Block<'_> {
     /// The block's 16 texels, row by row (texel (i, j) at `4 j + i`).
     #[inline(always)]
     pub fn texels(&self) -> [f32; 16] {
+        // One bounds check for the four rows.
+        let rows = &self.texels[self.first..self.first + 3 * TILE + 4];
         let mut out = [0.0; 16];
         for (j, row) in out.chunks_exact_mut(4).enumerate() {
-            row.copy_from_slice(&self.texels[self.first + j * TILE..][..4]);
+            row.copy_from_slice(&rows[j * TILE..j * TILE + 4]);
         }
         out
     }
