@@ -355,8 +355,8 @@ impl Packet {
                     face
                 }
             };
-            for c in 0..3 {
-                faces[c][k] = face[c];
+            for (lanes, c) in faces.iter_mut().zip(face.to_array()) {
+                lanes[k] = c;
             }
         }
         // Each lane's running mean of its visibilities (`shadow::MeanVisibility` lane-parallel).

@@ -211,9 +211,9 @@ impl LightMaps {
             }
             ShadowFilter::Pcf => {
                 let kernel = PcfLanes::new(&at);
-                for k in 0..LANES {
+                for (k, lit) in lit.iter_mut().enumerate() {
                     if (lanes >> k) & 1 == 1 {
-                        lit[k] = kernel.lane(&map.depth, k);
+                        *lit = kernel.lane(&map.depth, k);
                     }
                 }
             }
@@ -250,7 +250,9 @@ fn cube_faces(p: &Lane3, eye: Vec3) -> [usize; LANES] {
         } else {
             2
         };
-        *face = 2 * axis + usize::from(!(d[axis] >= 0.0));
+        // Negative or NaN: the second face of the axis, as `cube_face`'s `else`.
+        let non_negative = d[axis] >= 0.0;
+        *face = 2 * axis + usize::from(!non_negative);
     }
     faces
 }
@@ -322,8 +324,8 @@ impl PcfLanes {
             wy: [[0.0; 4]; LANES],
             all_lit: [0.0; LANES],
         };
-        for k in 0..LANES {
-            let (fx, fy) = (at[0][k] - 0.5, at[1][k] - 0.5);
+        for (k, (&x, &y)) in at[0].iter().zip(&at[1]).enumerate() {
+            let (fx, fy) = (x - 0.5, y - 0.5);
             let (bx, by) = (floor(fx), floor(fy));
             let (tx, ty) = (fx - bx as f32, fy - by as f32);
             kernel.wx[k] = [1.0 - tx, 1.0, 1.0, tx];
