@@ -134,12 +134,6 @@ pub(crate) struct Block<'a> {
 }
 
 impl Block<'_> {
-    /// Texel (i, j) of the block, `i, j < 4`.
-    #[inline(always)]
-    pub fn at(&self, i: usize, j: usize) -> f32 {
-        self.texels[self.first + j * TILE + i]
-    }
-
     /// The block's 16 texels, row by row (texel (i, j) at `4 j + i`).
     #[inline(always)]
     pub fn texels(&self) -> [f32; 16] {

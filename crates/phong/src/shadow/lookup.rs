@@ -210,10 +210,14 @@ impl LightMaps {
                 }
             }
             ShadowFilter::Pcf => {
-                let kernel = PcfLanes::new(&at);
+                // The lanes' kernels first, in a loop of their own that vectorises.
+                let mut kernels = [PcfKernel::default(); LANES];
+                for (k, kernel) in kernels.iter_mut().enumerate() {
+                    *kernel = PcfKernel::at(Vec3::new(at[0][k], at[1][k], at[2][k]));
+                }
                 for (k, lit) in lit.iter_mut().enumerate() {
                     if (lanes >> k) & 1 == 1 {
-                        *lit = kernel.lane(&map.depth, k);
+                        *lit = kernels[k].lit(&map.depth);
                     }
                 }
             }
@@ -300,72 +304,66 @@ fn windows(clip_from_world: &Mat4, q: &Lane3, size: u32) -> Lane3 {
     at
 }
 
-/// [`pcf`]'s kernel for the lanes' window positions: where each lane's 4×4 texels start,
-/// their weights, and the filter's value when all 16 comparisons pass, worked out
-/// lane-parallel in [`pcf`]'s operations.
-struct PcfLanes {
-    x0: [i32; LANES],
-    y0: [i32; LANES],
-    z: Lane,
-    wx: [[f32; 4]; LANES],
-    wy: [[f32; 4]; LANES],
+/// The PCF filter at one window position: where its 4×4 texels start, their separable
+/// weights, and the filter's value when all 16 comparisons pass.
+#[derive(Clone, Copy, Default)]
+struct PcfKernel {
+    x0: i32,
+    y0: i32,
+    z: f32,
+    wx: [f32; 4],
+    wy: [f32; 4],
     /// [`weighted_lit`] with every texel passing.
-    all_lit: Lane,
+    all_lit: f32,
 }
 
-impl PcfLanes {
+impl PcfKernel {
+    /// The kernel around window position `at` (x, y in texels, z the depth).
     #[inline(always)]
-    fn new(at: &Lane3) -> PcfLanes {
-        let mut kernel = PcfLanes {
-            x0: [0; LANES],
-            y0: [0; LANES],
-            z: at[2],
-            wx: [[0.0; 4]; LANES],
-            wy: [[0.0; 4]; LANES],
-            all_lit: [0.0; LANES],
-        };
-        for (k, (&x, &y)) in at[0].iter().zip(&at[1]).enumerate() {
-            let (fx, fy) = (x - 0.5, y - 0.5);
-            let (bx, by) = (floor(fx), floor(fy));
-            let (tx, ty) = (fx - bx as f32, fy - by as f32);
-            kernel.wx[k] = [1.0 - tx, 1.0, 1.0, tx];
-            kernel.wy[k] = [1.0 - ty, 1.0, 1.0, ty];
-            (kernel.x0[k], kernel.y0[k]) = (bx - 1, by - 1);
-            let mut row = 0.0;
-            for wx in kernel.wx[k] {
-                row += wx;
-            }
-            let mut sum = 0.0;
-            for wy in kernel.wy[k] {
-                sum += wy * row;
-            }
-            kernel.all_lit[k] = sum / 9.0;
+    fn at(at: Vec3) -> PcfKernel {
+        let (fx, fy) = (at.x - 0.5, at.y - 0.5);
+        let (bx, by) = (floor(fx), floor(fy));
+        let (tx, ty) = (fx - bx as f32, fy - by as f32);
+        let (wx, wy) = ([1.0 - tx, 1.0, 1.0, tx], [1.0 - ty, 1.0, 1.0, ty]);
+        let mut row = 0.0;
+        for wx in wx {
+            row += wx;
         }
-        kernel
+        let mut sum = 0.0;
+        for wy in wy {
+            sum += wy * row;
+        }
+        PcfKernel {
+            x0: bx - 1,
+            y0: by - 1,
+            z: at.z,
+            wx,
+            wy,
+            all_lit: sum / 9.0,
+        }
     }
 
-    /// Lane `k`'s filtered visibility in `depth`: [`pcf`]'s value.
+    /// The filtered visibility in `depth`.
     #[inline(always)]
-    fn lane(&self, depth: &DepthMap, k: usize) -> f32 {
-        let (x0, y0, z) = (self.x0[k], self.y0[k], self.z[k]);
+    fn lit(&self, depth: &DepthMap) -> f32 {
+        let (x0, y0, z) = (self.x0, self.y0, self.z);
         match depth.block(x0, y0) {
+            // Nothing drawn near: every comparison passes (the sum of the weights is 9).
             Some(None) => 1.0,
             Some(Some(block)) => {
-                // Most lookups pass all 16 comparisons or none; the weighted sum is then a
-                // lane's `all_lit` or 0, with the same bits.
+                // Most lookups pass all 16 comparisons or none. Inside the map the weights are
+                // finite, so the weighted sum is then `all_lit` or +0, with the same bits.
                 let texels = block.texels();
-                // Inside the map the weights are finite, so no comparison failing gives +0 and
-                // every one passing `all_lit`.
                 let (nearest, farthest) = nearest_and_farthest(&texels);
                 if nearest >= z {
-                    self.all_lit[k]
+                    self.all_lit
                 } else if farthest < z {
                     0.0
                 } else {
-                    weighted_lit(self.wx[k], self.wy[k], z, |i, j| texels[j * 4 + i])
+                    weighted_lit(self.wx, self.wy, z, |i, j| texels[j * 4 + i])
                 }
             }
-            None => weighted_lit(self.wx[k], self.wy[k], z, |i, j| {
+            None => weighted_lit(self.wx, self.wy, z, |i, j| {
                 depth.at(x0 + i as i32, y0 + j as i32)
             }),
         }
@@ -376,17 +374,7 @@ impl PcfLanes {
 /// as one 4×4 weighted sum.
 #[inline(always)]
 fn pcf(depth: &DepthMap, at: Vec3) -> f32 {
-    let (fx, fy) = (at.x - 0.5, at.y - 0.5);
-    let (bx, by) = (floor(fx), floor(fy));
-    let weights = |f: f32| [1.0 - f, 1.0, 1.0, f];
-    let (wx, wy) = (weights(fx - bx as f32), weights(fy - by as f32));
-    let (x0, y0) = (bx - 1, by - 1);
-    match depth.block(x0, y0) {
-        // Nothing drawn near: every comparison passes (the sum of the weights is 9).
-        Some(None) => 1.0,
-        Some(Some(block)) => weighted_lit(wx, wy, at.z, |i, j| block.at(i, j)),
-        None => weighted_lit(wx, wy, at.z, |i, j| depth.at(x0 + i as i32, y0 + j as i32)),
-    }
+    PcfKernel::at(at).lit(depth)
 }
 
 /// The smallest and the largest of 16 depths, by halves (in compares that vectorise).
