@@ -149,6 +149,15 @@ pub(crate) trait Isa: Copy {
         slot: u32,
         b: ChunkBuffers,
     ) -> Kept;
+
+    /// [`Isa::keep_nearer`]'s depths alone: each covered lane's depth where it is nearer than
+    /// `depth` holds (`GL_LESS`; no triangle is recorded and no tie reported).
+    fn keep_nearer_depth(
+        self,
+        chunk: &Self::Chunk,
+        step: Option<&SampleStep>,
+        depth: &mut [f32; 8],
+    );
 }
 
 /// Plain Rust, for any CPU.
@@ -237,6 +246,23 @@ impl Isa for Portable {
             ties,
         }
     }
+
+    #[inline(always)]
+    fn keep_nearer_depth(self, c: &PortableChunk, step: Option<&SampleStep>, depth: &mut [f32; 8]) {
+        let (steps, dz) = step.map_or(([0; 3], 0.0), |s| (s.edges, s.depth));
+        for j in 0..8 {
+            let edges = c.edges[0][j].wrapping_add(steps[0])
+                | c.edges[1][j].wrapping_add(steps[1])
+                | c.edges[2][j].wrapping_add(steps[2]);
+            let z = if step.is_some() { c.z[j] + dz } else { c.z[j] };
+            let covered = (edges | c.columns[j]) >= 0;
+            depth[j] = if covered & (z < depth[j]) {
+                z
+            } else {
+                depth[j]
+            };
+        }
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -260,6 +286,17 @@ impl Isa for Avx2 {
         // SAFETY: as in `chunk`.
         unsafe { avx2::keep_nearer(chunk, step, slot, b) }
     }
+
+    #[inline(always)]
+    fn keep_nearer_depth(
+        self,
+        chunk: &avx2::Chunk,
+        step: Option<&SampleStep>,
+        depth: &mut [f32; 8],
+    ) {
+        // SAFETY: as in `chunk`.
+        unsafe { avx2::keep_nearer_depth(chunk, step, depth) }
+    }
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -278,6 +315,15 @@ impl Isa for Avx2 {
         b: ChunkBuffers,
     ) -> Kept {
         Portable.keep_nearer(chunk, step, slot, b)
+    }
+
+    fn keep_nearer_depth(
+        self,
+        chunk: &PortableChunk,
+        step: Option<&SampleStep>,
+        depth: &mut [f32; 8],
+    ) {
+        Portable.keep_nearer_depth(chunk, step, depth)
     }
 }
 
@@ -342,18 +388,7 @@ mod avx2 {
         // `b` (32 bytes each), with unaligned loads and stores; AVX2 is present (this
         // function's contract).
         unsafe {
-            let (mut edges, mut z) = (c.edges, c.z);
-            if let Some(s) = step {
-                for (e, &step) in edges.iter_mut().zip(&s.edges) {
-                    *e = _mm256_add_epi32(*e, _mm256_set1_epi32(step));
-                }
-                z = _mm256_add_ps(z, _mm256_set1_ps(s.depth));
-            }
-            let signs = _mm256_or_si256(
-                _mm256_or_si256(edges[0], edges[1]),
-                _mm256_or_si256(edges[2], c.columns),
-            );
-            let outside = _mm256_srai_epi32::<31>(signs);
+            let (outside, z) = at_sample(c, step);
             if step.is_some() && _mm256_testc_si256(outside, _mm256_set1_epi32(-1)) == 1 {
                 return Kept { nearer: 0, ties: 0 };
             }
@@ -371,6 +406,48 @@ mod avx2 {
                 nearer: (_mm256_movemask_ps(keep_ps) as u32).count_ones(),
                 ties: _mm256_movemask_ps(_mm256_castsi256_ps(ties)) as u32,
             }
+        }
+    }
+
+    /// The lanes of chunk `c` outside the triangle at the sample `step` (all-ones lanes) and
+    /// their depths there.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn at_sample(c: &Chunk, step: Option<&SampleStep>) -> (__m256i, __m256) {
+        let (mut edges, mut z) = (c.edges, c.z);
+        if let Some(s) = step {
+            for (e, &step) in edges.iter_mut().zip(&s.edges) {
+                *e = _mm256_add_epi32(*e, _mm256_set1_epi32(step));
+            }
+            z = _mm256_add_ps(z, _mm256_set1_ps(s.depth));
+        }
+        let signs = _mm256_or_si256(
+            _mm256_or_si256(edges[0], edges[1]),
+            _mm256_or_si256(edges[2], c.columns),
+        );
+        (_mm256_srai_epi32::<31>(signs), z)
+    }
+
+    /// See [`super::Isa::keep_nearer_depth`].
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) unsafe fn keep_nearer_depth(
+        c: &Chunk,
+        step: Option<&SampleStep>,
+        depth: &mut [f32; 8],
+    ) {
+        // SAFETY: the load and store are of the 8 floats `depth` borrows (unaligned); AVX2
+        // is present (this function's contract).
+        unsafe {
+            let (outside, z) = at_sample(c, step);
+            let old = _mm256_loadu_ps(depth.as_ptr());
+            let less = _mm256_castps_si256(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+            let keep = _mm256_castsi256_ps(_mm256_andnot_si256(outside, less));
+            _mm256_storeu_ps(depth.as_mut_ptr(), _mm256_blendv_ps(old, z, keep));
         }
     }
 }
@@ -447,6 +524,12 @@ mod tests {
                     assert_eq!(ka, kp, "case {case}");
                     assert_eq!(a.0.map(f32::to_bits), p.0.map(f32::to_bits), "case {case}");
                     assert_eq!(a.1, p.1, "case {case}");
+                    // The depth-only test leaves the same depths.
+                    let (mut da, mut dp) = (depth, depth);
+                    isa.keep_nearer_depth(&ca, step, &mut da);
+                    Portable.keep_nearer_depth(&cp, step, &mut dp);
+                    assert_eq!(da.map(f32::to_bits), a.0.map(f32::to_bits), "case {case}");
+                    assert_eq!(dp.map(f32::to_bits), a.0.map(f32::to_bits), "case {case}");
                     // A lane changes only where the fragment is nearer; a tie is left as it was.
                     for j in 0..8 {
                         if a.1[j] != shown[j] {

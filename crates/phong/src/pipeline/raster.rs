@@ -11,7 +11,7 @@
 //! sample).
 
 use super::sample_planes::{SamplePlane, TileBuffers, win_ties};
-use super::samples::{MAX_SAMPLES, Pattern};
+use super::samples::{MAX_SAMPLES, Pattern, Single};
 use super::setup::ScreenTri;
 use super::{SUBPIXEL_ONE, TILE};
 use crate::simd::{ChunkBuffers, ChunkRow, Isa, SampleStep};
@@ -61,6 +61,33 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
     list: &[u32],
     buffers: &mut TileBuffers,
 ) -> u64 {
+    raster_list::<false, P, I, T>(isa, rect, tris, list, buffers)
+}
+
+/// [`raster_tile`] into the depth of `buffers`' first plane alone, at the pixel centres (a
+/// shadow map's texels): its `shown` plane and the tile's ranks are neither read nor written.
+/// The depths are those of [`raster_tile`]: a fragment is kept when it is nearer, and of two
+/// at exactly one depth either leaves the same value.
+#[inline(always)]
+pub fn raster_tile_depth<I: Isa, T: Triangles + ?Sized>(
+    isa: I,
+    rect: [usize; 4],
+    tris: &T,
+    list: &[u32],
+    buffers: &mut TileBuffers,
+) {
+    raster_list::<true, Single, I, T>(isa, rect, tris, list, buffers);
+}
+
+/// [`raster_tile`], or with `DEPTH_ONLY` [`raster_tile_depth`] (returning 0).
+#[inline(always)]
+fn raster_list<const DEPTH_ONLY: bool, P: Pattern, I: Isa, T: Triangles + ?Sized>(
+    isa: I,
+    rect: [usize; 4],
+    tris: &T,
+    list: &[u32],
+    buffers: &mut TileBuffers,
+) -> u64 {
     let mut fragments = 0u64;
     let (rx, ry) = (rect[0] as i32, rect[1] as i32);
     buffers.list_ranks.clear();
@@ -68,7 +95,9 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
         let t = tris.tri(index);
         // A plane holds only positions already reached, so their ranks are in place when a
         // tie reads them.
-        buffers.list_ranks.push(t.rank as i32);
+        if !DEPTH_ONLY {
+            buffers.list_ranks.push(t.rank as i32);
+        }
         let [x0, y0, x1, y1] = [
             t.bbox[0].max(rx),
             t.bbox[1].max(ry),
@@ -86,9 +115,9 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
         // tile's border may not touch this tile at all: its bounds are taken, and reject it
         // without walking its rows.
         fragments += if clipped == t.bbox && t.is_small() {
-            raster_triangle::<true, P, I>(isa, rect, t, slot as u32, clipped, buffers)
+            raster_triangle::<true, DEPTH_ONLY, P, I>(isa, rect, t, slot as u32, clipped, buffers)
         } else {
-            raster_triangle::<false, P, I>(isa, rect, t, slot as u32, clipped, buffers)
+            raster_triangle::<false, DEPTH_ONLY, P, I>(isa, rect, t, slot as u32, clipped, buffers)
         };
     }
     fragments
@@ -98,9 +127,9 @@ pub fn raster_tile<P: Pattern, I: Isa, T: Triangles + ?Sized>(
 /// `[x0, y0, x1, y1]` within the tile (see [`raster_tile`]); `SMALL` when it is small and its
 /// bounds lie within the tile, so that its edges are taken as crossing without bounding them.
 /// (One copy per `SMALL`: the general path's code is then the same whether or not the small
-/// path exists beside it.)
+/// path exists beside it.) `DEPTH_ONLY`: see [`raster_list`].
 #[inline(always)]
-fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
+fn raster_triangle<const SMALL: bool, const DEPTH_ONLY: bool, P: Pattern, I: Isa>(
     isa: I,
     rect: [usize; 4],
     t: &ScreenTri,
@@ -180,7 +209,15 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
             for_each_fragment(t, offset, tile, |x, y, z| {
                 let i = (y - ry) as usize * TILE + (x - rx) as usize;
                 let z = if P::N > 1 { z + dz[s] } else { z };
-                fragments += plane.test_and_set(i, z, slot, rank, list_ranks) as u64;
+                if DEPTH_ONLY {
+                    plane.depth[i] = if z < plane.depth[i] {
+                        z
+                    } else {
+                        plane.depth[i]
+                    };
+                } else {
+                    fragments += plane.test_and_set(i, z, slot, rank, list_ranks) as u64;
+                }
             });
         }
         return fragments;
@@ -217,9 +254,9 @@ fn raster_triangle<const SMALL: bool, P: Pattern, I: Isa>(
     // Skipping chunks outside the triangle is worth its test only where rows are several
     // chunks long, not for small triangles.
     if x1 - cx0 >= 2 * CHUNK as i32 {
-        raster_chunks::<true, P, I>(isa, planes, list_ranks, walk, &samples)
+        raster_chunks::<true, DEPTH_ONLY, P, I>(isa, planes, list_ranks, walk, &samples)
     } else {
-        raster_chunks::<false, P, I>(isa, planes, list_ranks, walk, &samples)
+        raster_chunks::<false, DEPTH_ONLY, P, I>(isa, planes, list_ranks, walk, &samples)
     }
 }
 
@@ -260,7 +297,7 @@ struct ChunkWalk {
 }
 
 #[inline(always)]
-fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
+fn raster_chunks<const SKIP: bool, const DEPTH_ONLY: bool, P: Pattern, I: Isa>(
     isa: I,
     planes: &mut [SamplePlane],
     list_ranks: &[i32],
@@ -335,6 +372,11 @@ fn raster_chunks<const SKIP: bool, P: Pattern, I: Isa>(
                 } else {
                     None
                 };
+                if DEPTH_ONLY {
+                    let depth = (&mut plane.depth[base..base + CHUNK]).try_into().unwrap();
+                    isa.keep_nearer_depth(&chunk, step, depth);
+                    continue;
+                }
                 let buffers = ChunkBuffers {
                     depth: (&mut plane.depth[base..base + CHUNK]).try_into().unwrap(),
                     shown: (&mut plane.shown[base..base + CHUNK]).try_into().unwrap(),
@@ -588,6 +630,76 @@ mod tests {
         }
         assert!(both > 1000, "the triangles must overlap: {both}");
         assert!(paths[0] > 0 && paths[1] > 0, "{paths:?}");
+    }
+
+    /// The depth-only raster of a shadow map leaves, texel for texel, the bits of the depths
+    /// the full raster leaves: random overlapping triangles of every size, many at one depth
+    /// (ties) and some so large that the exact `i64` walk draws them, with the portable
+    /// operations and the best this CPU has.
+    #[test]
+    fn depth_only_raster_leaves_the_full_rasters_depths() {
+        use crate::simd::{Kernel, SimdLevel, run_kernel};
+        struct Compare;
+        impl Kernel for Compare {
+            type Output = usize;
+            #[inline(always)]
+            fn run<I: Isa>(self, isa: I) -> usize {
+                let samples = Samples::default();
+                let vp = Viewport {
+                    width: 100,
+                    height: 70,
+                };
+                let mut next = crate::test_numbers::signed_unit_numbers(0x51ed_270b_2763_5f0d);
+                let mut tris = Vec::new();
+                for rank in 0..600u32 {
+                    let scale = [0.03, 0.3, 1.5, 40.0][rank as usize % 4];
+                    let depth = [0.25, 0.5, 0.75][rank as usize % 3];
+                    let c = [next(), next()];
+                    let verts = [0, 1, 2].map(|i| ClipVertex {
+                        pos_clip: Vec4::new(
+                            c[0] + next() * scale,
+                            c[1] + next() * scale,
+                            if rank % 5 == 0 {
+                                depth + next() * 0.2
+                            } else {
+                                depth
+                            },
+                            1.0,
+                        ),
+                        bary: Vec3::AXES[i],
+                    });
+                    if let Some(mut t) = setup_triangle(rank, verts, vp, &samples) {
+                        t.rank = rank;
+                        tris.push(t);
+                    }
+                }
+                let list: Vec<u32> = (0..tris.len() as u32).collect();
+                let mut written = 0;
+                for rect in [[0, 0, 64, 64], [64, 0, 100, 64], [0, 64, 64, 70]] {
+                    let (mut full, mut depth_only) =
+                        (TileBuffers::default(), TileBuffers::default());
+                    full.clear(1);
+                    depth_only.clear(1);
+                    raster_tile::<Single, I, _>(isa, rect, &tris[..], &list, &mut full);
+                    raster_tile_depth(isa, rect, &tris[..], &list, &mut depth_only);
+                    let bits = |b: &TileBuffers| b.planes[0].depth.map(f32::to_bits);
+                    assert_eq!(bits(&full), bits(&depth_only), "{rect:?}");
+                    written += full.planes[0]
+                        .shown
+                        .iter()
+                        .filter(|&&s| s != NO_TRIANGLE)
+                        .count();
+                }
+                written
+            }
+        }
+        for level in [SimdLevel::Portable, SimdLevel::Best] {
+            let written = run_kernel(level, Compare);
+            assert!(
+                written > 6000,
+                "the triangles must cover the tiles: {written}"
+            );
+        }
     }
 
     #[test]

@@ -12,9 +12,9 @@ use super::projection::MapProjection;
 use crate::pipeline::TILE;
 use crate::pipeline::bin::{Bins, bin_ranges};
 use crate::pipeline::front::{self, FrontScratch, FrontView};
-use crate::pipeline::raster::{Triangles, raster_tile};
+use crate::pipeline::raster::{Triangles, raster_tile_depth};
 use crate::pipeline::sample_planes::{TILE_PIXELS, TileBuffers};
-use crate::pipeline::samples::{Samples, Single};
+use crate::pipeline::samples::Samples;
 use crate::pipeline::setup::Viewport;
 use crate::simd::{Isa, Kernel, SimdLevel, run_kernel};
 use glam::Vec3;
@@ -159,9 +159,16 @@ impl<T: Triangles + ?Sized> Kernel for DrawTileDepth<'_, T> {
     type Output = Box<[f32; TILE_PIXELS]>;
     #[inline(always)]
     fn run<I: Isa>(self, isa: I) -> Self::Output {
-        self.buffers.clear(1);
-        raster_tile::<Single, I, T>(isa, self.rect, self.tris, self.list, self.buffers);
-        self.buffers.planes[0].depth.clone()
+        // Between tiles the first plane's depths are all FAR: a new plane's, or those put
+        // in place of the last tile's, which were handed out.
+        if self.buffers.planes.is_empty() {
+            self.buffers.clear(1);
+        }
+        raster_tile_depth(isa, self.rect, self.tris, self.list, self.buffers);
+        std::mem::replace(
+            &mut self.buffers.planes[0].depth,
+            Box::new([FAR; TILE_PIXELS]),
+        )
     }
 }
 
