@@ -210,14 +210,11 @@ impl LightMaps {
                 }
             }
             ShadowFilter::Pcf => {
-                // The lanes' kernels first, in a loop of their own that vectorises.
-                let mut kernels = [PcfKernel::default(); LANES];
-                for (k, kernel) in kernels.iter_mut().enumerate() {
-                    *kernel = PcfKernel::at(Vec3::new(at[0][k], at[1][k], at[2][k]));
-                }
+                // The lanes' kernels first, field by field in loops that vectorise.
+                let kernels = PcfLanes::at(&at);
                 for (k, lit) in lit.iter_mut().enumerate() {
                     if (lanes >> k) & 1 == 1 {
-                        *lit = kernels[k].lit(&map.depth);
+                        *lit = kernels.kernel(k).lit(&map.depth);
                     }
                 }
             }
@@ -230,7 +227,7 @@ impl LightMaps {
     fn filtered(&self, map: &Map, at: Vec3) -> f32 {
         match self.filter {
             ShadowFilter::Hard => {
-                let lit = map.depth.at(floor(at.x), floor(at.y)) >= at.z;
+                let lit = map.depth.at(floored(at.x).whole, floored(at.y).whole) >= at.z;
                 if lit { 1.0 } else { 0.0 }
             }
             ShadowFilter::Pcf => pcf(&map.depth, at),
@@ -306,7 +303,6 @@ fn windows(clip_from_world: &Mat4, q: &Lane3, size: u32) -> Lane3 {
 
 /// The PCF filter at one window position: where its 4×4 texels start, their separable
 /// weights, and the filter's value when all 16 comparisons pass.
-#[derive(Clone, Copy, Default)]
 struct PcfKernel {
     x0: i32,
     y0: i32,
@@ -321,25 +317,15 @@ impl PcfKernel {
     /// The kernel around window position `at` (x, y in texels, z the depth).
     #[inline(always)]
     fn at(at: Vec3) -> PcfKernel {
-        let (fx, fy) = (at.x - 0.5, at.y - 0.5);
-        let (bx, by) = (floor(fx), floor(fy));
-        let (tx, ty) = (fx - bx as f32, fy - by as f32);
-        let (wx, wy) = ([1.0 - tx, 1.0, 1.0, tx], [1.0 - ty, 1.0, 1.0, ty]);
-        let mut row = 0.0;
-        for wx in wx {
-            row += wx;
-        }
-        let mut sum = 0.0;
-        for wy in wy {
-            sum += wy * row;
-        }
+        let (fx, fy) = (floored(at.x - 0.5), floored(at.y - 0.5));
+        let (wx, wy) = (weights(fx.fraction), weights(fy.fraction));
         PcfKernel {
-            x0: bx - 1,
-            y0: by - 1,
+            x0: fx.whole - 1,
+            y0: fy.whole - 1,
             z: at.z,
             wx,
             wy,
-            all_lit: sum / 9.0,
+            all_lit: all_lit(wx, wy),
         }
     }
 
@@ -366,6 +352,76 @@ impl PcfKernel {
             None => weighted_lit(self.wx, self.wy, z, |i, j| {
                 depth.at(x0 + i as i32, y0 + j as i32)
             }),
+        }
+    }
+}
+
+/// The separable weights of the 4 texels along one axis, at fraction `t` past the first
+/// filter texel's centre.
+#[inline(always)]
+fn weights(t: f32) -> [f32; 4] {
+    [1.0 - t, 1.0, 1.0, t]
+}
+
+/// [`weighted_lit`] with every texel passing (the same sums in the same order).
+#[inline(always)]
+fn all_lit(wx: [f32; 4], wy: [f32; 4]) -> f32 {
+    let mut row = 0.0;
+    for wx in wx {
+        row += wx;
+    }
+    let mut sum = 0.0;
+    for wy in wy {
+        sum += wy * row;
+    }
+    sum / 9.0
+}
+
+/// The [`PcfKernel`]s of a packet's lanes, field by field: [`PcfKernel::at`]'s arithmetic in
+/// lane loops that vectorise (a loop filling an array of kernels stays lane by lane).
+struct PcfLanes {
+    x0: [i32; LANES],
+    y0: [i32; LANES],
+    z: Lane,
+    /// The weights' fractions along x and y.
+    tx: Lane,
+    ty: Lane,
+    all_lit: Lane,
+}
+
+impl PcfLanes {
+    /// The kernels around the lanes' window positions `at`.
+    #[inline(always)]
+    fn at(at: &Lane3) -> PcfLanes {
+        let mut lanes = PcfLanes {
+            x0: [0; LANES],
+            y0: [0; LANES],
+            z: at[2],
+            tx: [0.0; LANES],
+            ty: [0.0; LANES],
+            all_lit: [0.0; LANES],
+        };
+        for k in 0..LANES {
+            let (fx, fy) = (floored(at[0][k] - 0.5), floored(at[1][k] - 0.5));
+            (lanes.x0[k], lanes.y0[k]) = (fx.whole - 1, fy.whole - 1);
+            (lanes.tx[k], lanes.ty[k]) = (fx.fraction, fy.fraction);
+        }
+        for k in 0..LANES {
+            lanes.all_lit[k] = all_lit(weights(lanes.tx[k]), weights(lanes.ty[k]));
+        }
+        lanes
+    }
+
+    /// Lane `k`'s kernel.
+    #[inline(always)]
+    fn kernel(&self, k: usize) -> PcfKernel {
+        PcfKernel {
+            x0: self.x0[k],
+            y0: self.y0[k],
+            z: self.z[k],
+            wx: weights(self.tx[k]),
+            wy: weights(self.ty[k]),
+            all_lit: self.all_lit[k],
         }
     }
 }
@@ -398,12 +454,40 @@ fn nearest_and_farthest(texels: &[f32; 16]) -> (f32, f32) {
     (lo[0], hi[0])
 }
 
-/// `⌊x⌋` for the texel coordinates of a lookup (saturating far outside the map; the same as
-/// `f32::floor`, which the baseline x86-64 target calls as a function).
+/// How far from the map's origin, in texels, a window coordinate is taken as it is (2²²): far
+/// past any map's 8192 texels, and near enough that adding 1.5 · 2²³ rounds it to an integer
+/// exactly.
+const COORD_LIMIT: f32 = 4_194_304.0;
+
+/// A window coordinate split at its texel: `whole = ⌊x⌋` and `fraction = x − whole` in
+/// [0, 1] (1 only by rounding, just below an integer), x first clamped to ±[`COORD_LIMIT`] (NaN to −[`COORD_LIMIT`]).
+/// Past the map's edge every texel read is the edge's, so the filters' results are those of
+/// the coordinate unclamped: all four columns (or rows) of a PCF kernel are then one texel,
+/// and the weights of the ones that pass sum to 3 whatever the fraction.
+struct Floored {
+    whole: i32,
+    fraction: f32,
+}
+
+/// [`Floored`] of `x`, in selects and integer arithmetic that vectorise in lane loops (Rust's
+/// saturating `as i32` is lowered lane by lane, and `f32::floor` is a function call in the
+/// baseline x86-64 target).
 #[inline(always)]
-fn floor(x: f32) -> i32 {
-    let t = x as i32;
-    if (t as f32) > x { t - 1 } else { t }
+fn floored(x: f32) -> Floored {
+    let x = if x > -COORD_LIMIT { x } else { -COORD_LIMIT };
+    let x = if x < COORD_LIMIT { x } else { COORD_LIMIT };
+    // x + 1.5 · 2²³ lies in [2²³, 2²⁴], where floats are the integers: the sum is x rounded to
+    // the nearest integer, and its bits less those of 1.5 · 2²³ are that integer.
+    let nearest = (x + 12_582_912.0).to_bits() as i32 - 0x4B40_0000;
+    let whole = if nearest as f32 > x {
+        nearest - 1
+    } else {
+        nearest
+    };
+    Floored {
+        whole,
+        fraction: x - whole as f32,
+    }
 }
 
 /// `Σ wx[i] · wy[j] · [texel(i, j) ≥ z] / 9` over the 4×4 texels (the same sum whichever
@@ -427,6 +511,88 @@ mod tests {
     use crate::mesh::shapes;
     use crate::shading::Attenuation;
     use crate::test_numbers::signed_unit_numbers;
+
+    /// `floored` is `f32::floor` and the remainder within ±2²² (integers, halves, values just
+    /// below and above integers, random ones at every scale), and clamps beyond, NaN low.
+    #[test]
+    fn floored_is_the_floor_within_the_limit_and_clamps_beyond() {
+        let mut next = signed_unit_numbers(0x6a09_e667_f3bc_c908);
+        let mut values = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, COORD_LIMIT, -COORD_LIMIT];
+        for _ in 0..100_000 {
+            let scale = [1.0, 100.0, 8192.0, COORD_LIMIT][values.len() % 4];
+            let x = next() * scale;
+            values.extend([x, x.floor(), x.floor().next_down(), x.floor().next_up()]);
+        }
+        for x in values.into_iter().filter(|x| x.abs() <= COORD_LIMIT) {
+            let f = floored(x);
+            assert_eq!(f.whole as f32, x.floor(), "{x}");
+            assert_eq!(f.fraction, x - x.floor(), "{x}");
+            // 1 only where x lies just below an integer and `x − ⌊x⌋` rounds up.
+            assert!((0.0..=1.0).contains(&f.fraction), "{x}");
+        }
+        let limit = COORD_LIMIT as i32;
+        for (x, whole) in [
+            (COORD_LIMIT * 1.5, limit),
+            (1e30, limit),
+            (f32::INFINITY, limit),
+            (-COORD_LIMIT * 1.5, -limit),
+            (-3e9, -limit),
+            (f32::NEG_INFINITY, -limit),
+            (f32::NAN, -limit),
+        ] {
+            let f = floored(x);
+            assert_eq!((f.whole, f.fraction), (whole, 0.0), "{x}");
+        }
+    }
+
+    /// Lookups far past a map's edge (clamped to ±2²² texels) read the edge texels with the
+    /// weights of nearer points past it: the same values as 100 texels out. The map is of a
+    /// sloping plane wider than the bounds, so its edge texels hold depths across the range.
+    #[test]
+    fn lookups_far_outside_the_map_are_those_just_outside() {
+        let mut slope = shapes::plane(8);
+        for p in &mut slope.positions {
+            *p = Vec3::new(3.0 * p.x, 0.9 * p.z, 3.0 * p.z);
+        }
+        let bounds = Bounds {
+            lo: Vec3::splat(-1.0),
+            hi: Vec3::splat(1.0),
+        };
+        let light = Light {
+            kind: LightKind::Directional {
+                direction: Vec3::NEG_Y,
+            },
+            radiance: Vec3::ONE,
+        };
+        let mut compared = [0; 2];
+        for filter in [ShadowFilter::Hard, ShadowFilter::Pcf] {
+            let maps = LightMaps::draw(
+                &light,
+                &slope.positions,
+                &slope.indices,
+                bounds,
+                (64, filter),
+                SimdLevel::Best,
+            );
+            let map = &maps.maps[0];
+            for y in 0..64 {
+                for z in [0.2, 0.5, 0.9] {
+                    let (y, z) = (y as f32 + 0.3, z);
+                    for (near, far) in [(-100.0, -1e7), (164.0, 3e7), (-100.5, -5e9), (164.5, 6e6)]
+                    {
+                        let a = maps.filtered(map, Vec3::new(near, y, z));
+                        let b = maps.filtered(map, Vec3::new(far, y, z));
+                        assert_eq!(a.to_bits(), b.to_bits(), "{filter:?} x {far} y {y} z {z}");
+                        compared[usize::from(a < 1.0)] += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            compared[0] > 0 && compared[1] > 0,
+            "lit and shadowed: {compared:?}"
+        );
+    }
 
     /// The lanes' lookup gives the one-point lookup's bits in every lane it is asked for, and 1
     /// in the others: a unit sphere over a plane (y = −1.5), each kind of light (a spot light
