@@ -250,17 +250,13 @@ impl Isa for Portable {
     #[inline(always)]
     fn keep_nearer_depth(self, c: &PortableChunk, step: Option<&SampleStep>, depth: &mut [f32; 8]) {
         let (steps, dz) = step.map_or(([0; 3], 0.0), |s| (s.edges, s.depth));
-        for j in 0..8 {
+        for (j, depth) in depth.iter_mut().enumerate() {
             let edges = c.edges[0][j].wrapping_add(steps[0])
                 | c.edges[1][j].wrapping_add(steps[1])
                 | c.edges[2][j].wrapping_add(steps[2]);
             let z = if step.is_some() { c.z[j] + dz } else { c.z[j] };
             let covered = (edges | c.columns[j]) >= 0;
-            depth[j] = if covered & (z < depth[j]) {
-                z
-            } else {
-                depth[j]
-            };
+            *depth = if covered & (z < *depth) { z } else { *depth };
         }
     }
 }

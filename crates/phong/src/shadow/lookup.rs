@@ -401,8 +401,8 @@ impl PcfLanes {
             ty: [0.0; LANES],
             all_lit: [0.0; LANES],
         };
-        for k in 0..LANES {
-            let (fx, fy) = (floored(at[0][k] - 0.5), floored(at[1][k] - 0.5));
+        for (k, (&x, &y)) in at[0].iter().zip(&at[1]).enumerate() {
+            let (fx, fy) = (floored(x - 0.5), floored(y - 0.5));
             (lanes.x0[k], lanes.y0[k]) = (fx.whole - 1, fy.whole - 1);
             (lanes.tx[k], lanes.ty[k]) = (fx.fraction, fy.fraction);
         }
