@@ -13,6 +13,7 @@ pub(crate) mod bvh;
 pub(crate) mod cube_reach;
 pub(crate) mod depth_map;
 pub(crate) mod lookup;
+mod pcf;
 pub(crate) mod projection;
 pub mod settings;
 pub(crate) mod shares;
